@@ -1,0 +1,1 @@
+//! Placeholder: this crate is being written (see the issues).

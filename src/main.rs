@@ -1,0 +1,101 @@
+//! `biped`: the biped-testbed command-line program.
+//!
+//! Exit codes: 0 done; 2 bad input (arguments, files, parameters); 3 the
+//! computation ran but the answer is "no" (no IK solution). See `biped --help`.
+
+mod model_cmd;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Exit code: bad input (arguments, files, parameters).
+pub const EXIT_BAD_INPUT: u8 = 2;
+/// Exit code: computed, but infeasible (no IK solution).
+pub const EXIT_INFEASIBLE: u8 = 3;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "biped",
+    version,
+    about = "Statically planned biped gaits (2007 Mannheim thesis robot), checked in kinematics and physics",
+    after_help = "Exit codes: 0 done, 2 bad input, 3 computed but infeasible (e.g. no IK solution).\n\
+                  Without a command, `biped` prints the robot model summary."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+/// Options shared by the commands that load a robot.
+#[derive(clap::Args, Debug, Clone)]
+struct RobotArgs {
+    /// URDF file of the robot [default: the built-in assets/fellmann_biped.urdf].
+    #[arg(long, value_name = "FILE")]
+    urdf: Option<PathBuf>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Masses, zero-pose foot points and centre of mass, joint ranges (delta and motor angles).
+    Model {
+        #[command(flatten)]
+        robot: RobotArgs,
+    },
+    /// Forward kinematics of one leg: foot pose in BBKS (mm, deg) and every joint frame origin.
+    Fk {
+        /// Which leg: left or right.
+        #[arg(long)]
+        leg: String,
+        /// Joint angles delta1..delta6 in degrees, comma-separated (hip roll .. ankle roll).
+        #[arg(long, allow_hyphen_values = true, value_name = "Q1,..,Q6")]
+        deg: String,
+        #[command(flatten)]
+        robot: RobotArgs,
+    },
+    /// Inverse kinematics of one foot pose given in BBKS (mm, deg).
+    Ik {
+        /// Which leg: left or right.
+        #[arg(long)]
+        leg: String,
+        /// Target foot pose x,y,z (mm), roll,pitch,yaw (deg), in the leg's BBKS.
+        #[arg(long, allow_hyphen_values = true, value_name = "X,Y,Z,R,P,Y")]
+        target: String,
+        /// Seed joint angles in degrees [default: the zero pose, or the knee-forward pose with --knee forward].
+        #[arg(long, allow_hyphen_values = true, value_name = "Q1,..,Q6")]
+        seed_deg: Option<String>,
+        /// Knee branch: backward (bird-like, the thesis's original pattern) or forward (human-like).
+        #[arg(long, default_value = "backward")]
+        knee: String,
+        #[command(flatten)]
+        robot: RobotArgs,
+    },
+    /// Print the URDF generated from the thesis tables (the source of assets/fellmann_biped.urdf).
+    Urdf,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        None => model_cmd::model(&RobotArgs { urdf: None, json: false }),
+        Some(Command::Model { robot }) => model_cmd::model(&robot),
+        Some(Command::Fk { leg, deg, robot }) => model_cmd::fk(&leg, &deg, &robot),
+        Some(Command::Ik { leg, target, seed_deg, knee, robot }) => {
+            model_cmd::ik(&leg, &target, seed_deg.as_deref(), &knee, &robot)
+        }
+        Some(Command::Urdf) => {
+            print!("{}", biped_model::urdf_gen::thesis_urdf());
+            Ok(ExitCode::SUCCESS)
+        }
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(EXIT_BAD_INPUT)
+        }
+    }
+}
