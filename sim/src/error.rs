@@ -1,0 +1,95 @@
+//! The crate's error type.
+
+use thiserror::Error;
+
+/// Everything that can go wrong in the physics crate.
+///
+/// Bodies are named by the label given when they were inserted (see
+/// [`PhysicsWorld::insert_body`](crate::PhysicsWorld::insert_body)), or by
+/// their rapier handle when they have none. No rapier type appears in a variant,
+/// so rapier's version does not leak through this enum.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum SimError {
+    /// A configuration value is out of its valid range.
+    #[error("invalid simulation setting {field} = {value}: expected {expected}")]
+    InvalidConfig {
+        /// Which setting (a field path such as `ground.friction`).
+        field: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// The accepted range, in words.
+        expected: &'static str,
+    },
+
+    /// A body's pose or velocity went NaN or infinite.
+    ///
+    /// rapier 0.36 also quarantines such bodies on its own (disables them and
+    /// rolls them back to their last finite pose); this error is raised in
+    /// both cases, so the simulation is never silently continued.
+    #[error("body {body}: {quantity} went non-finite at step {step} (t = {time_s:.4} s)")]
+    NonFinite {
+        /// The body's label.
+        body: String,
+        /// What went non-finite (`"position"`, `"linear velocity"`, ...).
+        quantity: &'static str,
+        /// The step (counted from 1) after which it was detected.
+        step: u64,
+        /// Simulated time after that step (s).
+        time_s: f64,
+    },
+
+    /// A body's state is finite but physically absurd for this testbed (a
+    /// blow-up in progress): too fast, spinning too fast or too far away.
+    #[error("body {body}: {quantity} = {value:.3} exceeds the limit {limit:.3} at step {step} (t = {time_s:.4} s)")]
+    Runaway {
+        /// The body's label.
+        body: String,
+        /// Which quantity, with its unit (`"speed (m/s)"`, ...).
+        quantity: &'static str,
+        /// Its value.
+        value: f64,
+        /// The limit it exceeded (see [`BlowUpLimits`](crate::BlowUpLimits)).
+        limit: f64,
+        /// The step (counted from 1) after which it was detected.
+        step: u64,
+        /// Simulated time after that step (s).
+        time_s: f64,
+    },
+
+    /// A rigid-body handle that is not (or no longer) in this world.
+    #[error("unknown body {body}")]
+    UnknownBody {
+        /// The handle, formatted.
+        body: String,
+    },
+
+    /// A multibody-joint handle that is not (or no longer) in this world.
+    #[error("unknown multibody joint {joint}")]
+    UnknownJoint {
+        /// The handle, formatted.
+        joint: String,
+    },
+
+    /// A multibody joint that rapier refused to insert (the child already has a
+    /// parent, or the joint would close a loop).
+    #[error("cannot join {parent} -> {child} in a multibody: {reason}")]
+    InvalidMultibodyJoint {
+        /// The parent body's label.
+        parent: String,
+        /// The child body's label.
+        child: String,
+        /// Why, in words.
+        reason: &'static str,
+    },
+
+    /// An operation for one-degree-of-freedom revolute joints was used on a
+    /// joint of another kind.
+    #[error("multibody joint {joint} is not a revolute joint ({ndofs} degrees of freedom)")]
+    NotRevolute {
+        /// The joint (its child body's label).
+        joint: String,
+        /// Its number of degrees of freedom.
+        ndofs: usize,
+    },
+}
