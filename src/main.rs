@@ -4,6 +4,7 @@
 //! computation ran but the answer is "no" (no IK solution). See `biped --help`.
 
 mod model_cmd;
+mod plan_cmd;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -11,7 +12,7 @@ use std::process::ExitCode;
 
 /// Exit code: bad input (arguments, files, parameters).
 pub const EXIT_BAD_INPUT: u8 = 2;
-/// Exit code: computed, but infeasible (no IK solution).
+/// Exit code: computed, but infeasible (no IK solution; a plan with violations).
 pub const EXIT_INFEASIBLE: u8 = 3;
 
 #[derive(Parser, Debug)]
@@ -73,6 +74,28 @@ enum Command {
         #[command(flatten)]
         robot: RobotArgs,
     },
+    /// Plan a gait and check it statically (thesis 6.3.3): plan.csv, plan.json and plots in --out.
+    #[command(after_help = "Exit codes: 0 plan written and free of violations; 2 bad input; \
+                            3 plan written, but with violations (IK failure, joint range, statically unstable).")]
+    Plan {
+        #[command(flatten)]
+        gait: plan_cmd::GaitArgs,
+        /// Output folder.
+        #[arg(long, default_value = "out/plan")]
+        out: PathBuf,
+        /// Also write a servo replay CSV (DX-117 goal positions and moving speeds) to FILE.
+        #[arg(long, value_name = "FILE")]
+        export_servo: Option<PathBuf>,
+        /// Servo IDs of l_hip_roll..l_ankle_roll, r_hip_roll..r_ankle_roll for --export-servo.
+        #[arg(long, default_value = "1,2,3,4,5,6,7,8,9,10,11,12", value_name = "ID,..")]
+        servo_ids: String,
+        /// Skip the PNG plots.
+        #[arg(long)]
+        no_plots: bool,
+        /// Print the plan summary (plan.json) instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
     /// Print the URDF generated from the thesis tables (the source of assets/fellmann_biped.urdf).
     Urdf,
 }
@@ -86,6 +109,16 @@ fn main() -> ExitCode {
         Some(Command::Ik { leg, target, seed_deg, knee, robot }) => {
             model_cmd::ik(&leg, &target, seed_deg.as_deref(), &knee, &robot)
         }
+        Some(Command::Plan { gait, out, export_servo, servo_ids, no_plots, json }) => plan_cmd::plan(
+            &gait,
+            &plan_cmd::PlanOptions {
+                out: &out,
+                export_servo: export_servo.as_deref(),
+                servo_ids: &servo_ids,
+                json,
+                plots: !no_plots,
+            },
+        ),
         Some(Command::Urdf) => {
             print!("{}", biped_model::urdf_gen::thesis_urdf());
             Ok(ExitCode::SUCCESS)

@@ -1,0 +1,206 @@
+//! `biped plan`: the analytic planner and its static stability check.
+
+use crate::EXIT_INFEASIBLE;
+use anyhow::{Context, Result, bail};
+use biped::plan_out;
+use biped::plots;
+use biped::scenario::{GaitToml, KneeToml, Scenario};
+use biped_gait::{Interpolation, Plan};
+use biped_model::Robot;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Gait flags, shared by `plan` and (later) `simulate`; each overrides the scenario file.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct GaitArgs {
+    /// Scenario file (TOML) [default: the thesis walk, scenarios/thesis-walk.toml's values].
+    pub scenario: Option<PathBuf>,
+    /// Step height h, mm [thesis: 20].
+    #[arg(long, value_name = "H", allow_hyphen_values = true)]
+    pub step_height_mm: Option<f64>,
+    /// Step length l, mm [thesis: 30].
+    #[arg(long, value_name = "L", allow_hyphen_values = true)]
+    pub step_length_mm: Option<f64>,
+    /// Lateral weight shift s, mm [thesis: 50].
+    #[arg(long, value_name = "S", allow_hyphen_values = true)]
+    pub lateral_shift_mm: Option<f64>,
+    /// Body lowering d, mm [thesis: 40].
+    #[arg(long, value_name = "D", allow_hyphen_values = true)]
+    pub lowering_mm: Option<f64>,
+    /// Step duration t, s [thesis: 2].
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    pub step_duration_s: Option<f64>,
+    /// Number of steps [thesis: 4].
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    pub steps: Option<i64>,
+    /// Interpolation: none, cubic (natural spline) or bspline [default: cubic].
+    #[arg(long)]
+    pub interp: Option<Interpolation>,
+    /// Sample spacing of the trajectory check, ms [default: 20].
+    #[arg(long, value_name = "DT", allow_hyphen_values = true)]
+    pub dt_ms: Option<f64>,
+    /// Knee branch: backward (the thesis's original pattern) or forward (its modified pattern) [default: backward].
+    #[arg(long)]
+    pub knee: Option<KneeToml>,
+}
+
+impl GaitArgs {
+    fn overrides(&self) -> GaitToml {
+        GaitToml {
+            step_height_mm: self.step_height_mm,
+            step_length_mm: self.step_length_mm,
+            lateral_shift_mm: self.lateral_shift_mm,
+            lowering_mm: self.lowering_mm,
+            step_duration_s: self.step_duration_s,
+            steps: self.steps,
+            interp: self.interp,
+            dt_ms: self.dt_ms,
+            knee: self.knee,
+            phase_times_s: None,
+        }
+    }
+
+    /// The scenario: the file (or the built-in thesis walk) with the flags applied.
+    pub fn scenario(&self) -> Result<Scenario> {
+        let overrides = self.overrides();
+        Ok(match &self.scenario {
+            Some(path) => Scenario::load(path, &overrides)?,
+            None => Scenario::resolve(
+                biped::scenario::ScenarioToml { gait: overrides, ..Default::default() },
+                "built-in thesis walk",
+                None,
+            )?,
+        })
+    }
+}
+
+/// Loads the scenario's robot: its URDF, or the built-in one.
+pub fn robot_for(scenario: &Scenario) -> Result<Robot> {
+    match &scenario.urdf {
+        Some(p) => Ok(Robot::from_urdf_file(p)?),
+        None => Ok(Robot::thesis()),
+    }
+}
+
+fn parse_ids(text: &str) -> Result<[u8; 12]> {
+    let ids: Vec<u8> = text
+        .split(',')
+        .map(|s| s.trim().parse::<u8>().with_context(|| format!("--servo-ids: `{s}` is not a servo ID (0..253)")))
+        .collect::<Result<_>>()?;
+    let Ok(ids) = <[u8; 12]>::try_from(ids.clone()) else {
+        bail!("--servo-ids: expected 12 IDs (l_hip_roll..l_ankle_roll, r_hip_roll..r_ankle_roll), got {}", ids.len());
+    };
+    if let Some(bad) = ids.iter().find(|&&i| i > 253) {
+        bail!("--servo-ids: {bad} is not a Dynamixel ID (0..253; 254 is broadcast)");
+    }
+    let mut sorted = ids;
+    sorted.sort_unstable();
+    if sorted.windows(2).any(|w| w[0] == w[1]) {
+        bail!("--servo-ids: every servo needs its own ID, got `{text}`");
+    }
+    Ok(ids)
+}
+
+pub struct PlanOptions<'a> {
+    pub out: &'a Path,
+    pub export_servo: Option<&'a Path>,
+    pub servo_ids: &'a str,
+    pub json: bool,
+    pub plots: bool,
+}
+
+/// Runs the planner and writes its outputs; returns the plan for callers that go on.
+pub fn run(args: &GaitArgs, opts: &PlanOptions) -> Result<(Scenario, Robot, Plan)> {
+    let ids = parse_ids(opts.servo_ids)?;
+    let scenario = args.scenario()?;
+    let robot = robot_for(&scenario)?;
+    let plan = biped_gait::plan(&robot, &scenario.plan).map_err(|e| anyhow::anyhow!("{}: {e}", scenario.source))?;
+    std::fs::create_dir_all(opts.out).with_context(|| format!("cannot create output folder {}", opts.out.display()))?;
+    plan_out::write_csv(&plan, &opts.out.join("plan.csv"))?;
+    let summary = plan_out::summary_json(&plan, &scenario);
+    std::fs::write(opts.out.join("plan.json"), serde_json::to_string_pretty(&summary)? + "\n")
+        .with_context(|| format!("cannot write {}", opts.out.join("plan.json").display()))?;
+    if opts.plots {
+        let names = [0, 1].map(|l| std::array::from_fn(|k| robot.legs()[l].joints[k].name.clone()));
+        plots::stability(&plan, &opts.out.join("stability.png"))?;
+        plots::feet(&plan, &opts.out.join("feet.png"))?;
+        plots::joints(&plan, &names, &opts.out.join("joints.png"))?;
+    }
+    if let Some(path) = opts.export_servo {
+        plan_out::write_servo_csv(&plan, &robot, &ids, path)?;
+    }
+    Ok((scenario, robot, plan))
+}
+
+/// `biped plan`: exit 0 when the plan has no violation, 3 when it was written with some.
+pub fn plan(args: &GaitArgs, opts: &PlanOptions) -> Result<ExitCode> {
+    let (scenario, _robot, plan) = run(args, opts)?;
+    if opts.json {
+        println!("{}", serde_json::to_string_pretty(&plan_out::summary_json(&plan, &scenario))?);
+    } else {
+        print_summary(&scenario, &plan, opts.out);
+    }
+    Ok(if plan.violations.is_empty() { ExitCode::SUCCESS } else { ExitCode::from(EXIT_INFEASIBLE) })
+}
+
+fn print_summary(scenario: &Scenario, plan: &Plan, out: &Path) {
+    let p = &plan.config.params;
+    println!("plan `{}` ({})", scenario.name, scenario.source);
+    println!(
+        "  h {} mm, l {} mm, s {} mm, d {} mm, t {} s, {} steps, {} every {} ms, knee {}",
+        p.step_height_m * 1e3,
+        p.step_length_m * 1e3,
+        p.lateral_shift_m * 1e3,
+        p.lowering_m * 1e3,
+        p.step_duration_s,
+        p.steps,
+        plan.config.interp,
+        plan.config.dt_s * 1e3,
+        plan.config.knee
+    );
+    println!("  {} samples; {}", plan.samples.len(), plan.sampling_note);
+    println!(
+        "\n  {:<8} {:>8} {:>22} {:>22} {:>24}",
+        "support", "samples", "stable_x min..max", "stable_y min..max", "margin [mm] min..max"
+    );
+    for st in plan.phase_stats() {
+        let r =
+            |x: Option<(f64, f64)>, s: f64| x.map_or("-".to_string(), |(a, b)| format!("{:.3} .. {:.3}", a * s, b * s));
+        println!(
+            "  {:<8} {:>8} {:>22} {:>22} {:>24}",
+            st.support.to_string(),
+            st.samples,
+            r(st.stable_x, 1.0),
+            r(st.stable_y, 1.0),
+            r(st.margin_m, 1e3)
+        );
+    }
+    println!();
+    let yes = |b: bool| if b { "yes" } else { "NO" };
+    println!("  IK solved everywhere:      {}", yes(plan.ik_ok()));
+    println!("  joints inside their range: {}", yes(plan.limits_ok()));
+    println!(
+        "  statically stable:         {} (min margin {:.2} mm)",
+        yes(plan.statically_stable()),
+        plan.min_margin_m() * 1e3
+    );
+    let intervals = plan_out::violation_intervals(plan);
+    if !intervals.is_empty() {
+        println!("\n  violations ({} samples, {} intervals):", plan.violations.len(), intervals.len());
+        for iv in intervals.iter().take(12) {
+            println!(
+                "    {:>7.3}..{:<7.3} s  {:<20} {:<6} {:<16} {}",
+                iv.t_start_s,
+                iv.t_end_s,
+                iv.kind,
+                iv.leg.map_or("", |s| s.name()),
+                iv.joint.as_deref().unwrap_or(""),
+                iv.detail
+            );
+        }
+        if intervals.len() > 12 {
+            println!("    ... {} more in plan.json", intervals.len() - 12);
+        }
+    }
+    println!("\n  wrote {}/{{plan.csv, plan.json, stability.png, feet.png, joints.png}}", out.display());
+}

@@ -1,0 +1,305 @@
+//! What `biped plan` writes: `plan.csv`, `plan.json`, the plots and the servo export.
+//! Millimetres and degrees appear here only, in column and key names that say so.
+
+use crate::scenario::Scenario;
+use anyhow::{Context, Result, bail};
+use biped_gait::{Plan, Support, Violation, ViolationKind};
+use biped_model::{Robot, Side, thesis};
+use serde_json::{Value, json};
+use std::path::Path;
+
+const MM: f64 = 1e3;
+
+fn opt(v: Option<f64>) -> String {
+    v.map(|x| x.to_string()).unwrap_or_default()
+}
+
+fn b01(b: bool) -> &'static str {
+    if b { "1" } else { "0" }
+}
+
+/// The column names of `plan.csv`, in order.
+pub fn csv_header() -> Vec<String> {
+    let mut h: Vec<String> = vec!["t_s".into(), "support".into()];
+    for p in ["l", "r"] {
+        for a in ["x", "y", "z"] {
+            h.push(format!("{p}_{a}_mm"));
+        }
+    }
+    for p in ["l", "r"] {
+        for k in 1..=6 {
+            h.push(format!("{p}_q{k}_rad"));
+        }
+    }
+    for p in ["l", "r"] {
+        for k in 1..=6 {
+            h.push(format!("{p}_qd{k}_rad_s"));
+        }
+    }
+    for c in [
+        "cog_x_mm",
+        "cog_y_mm",
+        "stable",
+        "stable_x",
+        "stable_y",
+        "margin_mm",
+        "ik_ok_l",
+        "ik_ok_r",
+        "limits_ok_l",
+        "limits_ok_r",
+        "com_z_mm",
+        "ik_iter_l",
+        "ik_iter_r",
+    ] {
+        h.push(c.into());
+    }
+    h
+}
+
+/// Writes `plan.csv`: one row per sample. Foot targets are each in their own BBKS,
+/// the COG in UKKS; empty cells where a value does not exist (stable_x when the
+/// axis line misses the polygon, velocities without interpolation).
+pub fn write_csv(plan: &Plan, path: &Path) -> Result<()> {
+    let mut w = csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
+    w.write_record(csv_header())?;
+    for s in &plan.samples {
+        let mut r: Vec<String> = vec![s.t_s.to_string(), s.support.to_string()];
+        for l in &s.legs {
+            r.extend(l.target_in_bbks.iter().map(|v| (v * MM).to_string()));
+        }
+        for l in &s.legs {
+            r.extend(l.q.iter().map(|v| v.to_string()));
+        }
+        for l in &s.legs {
+            match l.qd {
+                Some(qd) => r.extend(qd.iter().map(|v| v.to_string())),
+                None => r.extend(std::iter::repeat_n(String::new(), 6)),
+            }
+        }
+        let cog = s.cog_in_ukks();
+        r.push((cog.x * MM).to_string());
+        r.push((cog.y * MM).to_string());
+        r.push(b01(s.stability.stable).into());
+        r.push(opt(s.stability.stable_x));
+        r.push(opt(s.stability.stable_y));
+        r.push((s.stability.margin_m * MM).to_string());
+        r.push(b01(s.legs[0].ik_ok).into());
+        r.push(b01(s.legs[1].ik_ok).into());
+        r.push(b01(s.legs[0].limits_ok).into());
+        r.push(b01(s.legs[1].limits_ok).into());
+        r.push((s.com_in_ukks.z * MM).to_string());
+        r.push(s.legs[0].ik_iterations.to_string());
+        r.push(s.legs[1].ik_iterations.to_string());
+        w.write_record(&r)?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+/// Consecutive samples with the same violation, merged: what a person reads.
+#[derive(Debug, Clone)]
+pub struct ViolationInterval {
+    /// `ik`, `joint_range` or `statically_unstable`.
+    pub kind: &'static str,
+    /// The leg, if any.
+    pub leg: Option<Side>,
+    /// The joint, for range violations.
+    pub joint: Option<String>,
+    /// First and last sample time, s.
+    pub t_start_s: f64,
+    /// Last sample time, s.
+    pub t_end_s: f64,
+    /// Number of samples.
+    pub samples: usize,
+    /// The worst value: deg past the range for joints, the most negative margin in mm.
+    pub worst: Option<f64>,
+    /// Detail (the IK reason, the joint range).
+    pub detail: String,
+    last_index: usize,
+}
+
+fn kind_key(v: &Violation) -> (&'static str, Option<String>) {
+    match &v.kind {
+        ViolationKind::Ik { .. } => ("ik", None),
+        ViolationKind::JointRange { joint, .. } => ("joint_range", Some(joint.clone())),
+        ViolationKind::StaticallyUnstable { .. } => ("statically_unstable", None),
+    }
+}
+
+/// Merges per-sample violations into intervals of consecutive samples.
+pub fn violation_intervals(plan: &Plan) -> Vec<ViolationInterval> {
+    let mut out: Vec<ViolationInterval> = Vec::new();
+    for v in &plan.violations {
+        let idx = plan.samples.partition_point(|s| s.t_s < v.t_s);
+        let (kind, joint) = kind_key(v);
+        let (worst, detail) = match &v.kind {
+            ViolationKind::Ik { reason } => (None, reason.clone()),
+            ViolationKind::JointRange { value_rad, lower_rad, upper_rad, .. } => {
+                let past = if value_rad > upper_rad { value_rad - upper_rad } else { lower_rad - value_rad };
+                (
+                    Some(past.to_degrees()),
+                    format!("range [{:.1}, {:.1}] deg", lower_rad.to_degrees(), upper_rad.to_degrees()),
+                )
+            }
+            ViolationKind::StaticallyUnstable { margin_m } => {
+                (Some(margin_m * MM), "COG outside the support polygon".to_string())
+            }
+        };
+        let open = out
+            .iter_mut()
+            .rev()
+            .find(|iv| iv.kind == kind && iv.leg == v.leg && iv.joint == joint && iv.last_index + 1 == idx);
+        match open {
+            Some(iv) => {
+                iv.t_end_s = v.t_s;
+                iv.samples += 1;
+                iv.last_index = idx;
+                iv.worst = match (iv.worst, worst) {
+                    (Some(a), Some(b)) if kind == "statically_unstable" => Some(a.min(b)),
+                    (Some(a), Some(b)) => Some(a.max(b)),
+                    (a, b) => a.or(b),
+                };
+            }
+            None => out.push(ViolationInterval {
+                kind,
+                leg: v.leg,
+                joint,
+                t_start_s: v.t_s,
+                t_end_s: v.t_s,
+                samples: 1,
+                worst,
+                detail,
+                last_index: idx,
+            }),
+        }
+    }
+    out.sort_by(|a, b| a.t_start_s.total_cmp(&b.t_start_s));
+    out
+}
+
+/// The content of `plan.json`.
+pub fn summary_json(plan: &Plan, scenario: &Scenario) -> Value {
+    let p = &plan.config.params;
+    let phases: Vec<Value> = plan
+        .phase_stats()
+        .iter()
+        .map(|st| {
+            let pair = |r: Option<(f64, f64)>, scale: f64| r.map(|(a, b)| json!({"min": a * scale, "max": b * scale}));
+            json!({
+                "support": st.support.to_string(),
+                "samples": st.samples,
+                "stable_x": pair(st.stable_x, 1.0),
+                "stable_y": pair(st.stable_y, 1.0),
+                "margin_mm": pair(st.margin_m, MM),
+            })
+        })
+        .collect();
+    let intervals: Vec<Value> = violation_intervals(plan)
+        .iter()
+        .map(|iv| {
+            json!({
+                "kind": iv.kind,
+                "leg": iv.leg.map(|s| s.name()),
+                "joint": iv.joint,
+                "t_start_s": iv.t_start_s,
+                "t_end_s": iv.t_end_s,
+                "samples": iv.samples,
+                "worst": iv.worst,
+                "worst_unit": match iv.kind { "joint_range" => Some("deg past the limit"), "statically_unstable" => Some("margin mm"), _ => None },
+                "detail": iv.detail,
+            })
+        })
+        .collect();
+    let single = plan.samples.iter().filter(|s| s.support != Support::Both).count();
+    json!({
+        "scenario": {"name": scenario.name, "source": scenario.source, "description": scenario.description},
+        "parameters": {
+            "step_height_mm": p.step_height_m * MM,
+            "step_length_mm": p.step_length_m * MM,
+            "lateral_shift_mm": p.lateral_shift_m * MM,
+            "lowering_mm": p.lowering_m * MM,
+            "step_duration_s": p.step_duration_s,
+            "steps": p.steps,
+            "interp": plan.config.interp.to_string(),
+            "dt_ms": plan.config.dt_s * 1e3,
+            "knee": plan.config.knee.to_string(),
+            "phase_times_s": plan.support_points.t_s,
+        },
+        "sampling": {
+            "note": plan.sampling_note,
+            "time_uniform": plan.time_uniform,
+            "joint_velocities": plan.has_velocities(),
+        },
+        "counts": {
+            "samples": plan.samples.len(),
+            "support_points": plan.support_points.t_s.len(),
+            "single_support_samples": single,
+            "double_support_samples": plan.samples.len() - single,
+            "violations": plan.violations.len(),
+        },
+        "phases": phases,
+        "statically_stable": plan.statically_stable(),
+        "ik_ok": plan.ik_ok(),
+        "limits_ok": plan.limits_ok(),
+        "feasible": plan.feasible(),
+        "min_margin_mm": plan.min_margin_m() * MM,
+        "violations": intervals,
+    })
+}
+
+/// DX-117 position units per radian: 0..1023 over 0..300 deg.
+const POSITION_UNITS_PER_RAD: f64 = 1023.0 / thesis::MOTOR_RANGE;
+/// DX-117 moving-speed unit, rad/s: about 0.111 rpm per unit (1023 ~ 114 rpm).
+const SPEED_UNIT_RAD_S: f64 = 0.111 * std::f64::consts::TAU / 60.0;
+
+/// Writes the servo replay CSV: per sample and servo the DX-117 goal position
+/// (0..1023 over 0..300 deg, 150 deg = the zero pose = 512, 5.1.4) and the moving speed
+/// that reaches the next sample's goal in time (|delta chi| / dt, in DX-117 units
+/// of about 0.111 rpm, at least 1 because 0 means "no speed control").
+/// `ids` are the servo IDs of l_hip_roll..l_ankle_roll, r_hip_roll..r_ankle_roll.
+pub fn write_servo_csv(plan: &Plan, robot: &Robot, ids: &[u8; 12], path: &Path) -> Result<()> {
+    if !plan.limits_ok() {
+        bail!("servo export refused: the plan has joint-range violations (see plan.json); a servo cannot replay it");
+    }
+    let mut w = csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
+    w.write_record(["t_ms", "servo_id", "joint", "chi_deg", "goal_position", "moving_speed"])?;
+    let n = plan.samples.len();
+    for (i, s) in plan.samples.iter().enumerate() {
+        for side in Side::BOTH {
+            let leg = robot.leg(side);
+            let li = if side == Side::Left { 0 } else { 1 };
+            for k in 0..6 {
+                let chi = thesis::motor_from_joint(side, k, s.legs[li].q[k]);
+                if !(0.0..=thesis::MOTOR_RANGE).contains(&chi) {
+                    bail!(
+                        "servo export: {} at t = {} s needs motor angle {:.2} deg, outside the DX-117's 0..300 deg",
+                        leg.joints[k].name,
+                        s.t_s,
+                        chi.to_degrees()
+                    );
+                }
+                let speed = if i + 1 < n {
+                    let next = &plan.samples[i + 1];
+                    let chi_next = thesis::motor_from_joint(side, k, next.legs[li].q[k]);
+                    (chi_next - chi).abs() / (next.t_s - s.t_s)
+                } else {
+                    0.0
+                };
+                let units = (speed / SPEED_UNIT_RAD_S).round().clamp(1.0, 1023.0) as u16;
+                // Centred on the DX-117's 512 at 150 deg (the zero pose), 1023 units per 300 deg.
+                let m = chi - thesis::MOTOR_MIDDLE;
+                let goal = (512.0 + (m * POSITION_UNITS_PER_RAD).round()).clamp(0.0, 1023.0) as u16;
+                w.write_record([
+                    format!("{}", (s.t_s * 1e3).round()),
+                    ids[li * 6 + k].to_string(),
+                    leg.joints[k].name.clone(),
+                    format!("{:.4}", chi.to_degrees()),
+                    goal.to_string(),
+                    units.to_string(),
+                ])?;
+            }
+        }
+    }
+    w.flush()?;
+    Ok(())
+}
