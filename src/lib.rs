@@ -2,6 +2,7 @@
 //! outputs of `biped plan` (CSV, JSON, plots, servo export), so that integration
 //! tests can use them directly.
 
+pub mod expect;
 pub mod plan_out;
 pub mod plots;
 pub mod scenario;

@@ -156,6 +156,88 @@ pub struct ExpectToml {
     pub min_margin_mm_at_least: Option<f64>,
     /// The smallest static margin over the plan is at most this, mm.
     pub min_margin_mm_at_most: Option<f64>,
+    /// Physics: the robot falls (torso tilt past the threshold, or a non-sole part on the ground).
+    pub fell: Option<bool>,
+    /// Physics: the simulation blows up.
+    pub numerical_failure: Option<bool>,
+    /// Physics: the static prediction held (predicted stable, stayed upright, no tipping).
+    pub prediction_held: Option<bool>,
+    /// Physics: torso forward travel during the walk at least this, mm.
+    pub distance_mm_at_least: Option<f64>,
+    /// Physics: torso forward travel during the walk at most this, mm.
+    pub distance_mm_at_most: Option<f64>,
+    /// Physics: |sideways drift| at most this, mm.
+    pub lateral_drift_mm_at_most: Option<f64>,
+    /// Physics: torso tilt at most this, deg.
+    pub max_tilt_deg_at_most: Option<f64>,
+    /// Physics: the larger foot slip at least this, mm.
+    pub max_slip_mm_at_least: Option<f64>,
+    /// Physics: the larger foot slip at most this, mm.
+    pub max_slip_mm_at_most: Option<f64>,
+}
+
+/// The `[physics]` table; every key optional (defaults: the sim crate's).
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PhysicsToml {
+    /// Ground friction coefficient (Coulomb), both feet.
+    pub friction: Option<f64>,
+    /// Friction under the left foot (overrides `friction`).
+    pub friction_left_foot: Option<f64>,
+    /// Friction under the right foot (overrides `friction`).
+    pub friction_right_foot: Option<f64>,
+    /// Physics time step, ms.
+    pub dt_ms: Option<f64>,
+    /// Solver iterations (substeps) per step.
+    pub solver_iterations: Option<i64>,
+    /// Standing still in the first configuration before the walk, s.
+    pub settle_s: Option<f64>,
+    /// Simulated time after the plan ends (standing in the last configuration), s.
+    pub after_s: Option<f64>,
+    /// PD stiffness, N m/rad.
+    pub kp_nm_per_rad: Option<f64>,
+    /// PD damping, N m s/rad.
+    pub kd_nm_s_per_rad: Option<f64>,
+    /// Torso tilt counted as a fall, deg.
+    pub fall_tilt_deg: Option<f64>,
+    /// Simulated torso (upper body) mass over the planned one (1.2 = 20 % heavier).
+    pub torso_mass_scale: Option<f64>,
+    /// Ground patches with their own friction.
+    pub friction_region: Option<Vec<FrictionRegionToml>>,
+}
+
+/// A ground patch `x_min_mm <= x < x_max_mm` (world x, the walking direction) with its own friction.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrictionRegionToml {
+    /// Start of the patch along world x, mm.
+    pub x_min_mm: f64,
+    /// End of the patch along world x, mm.
+    pub x_max_mm: f64,
+    /// Friction coefficient on the patch.
+    pub friction: f64,
+}
+
+/// A `[[disturbance]]` entry: a push on the torso.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, tag = "kind", rename_all = "lowercase")]
+pub enum DisturbanceToml {
+    /// An impulse at the torso's centre of mass at time `t_s` (walk time), world frame.
+    Impulse {
+        /// When, s after the walk starts.
+        t_s: f64,
+        /// Impulse, N s, world frame (x forward, y left, z up).
+        impulse_n_s: [f64; 3],
+    },
+    /// A constant force at the torso's centre of mass from `t_s` for `duration_s`, world frame.
+    Force {
+        /// When it starts, s after the walk starts.
+        t_s: f64,
+        /// How long, s.
+        duration_s: f64,
+        /// Force, N, world frame.
+        force_n: [f64; 3],
+    },
 }
 
 /// The whole file.
@@ -171,9 +253,168 @@ pub struct ScenarioToml {
     /// The gait.
     #[serde(default)]
     pub gait: GaitToml,
+    /// Physics settings.
+    #[serde(default)]
+    pub physics: PhysicsToml,
+    /// Pushes on the torso.
+    #[serde(default)]
+    pub disturbance: Vec<DisturbanceToml>,
     /// Expected outcome.
     #[serde(default)]
     pub expect: ExpectToml,
+}
+
+/// A push on the torso, SI, world frame.
+#[derive(Debug, Clone, PartialEq)]
+pub enum DisturbanceSpec {
+    /// Impulse (N s) at walk time `t_s`.
+    Impulse {
+        /// When, s.
+        t_s: f64,
+        /// N s, world.
+        impulse_n_s: [f64; 3],
+    },
+    /// Constant force (N) from `t_s` for `duration_s`.
+    Force {
+        /// Start, s.
+        t_s: f64,
+        /// Duration, s.
+        duration_s: f64,
+        /// N, world.
+        force_n: [f64; 3],
+    },
+}
+
+/// The `[physics]` table validated, SI; `None` = the sim crate's default.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PhysicsSpec {
+    /// Ground friction.
+    pub friction: Option<f64>,
+    /// Per-foot friction overrides (left, right).
+    pub foot_friction: [Option<f64>; 2],
+    /// Time step, s.
+    pub dt_s: Option<f64>,
+    /// Solver iterations.
+    pub solver_iterations: Option<usize>,
+    /// Settle time, s.
+    pub settle_s: Option<f64>,
+    /// Time after the walk, s.
+    pub after_s: Option<f64>,
+    /// PD stiffness, N m/rad.
+    pub kp_nm_per_rad: Option<f64>,
+    /// PD damping, N m s/rad.
+    pub kd_nm_s_per_rad: Option<f64>,
+    /// Fall threshold, rad.
+    pub fall_tilt_rad: Option<f64>,
+    /// Torso mass scale of the simulated robot.
+    pub torso_mass_scale: f64,
+    /// Ground patches (x_min_m, x_max_m, friction).
+    pub friction_regions: Vec<(f64, f64, f64)>,
+    /// Pushes on the torso.
+    pub disturbances: Vec<DisturbanceSpec>,
+}
+
+impl PhysicsToml {
+    /// Values of `other` replace those of `self` where `other` has them.
+    pub fn overlay(&mut self, other: &PhysicsToml) {
+        macro_rules! take {
+            ($($f:ident),*) => { $( if other.$f.is_some() { self.$f = other.$f.clone(); } )* };
+        }
+        take!(
+            friction,
+            friction_left_foot,
+            friction_right_foot,
+            dt_ms,
+            solver_iterations,
+            settle_s,
+            after_s,
+            kp_nm_per_rad,
+            kd_nm_s_per_rad,
+            fall_tilt_deg,
+            torso_mass_scale,
+            friction_region
+        );
+    }
+
+    fn resolve(&self, origin: &str, disturbances: &[DisturbanceToml]) -> Result<PhysicsSpec, ScenarioError> {
+        let opt = |field: &str, v: Option<f64>, ok: &dyn Fn(f64) -> bool, expected: &str| {
+            v.map(|x| check(origin, &format!("physics.{field}"), x, ok, expected)).transpose()
+        };
+        let mu = |x: f64| (0.0..=10.0).contains(&x);
+        let mu_text = "a friction coefficient in [0, 10]";
+        let solver_iterations = match self.solver_iterations {
+            None => None,
+            Some(n) if (1..=64).contains(&n) => Some(n as usize),
+            Some(n) => {
+                return Err(ScenarioError::Invalid {
+                    path: origin.into(),
+                    field: "physics.solver_iterations".into(),
+                    value: n.to_string(),
+                    expected: "a whole number from 1 to 64".into(),
+                });
+            }
+        };
+        let mut friction_regions = Vec::new();
+        for (i, r) in self.friction_region.iter().flatten().enumerate() {
+            let f = |k: &str| format!("physics.friction_region[{i}].{k}");
+            check(origin, &f("x_min_mm"), r.x_min_mm, |_| true, "a finite position (mm)")?;
+            check(origin, &f("x_max_mm"), r.x_max_mm, |x| x > r.x_min_mm, "a finite position above x_min_mm (mm)")?;
+            check(origin, &f("friction"), r.friction, mu, mu_text)?;
+            friction_regions.push((r.x_min_mm * 1e-3, r.x_max_mm * 1e-3, r.friction));
+        }
+        let mut out = Vec::new();
+        for (i, d) in disturbances.iter().enumerate() {
+            let f = |k: &str| format!("disturbance[{i}].{k}");
+            let finite3 = |k: &str, v: &[f64; 3]| -> Result<(), ScenarioError> {
+                for (j, x) in v.iter().enumerate() {
+                    check(origin, &format!("{}[{j}]", f(k)), *x, |_| true, "a finite number")?;
+                }
+                Ok(())
+            };
+            out.push(match d {
+                DisturbanceToml::Impulse { t_s, impulse_n_s } => {
+                    check(origin, &f("t_s"), *t_s, |x| x >= 0.0, "a time >= 0 (s after the walk starts)")?;
+                    finite3("impulse_n_s", impulse_n_s)?;
+                    DisturbanceSpec::Impulse { t_s: *t_s, impulse_n_s: *impulse_n_s }
+                }
+                DisturbanceToml::Force { t_s, duration_s, force_n } => {
+                    check(origin, &f("t_s"), *t_s, |x| x >= 0.0, "a time >= 0 (s after the walk starts)")?;
+                    check(origin, &f("duration_s"), *duration_s, |x| x > 0.0, "a duration > 0 (s)")?;
+                    finite3("force_n", force_n)?;
+                    DisturbanceSpec::Force { t_s: *t_s, duration_s: *duration_s, force_n: *force_n }
+                }
+            });
+        }
+        Ok(PhysicsSpec {
+            friction: opt("friction", self.friction, &mu, mu_text)?,
+            foot_friction: [
+                opt("friction_left_foot", self.friction_left_foot, &mu, mu_text)?,
+                opt("friction_right_foot", self.friction_right_foot, &mu, mu_text)?,
+            ],
+            dt_s: opt("dt_ms", self.dt_ms, &|x| x > 0.0 && x <= 10.0, "a time step in (0, 10] ms")?.map(|x| x * 1e-3),
+            solver_iterations,
+            settle_s: opt("settle_s", self.settle_s, &|x| (0.0..=60.0).contains(&x), "a time in [0, 60] s")?,
+            after_s: opt("after_s", self.after_s, &|x| (0.0..=60.0).contains(&x), "a time in [0, 60] s")?,
+            kp_nm_per_rad: opt("kp_nm_per_rad", self.kp_nm_per_rad, &|x| x > 0.0, "a stiffness > 0 (N m/rad)")?,
+            kd_nm_s_per_rad: opt("kd_nm_s_per_rad", self.kd_nm_s_per_rad, &|x| x >= 0.0, "a damping >= 0 (N m s/rad)")?,
+            fall_tilt_rad: opt(
+                "fall_tilt_deg",
+                self.fall_tilt_deg,
+                &|x| x > 0.0 && x <= 90.0,
+                "an angle in (0, 90] deg",
+            )?
+            .map(f64::to_radians),
+            torso_mass_scale: opt(
+                "torso_mass_scale",
+                self.torso_mass_scale,
+                &|x| x > 0.0 && x <= 10.0,
+                "a factor in (0, 10] (1 = as planned)",
+            )?
+            .unwrap_or(1.0),
+            friction_regions,
+            disturbances: out,
+        })
+    }
 }
 
 /// A validated scenario, SI units.
@@ -189,10 +430,14 @@ pub struct Scenario {
     pub urdf: Option<PathBuf>,
     /// The plan to compute.
     pub plan: PlanConfig,
+    /// Physics settings and disturbances.
+    pub physics: PhysicsSpec,
     /// Expected outcome.
     pub expect: ExpectToml,
     /// The gait table as resolved (for reports: the user's units).
     pub gait_toml: GaitToml,
+    /// The physics table as given (for reports: the user's units).
+    pub physics_toml: PhysicsToml,
 }
 
 impl ScenarioToml {
@@ -236,8 +481,14 @@ impl Scenario {
 
     /// Loads a scenario file, applies command-line overrides, validates.
     pub fn load(path: &Path, overrides: &GaitToml) -> Result<Scenario, ScenarioError> {
+        Scenario::load_with(path, overrides, &PhysicsToml::default())
+    }
+
+    /// As [`Scenario::load`], with physics overrides too.
+    pub fn load_with(path: &Path, gait: &GaitToml, physics: &PhysicsToml) -> Result<Scenario, ScenarioError> {
         let mut file = ScenarioToml::read(path)?;
-        file.gait.overlay(overrides);
+        file.gait.overlay(gait);
+        file.physics.overlay(physics);
         let origin = path.display().to_string();
         Scenario::resolve(file, &origin, path.parent())
     }
@@ -330,6 +581,7 @@ impl Scenario {
         let name = file.name.clone().unwrap_or_else(|| {
             Path::new(origin).file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| origin.into())
         });
+        let physics = file.physics.resolve(origin, &file.disturbance)?;
         let urdf = file.urdf.as_ref().map(|u| base_dir.map(|b| b.join(u)).unwrap_or_else(|| u.clone()));
         Ok(Scenario {
             name,
@@ -337,8 +589,10 @@ impl Scenario {
             source: origin.to_string(),
             urdf,
             plan,
+            physics,
             expect: file.expect.clone(),
             gait_toml: file.gait.clone(),
+            physics_toml: file.physics.clone(),
         })
     }
 }
@@ -386,6 +640,37 @@ mod tests {
     fn wrong_enum_value_lists_the_choices() {
         let e = resolve("[gait]\ninterp = \"linear\"\n").unwrap_err().to_string();
         assert!(e.contains("linear") && e.contains("cubic"), "{e}");
+    }
+
+    #[test]
+    fn physics_and_disturbances_are_validated_with_their_keys() {
+        let ok = resolve(
+            "[physics]\nfriction = 0.1\ntorso_mass_scale = 1.2\n[[physics.friction_region]]\nx_min_mm = 0\nx_max_mm = 50\nfriction = 0.05\n\
+             [[disturbance]]\nkind = \"impulse\"\nt_s = 3.0\nimpulse_n_s = [0, 0.5, 0]\n",
+        )
+        .unwrap();
+        assert_eq!(ok.physics.friction, Some(0.1));
+        assert_eq!(ok.physics.friction_regions, vec![(0.0, 0.05, 0.05)]);
+        assert_eq!(ok.physics.disturbances.len(), 1);
+        for (text, key) in [
+            ("[physics]\nfriction = -1\n", "physics.friction = -1"),
+            ("[physics]\ndt_ms = 0\n", "physics.dt_ms = 0"),
+            ("[physics]\nsolver_iterations = 0\n", "physics.solver_iterations = 0"),
+            ("[physics]\ntorso_mass_scale = 0\n", "physics.torso_mass_scale = 0"),
+            ("[physics]\nfrixion = 1\n", "frixion"),
+            (
+                "[[disturbance]]\nkind = \"force\"\nt_s = 1\nduration_s = -1\nforce_n = [0,0,0]\n",
+                "disturbance[0].duration_s = -1",
+            ),
+            ("[[disturbance]]\nkind = \"kick\"\nt_s = 1\n", "kick"),
+            (
+                "[[physics.friction_region]]\nx_min_mm = 5\nx_max_mm = 1\nfriction = 1\n",
+                "physics.friction_region[0].x_max_mm = 1",
+            ),
+        ] {
+            let e = resolve(text).unwrap_err().to_string();
+            assert!(e.contains(key), "`{text}` gave `{e}`");
+        }
     }
 
     #[test]
