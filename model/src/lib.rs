@@ -51,7 +51,7 @@ pub mod urdf_gen;
 pub use error::ModelError;
 pub use ik::{IkConfig, IkFailure, IkSolution, Knee};
 pub use kinematics::{FootPose, LegFrames, angular_velocity_from_rpy_rates, rpy_from_rotation};
-pub use robot::{JointInfo, Leg, LinkInertial, Robot};
+pub use robot::{Geom, JointInfo, Leg, LinkInertial, Robot, Shape};
 
 /// Joint angles of one leg, radians, in thesis order (delta1..delta6).
 pub type LegJoints = nalgebra::Vector6<f64>;

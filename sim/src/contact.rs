@@ -109,7 +109,11 @@ impl PhysicsWorld {
         let Some(ground) = self.ground() else {
             return Ok(Vec::new());
         };
-        Ok(rb.colliders().iter().flat_map(|&collider| self.contacts_between(collider, ground.collider)).collect())
+        Ok(rb
+            .colliders()
+            .iter()
+            .flat_map(|&collider| ground.colliders.iter().flat_map(move |&g| self.contacts_between(collider, g)))
+            .collect())
     }
 }
 

@@ -18,7 +18,8 @@
 //! assert!((back.translation.vector - world_from_foot.translation.vector).norm() < 1e-7);
 //! ```
 
-use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Point3, Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3};
+use rapier3d::dynamics::MassProperties;
 use rapier3d::math::{Pose, Rotation, Vector};
 
 /// nalgebra `f64` vector (a direction) to a rapier vector.
@@ -61,6 +62,43 @@ pub fn pose_from_isometry(iso: &Isometry3<f64>) -> Pose {
 /// rapier pose (`a_from_b`) to a nalgebra isometry (the same `a_from_b`).
 pub fn isometry_from_pose(pose: &Pose) -> Isometry3<f64> {
     Isometry3::from_parts(Translation3::from(na_from_vector(pose.translation)), na_from_rotation(pose.rotation))
+}
+
+/// A link's mass properties (mass in kg, centre of mass in the body frame in m,
+/// inertia tensor about the centre of mass in the body frame's axes in kg m^2)
+/// as rapier's [`MassProperties`]: principal moments and the rotation from the
+/// body frame to the principal axes, found in `f64` by a symmetric eigen
+/// decomposition (a right-handed frame; tiny negative eigenvalues from rounding
+/// are clamped to 0).
+pub fn mass_properties_from_inertial(
+    mass_kg: f64,
+    com_in_body: &Point3<f64>,
+    inertia: &Matrix3<f64>,
+) -> MassProperties {
+    let symmetric = (inertia + inertia.transpose()) * 0.5;
+    let eigen = symmetric.symmetric_eigen();
+    let mut axes = eigen.eigenvectors;
+    let mut moments = eigen.eigenvalues;
+    if axes.determinant() < 0.0 {
+        axes.swap_columns(1, 2);
+        moments.swap_rows(1, 2);
+    }
+    let body_from_principal = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(axes));
+    MassProperties::with_principal_inertia_frame(
+        vector_from_point(com_in_body),
+        mass_kg as f32,
+        vector_from_na(&moments.map(|m| m.max(0.0))),
+        rotation_from_na(&body_from_principal),
+    )
+}
+
+/// rapier's [`MassProperties`] back to `(mass kg, centre of mass, inertia tensor
+/// about it in the body axes)`, for checks.
+pub fn inertial_from_mass_properties(props: &MassProperties) -> (f64, Point3<f64>, Matrix3<f64>) {
+    let r = na_from_rotation(props.principal_inertia_local_frame).to_rotation_matrix();
+    let moments = na_from_vector(props.principal_inertia());
+    let inertia = r.matrix() * Matrix3::from_diagonal(&moments) * r.matrix().transpose();
+    (f64::from(props.mass()), point_from_vector(props.local_com), inertia)
 }
 
 #[cfg(test)]
@@ -109,6 +147,20 @@ mod tests {
         let p = Point3::new(0.0985, 0.027, 0.0);
         let p_glam = point_from_vector(composed_in_glam * vector_from_point(&p));
         assert_relative_eq!(p_glam, composed_in_na * p, epsilon = 1e-6);
+    }
+
+    #[test]
+    fn mass_properties_round_trip_with_products_of_inertia() {
+        // A box inertia turned by some rotation: non-zero products of inertia.
+        let principal = Matrix3::from_diagonal(&Vector3::new(2e-4, 5e-5, 1.5e-4));
+        let r = UnitQuaternion::from_euler_angles(0.3, -0.7, 1.1).to_rotation_matrix();
+        let inertia = r.matrix() * principal * r.matrix().transpose();
+        let com = Point3::new(0.01, -0.02, 0.045);
+        let props = mass_properties_from_inertial(0.18, &com, &inertia);
+        let (mass, com_back, inertia_back) = inertial_from_mass_properties(&props);
+        assert_relative_eq!(mass, 0.18, max_relative = 1e-6);
+        assert_relative_eq!(com_back, com, epsilon = 1e-8);
+        assert_relative_eq!(inertia_back, inertia, epsilon = 1e-10);
     }
 
     #[test]

@@ -92,4 +92,31 @@ pub enum SimError {
         /// Its number of degrees of freedom.
         ndofs: usize,
     },
+
+    /// The robot cannot be simulated as given.
+    #[error("link `{link}`: {reason}")]
+    InvalidRobot {
+        /// The URDF link.
+        link: String,
+        /// Why, in words.
+        reason: &'static str,
+    },
+
+    /// The plan cannot be executed (no samples, non-finite joint angles, ...).
+    #[error("invalid plan at sample {sample}: {reason}")]
+    InvalidPlan {
+        /// Index of the offending sample.
+        sample: usize,
+        /// What is wrong with it.
+        reason: String,
+    },
+
+    /// A file could not be written.
+    #[error("cannot write {path}: {message}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The operating system's or the encoder's message.
+        message: String,
+    },
 }

@@ -1,9 +1,27 @@
 //! Physics for the biped testbed: the statically planned gait is executed in a
-//! [rapier3d](https://rapier.rs) simulation to see whether the robot really walks.
+//! [rapier3d](https://rapier.rs) 0.36 simulation to see whether the robot
+//! really walks, and where the static prediction stops holding.
 //!
 //! This crate is the only one in the workspace that knows rapier. Everything
 //! it exposes to the rest of the workspace is nalgebra `f64` in SI units; the
 //! conversion to rapier's glam `f32` happens in [`convert`] and nowhere else.
+//!
+//! ```
+//! use biped_gait::{GaitParams, PlanConfig, plan};
+//! use biped_model::Robot;
+//! use biped_sim::{SimConfig, simulate};
+//!
+//! let robot = Robot::thesis();
+//! // One short step, to keep the example quick; the thesis walk is PlanConfig::thesis().
+//! let cfg = PlanConfig { params: GaitParams { steps: 1, ..GaitParams::thesis() }, ..PlanConfig::thesis() };
+//! let plan = plan(&robot, &cfg)?;
+//! let run = simulate(&robot, &plan, &SimConfig { settle_s: 0.3, hold_s: 0.1, ..SimConfig::default() })?;
+//! let report = &run.report; // serde::Serialize
+//! assert!(!report.numerical_failure && !report.fell);
+//! # assert!((report.distance_mm - report.predicted_distance_mm).abs() < 10.0);
+//! // run.write_csv("sim.csv")?;
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 //!
 //! # Frames and units
 //!
@@ -11,15 +29,30 @@
 //!   ([`gravity_in_world`]), declared once. x is the walking direction.
 //! * **Ground**: a half-space whose surface is the `z = 0` plane of the
 //!   ground frame ([`GroundConfig::world_from_ground`], identity by default,
-//!   so the floor is world `z = 0`).
+//!   so the floor is world `z = 0`); with [`GroundRegion`]s, boxes tiling it.
 //! * **Body frames**: a rapier body's pose is `world_from_body`
-//!   ([`PhysicsWorld::body_pose`]); its centre of mass may sit anywhere in it.
-//! * Metres, kilograms, seconds, radians, newtons, N m. Names carry the unit
-//!   where it is not obvious (`dt_s`, `kp_nm_per_rad`).
+//!   ([`PhysicsWorld::body_pose`]). For the robot, a link body's frame is its
+//!   URDF link frame, except the torso's (see [`robot`]): UKKS is
+//!   [`SimRobot::world_from_ukks`].
+//! * Metres, kilograms, seconds, radians, newtons, N m inside; the report and
+//!   the CSV use mm and deg where their names say so (`distance_mm`).
+//! * **Walk time**: `t = 0` is the plan's first sample; the settle runs at
+//!   negative times, the hold after the plan's last sample.
+//!
+//! # The robot
+//!
+//! [`robot::build_robot`] builds the multibody from the same [`biped_model::Robot`]
+//! the planner uses (not with `rapier3d-urdf`, which ignores effort limits,
+//! resets joints to q = 0 and lets all colliders collide): torso as the
+//! free-floating root, 12 revolute joints, the URDF's masses, centres of mass
+//! and inertia tensors (principal axes found in `f64`), colliders of density 0.
+//! Contact geometry is the two sole boxes; thigh, shin and upper-body boxes
+//! touch the ground only (touching it is a fall) and nothing touches anything
+//! else.
 //!
 //! # The motor law
 //!
-//! Each actuated joint is a rapier multibody revolute joint with a
+//! Each joint is a rapier multibody revolute joint with a
 //! [`MotorModel::ForceBased`](rapier3d::dynamics::MotorModel) position motor
 //! (rapier's default, `AccelerationBased`, scales the gains by the link's
 //! inertia). Per solver substep of length `h = dt_s / solver_iterations`,
@@ -30,43 +63,202 @@
 //! q_next = q + h * qdot_next
 //! ```
 //!
-//! with `kp` in N m/rad, `kd` in N m s/rad and `tau_max` the servo's torque
-//! limit ([`DX117_STALL_TORQUE_NM`] = 3.6 N m by default); see [`PdMotor`].
+//! with `kp` in N m/rad, `kd` in N m s/rad and `tau_max` the joint's URDF effort
+//! limit ([`DX117_STALL_TORQUE_NM`] = 3.6 N m for the thesis robot); see
+//! [`PdMotor`]. The targets follow the plan at every physics step
+//! ([`JointTrajectory`]): `q_target` linear between the plan's samples,
+//! `qdot_target` the plan's joint velocities (linear between samples), or the
+//! slope between the samples if the plan has none. Before the walk the
+//! targets hold the first sample with zero velocity, after it the last.
+//! Reported torques are the law evaluated with the state after each step
+//! (rapier does not report multibody motor impulses); a joint-step is
+//! *saturated* when the unclamped torque reaches `tau_max`.
 //!
-//! # Contacts
+//! **Default gains** ([`MotorGains::default`]): `kp = 352 N m/rad`,
+//! `kd = 0.34 N m s/rad`. A DX-117 is a P-controlled servo: its PWM duty grows
+//! with the position error over the *compliance slope* and the motor then
+//! gives `tau = tau_stall (duty - omega / omega_no_load)`. At the stiffest slope
+//! (2 units of 0.293 deg) full duty, i.e. the stall torque 3.6 N m, is reached
+//! at 0.586 deg of error: `kp = 3.6 / 0.0102 = 352 N m/rad`. The velocity term
+//! is the motor's back-EMF damping, `tau_stall / omega_no_load = 3.6 N m /
+//! (60 deg per 0.1 s) = 0.34 N m s/rad`. The 3.6 N m clamp is the stall torque.
+//! The choice matters: on the thesis walk the measured outcome against `kp`
+//! (same `kd`) is
 //!
-//! Friction is Coulomb's law per contact point, static = kinetic coefficient
-//! ([`rapier3d::dynamics::FrictionModel::Coulomb`]). Colliders attached with
-//! [`PhysicsWorld::attach_collider`] touch the ground only, never each other
-//! (so the links of one robot do not self-collide). Contact points and forces
-//! of the last step are read with [`PhysicsWorld::contacts_between`] and
-//! [`PhysicsWorld::ground_contacts`]; [`center_of_pressure`] reduces them.
+//! | kp (N m/rad) | DX-117 compliance slope | thesis walk (t = 2 s) |
+//! |---|---|---|
+//! | 22 | 32 (factory default) | falls sideways at t = 0.85 s |
+//! | 44 / 88 | 16 / 8 | falls at 0.92 / 1.07 s (88 also falls at t = 3 s and 4 s per step) |
+//! | 176 | 4 | falls at 3.2 s |
+//! | 352 (default) / 704 | 2 / - | walks, 90.6 / 92.2 mm, max tilt 4.4 / 4.2 deg |
+//!
+//! A compliant servo lets the stance leg lean under the shifted weight; the
+//! lean adds to the dynamic overshoot of the weight shift and the robot rolls
+//! over the stance sole's outer edge.
+//!
+//! # What is measured
+//!
+//! Every physics step: each foot's ground contacts (points, normal and
+//! friction force, centre of pressure); a foot is **in contact** when they
+//! carry more than [`SimConfig::contact_threshold_n`] (0.3 N, 1 % of the
+//! weight). **Slip** per contact episode (an episode survives gaps up to the
+//! debounce): `slip` is the length of the summed horizontal displacements of
+//! the sole centre over the steps spent in contact, `slip_path` the summed
+//! lengths of the displacements of the sole's material point under the centre
+//! of pressure, and the sliding speed that displacement over `dt` (from poses,
+//! see the rapier notes). **Tilt** of a sole: angle between its normal and the
+//! ground's. Torso (UKKS) position and roll/pitch/yaw (`RotZ RotY RotX`, eqs.
+//! 3.21-3.23). **COG**: the whole robot's centre of mass from the bodies,
+//! projected. **Support polygon**: hull of the projected sole corners of the
+//! feet in contact, tested with [`biped_gait::static_stability`] as the plan
+//! is (world ground coordinates). Joint errors `q_target - q` and torques.
+//!
+//! Recorded ([`SimSample`], `sim.csv` via [`SimRun::write_csv`]): the state
+//! after the step at each plan sample time (walk), on the plan's spacing
+//! before (settle, `t < 0`) and after (hold), and at a fall. Per-step
+//! quantities between samples go into the report's maxima, sums and RMS.
+//!
+//! The **prediction** in the world: the plan's COG in UKKS carried into the
+//! world by its planted feet ([`simulate::planned_ukks_origins`]: a foot the
+//! plan has down at a sample and the one before stays where it is), anchored
+//! at the torso's position after the settle. Its forward travel is the
+//! report's `predicted_distance_mm` ((steps - 1) l = 90 mm for the thesis set).
+//!
+//! # Falls, disagreements, blow-ups
+//!
+//! * **Fall**: the torso's z axis tilts more than [`SimConfig::fall_tilt_rad`]
+//!   (45 deg) from the vertical, or a non-sole collider (thigh, shin, upper
+//!   body) carries load from the ground. The run stops there.
+//! * **Disagreement** with the plan: a foot whose contact differs from the
+//!   plan's support schedule for longer than [`SimConfig::support_debounce_s`]
+//!   (50 ms: 2.5 plan samples; shorter mismatches are touch-down and lift-off
+//!   timing), counted from its start: a planned stance foot off the ground is
+//!   **tipping**, a planned swing foot on it **scuffing**; or a fall.
+//!   `first_disagreement_s` is the earliest. The **prediction held** when the
+//!   plan is statically stable, the run completed, and there was no
+//!   disagreement.
+//! * **Numerical failure**: a non-finite state (rapier's quarantine) or an
+//!   absurd one ([`BlowUpLimits`]: 20 m/s, 200 rad/s, 100 m, checked on the
+//!   bodies and on the multibody's own joint velocities). It stops the run
+//!   and is reported as `numerical_failure`, never as a fall or a success.
+//!
+//! # Disturbances
+//!
+//! [`Disturbance`]s push the torso's centre of mass in the world frame: an
+//! impulse as the force `J / dt` for one step, or a force over an interval.
+//! Friction per sole ([`SimConfig::sole_friction`]; a contact takes the lower
+//! of the sole's and the ground's coefficient) and per ground strip
+//! ([`SimConfig::ground_regions`]). [`SimConfig::torso_mass_scale`] simulates a
+//! robot heavier or lighter than the planned one.
+//!
+//! # The thesis walk, measured
+//!
+//! At the defaults, friction 0.8 (`tests/thesis_walk.rs`): the robot walks
+//! 90.6 mm (plan: 90 mm), 1.5 mm sideways, 0.5 deg of yaw, servos at most
+//! 1.8 N m (never saturated), 0.09 deg RMS tracking error. But the static
+//! prediction does not hold, for two properties of the natural cubic spline:
+//!
+//! * It starts the body moving sideways at 0.13 m/s from rest: the reaction
+//!   moves the centre of pressure onto the right foot and the left sole lifts
+//!   at t = 0.01 s (for ~0.1 s).
+//! * In every weight shift (phases 1 and 4, planned double support) the spline
+//!   puts the foot that is being unloaded up to 2.7-3.3 mm *below* ground
+//!   height. That leg pushes its hip up: over the 81 mm between the soles the
+//!   robot rolls ~2-4 deg onto the stance sole's outer edge and the other foot
+//!   lifts 0.1-0.3 s before the plan lifts it (1.7 s of tipping in all).
+//!
+//! The simulated COG leaves the polygon of the feet in contact by up to 26 mm
+//! (the plan keeps a 17.6 mm margin); the robot does not fall, and it keeps
+//! rocking in the hold. It is marginal: a 1 N s sideways push in single
+//! support, or a torso 30 % heavier than planned, makes it fall. The B-spline
+//! plan, which never goes below ground height, rocks 1.4 deg at most and
+//! walks 83.8 mm.
+//!
+//! # Solver settings and speed
+//!
+//! Defaults: `dt` 1 ms, 1 substep (`solver_iterations`) with 4 PGS iterations
+//! (`pgs_iterations`; converged: 20 change the walk by < 0.5 mm), contact
+//! recycling and CCD off, Coulomb friction, `length_unit` 0.1 m. Halving `dt`
+//! changes the walk's distance by 1 % (`tests/thesis_walk.rs`).
+//! `cargo bench -p biped-sim --bench walk`: the thesis walk runs at about
+//! 15 simulated seconds per wall second (65 us per 1 ms step) on one core of
+//! the project's machine; 4 substeps of 1 PGS iteration (the earlier setting)
+//! 5x (200 us). The goal of 20x (50 us) is not reached: perf puts ~45 % of the
+//! time in rapier rebuilding the multibody's dense 18 x 18 mass matrix every
+//! substep (two `J^T M J` products per link, 26 per substep, plus two LU
+//! factorisations) and ~16 % in its `M^-1 J` solves, one per constraint row
+//! (24 contact rows, 12 motors); collision detection and this crate's
+//! measurements are a few per cent. Nothing in `IntegrationParameters` makes
+//! those cheaper; fewer substeps is the one lever, and it is used.
+//!
+//! # rapier 0.36.1 notes
+//!
+//! * A free-floating multibody root is integrated about its body frame's
+//!   origin while its dynamics treat the root's linear velocity as its centre
+//!   of mass's: a root whose centre of mass is off its frame origin drifts by
+//!   `omega x r_com` (the stance foot slid at 25 mm/s). The torso body's frame
+//!   is therefore put on its centre of mass (`tests/physics_closed_form.rs`
+//!   guards the behaviour).
+//! * After a step, the rigid-body velocities of multibody links are those of
+//!   the start of the last substep (rapier updates them before each substep
+//!   but not after the last); positions and the multibody's generalized
+//!   velocities are current. Slip speeds are taken from poses, and the blow-up
+//!   check also reads the generalized velocities.
+//! * World mass properties of a new body exist only after the first step;
+//!   [`robot::build_robot`] computes them at once.
+//! * Friction in the biased (penetration-recovery) pass, or no relax pass,
+//!   makes loaded soles creep ~2 mm/s and adds 30-40 mm to the thesis walk:
+//!   rapier's defaults (friction in the relax pass only) are kept.
+//! * Multibody contacts use exact Coulomb friction (plain rigid bodies do not;
+//!   guarded in `tests/physics_closed_form.rs`); motor torques are not
+//!   reported; the default 0.1 N m s/rad joint damping is replaced.
 //!
 //! # Limitations
 //!
 //! * Single precision: rapier3d is built for `f32`; positions are good to
 //!   about 0.1 micrometre near the origin, angles to about 1e-7 rad.
-//! * Contacts are soft (rapier's contact springs, 30 Hz / 60 Hz against fixed
-//!   bodies, strongly damped): a resting body sinks by a fraction of a
-//!   millimetre and bodies never bounce (restitution 0).
-//! * rapier gives every multibody hinge, and the angular DOFs of a
-//!   free-floating root, a default viscous damping of 0.1 N m s/rad;
-//!   [`PhysicsWorld::insert_revolute`] replaces it by
-//!   [`RevoluteSpec::damping_nm_s_per_rad`] (0 by default) and 0 for the root. Servo backlash, compliance, rotor inertia (armature), speed
-//!   limits and the servo's internal controller are not modelled.
-//! * rapier does not report the torques its multibody motors applied;
-//!   [`PhysicsWorld::motor_torque_estimate_nm`] recomputes them from the law.
-//! * Non-finite states are caught (rapier quarantines the body and
-//!   [`PhysicsWorld::step`] returns [`SimError::NonFinite`]), absurd ones too
-//!   ([`BlowUpLimits`]); neither is recovered from.
+//! * Contacts are soft (rapier's contact springs, 60 Hz against the fixed
+//!   ground, strongly damped): the standing robot sinks ~0.6 mm and bodies
+//!   never bounce (restitution 0).
+//! * A loaded sole still creeps back and forth by up to ~2 mm per contact
+//!   episode while the robot rocks (rapier integrates positions with the
+//!   biased pass's velocities, in which friction is not solved): a slip below
+//!   ~3 mm, or a `slip_path` of several mm with a small `slip`, is this creep,
+//!   not sliding.
+//! * The servo model is the PD law above: no backlash, no gear friction, no
+//!   rotor inertia (armature), no speed limit (the URDF's 7 rad/s is not
+//!   enforced), no dead band (compliance margin), no position quantisation,
+//!   no bus latency; the real DX-117 takes no velocity feed-forward.
+//! * The inertia tensors are the URDF's solid-box estimates (the thesis gives
+//!   none); the upper body is one rigid mass.
+//! * Links touch the ground only, never each other: legs may pass through each
+//!   other or the torso.
+//! * One flat ground (`world_from_ground` is fixed to the identity by
+//!   [`SimConfig`]); friction regions are strips along x within 50 m.
+//! * A push acts at the torso's centre of mass (no torque); an impulse is
+//!   spread over one step.
+//! * A run stops at a fall: what happens after it is not simulated.
+//! * Joint limits act as rapier's multibody limit constraints (stiff, not the
+//!   servo's mechanical stops).
 
+pub mod config;
 pub mod contact;
 pub mod convert;
 mod error;
 pub mod joint;
+mod output;
+pub mod robot;
+pub mod simulate;
+pub mod trajectory;
 pub mod world;
 
+pub use config::{DEFAULT_KD_NM_S_PER_RAD, DEFAULT_KP_NM_PER_RAD, Disturbance, MotorGains, SimConfig};
 pub use contact::{ContactPoint, center_of_pressure, total_force_in_world};
 pub use error::SimError;
 pub use joint::{DX117_STALL_TORQUE_NM, PdMotor, RevoluteSpec};
-pub use world::{BlowUpLimits, GRAVITY_M_PER_S2, Ground, GroundConfig, PhysicsWorld, WorldConfig, gravity_in_world};
+pub use robot::{Base, BuildOptions, SimRobot, build_robot};
+pub use simulate::{FootState, PerFoot, Phase, SettleReport, SimReport, SimRun, SimSample, simulate};
+pub use trajectory::JointTrajectory;
+pub use world::{
+    BlowUpLimits, GRAVITY_M_PER_S2, Ground, GroundConfig, GroundRegion, PhysicsWorld, WorldConfig, gravity_in_world,
+};

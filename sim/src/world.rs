@@ -45,19 +45,82 @@ pub fn body_collision_groups() -> InteractionGroups {
 #[derive(Clone, Debug, PartialEq)]
 pub struct GroundConfig {
     /// Coulomb friction coefficient of a contact with the ground (static = kinetic
-    /// in rapier). The ground combines with [`CoefficientCombineRule::Min`], and
-    /// colliders attached with [`PhysicsWorld::attach_collider`] get the same
-    /// value, so every ground contact sees exactly this coefficient.
+    /// in rapier), outside any [`GroundRegion`]. Ground and body colliders combine
+    /// with [`CoefficientCombineRule::Min`]; colliders attached with
+    /// [`PhysicsWorld::attach_collider`] carry [`BODY_FRICTION_UNSET`], so every
+    /// ground contact sees exactly the ground's coefficient unless a body collider
+    /// is given a lower one (a slippery sole).
     pub friction: f64,
+    /// Strips of the ground (intervals of its x axis) with their own friction.
+    /// Empty (the default): the ground is one half-space. Otherwise the ground is
+    /// built as boxes tiling the ground plane for `|x|, |y| <= GROUND_EXTENT_M`,
+    /// one per region and one per gap between regions (with [`Self::friction`]).
+    pub regions: Vec<GroundRegion>,
     /// The ground's pose in the world. The identity puts the ground plane at
     /// world `z = 0`; a rotation about `y` makes an incline.
     pub world_from_ground: Isometry3<f64>,
 }
 
+/// A strip `x_min_m <= x < x_max_m` of the ground (its own frame) with its own
+/// friction coefficient.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GroundRegion {
+    /// Start of the strip along the ground's x axis (m).
+    pub x_min_m: f64,
+    /// End of the strip (m), `> x_min_m`.
+    pub x_max_m: f64,
+    /// Coulomb friction coefficient on the strip.
+    pub friction: f64,
+}
+
+/// Half-size of a ground made of [`GroundRegion`] boxes (m): it covers
+/// `|x|, |y| <= 50 m` of the ground plane and is 1 m thick. (A half-space has no
+/// edges; boxes do, so a ground with regions is finite. f32 keeps 4 micrometres
+/// at 50 m, and the robot walks a few decimetres.)
+pub const GROUND_EXTENT_M: f64 = 50.0;
+
+/// Friction coefficient of body colliders attached by [`PhysicsWorld::attach_collider`]:
+/// so large that the `Min` combine rule always picks the ground's coefficient.
+pub const BODY_FRICTION_UNSET: f64 = 1.0e6;
+
 impl Default for GroundConfig {
-    /// Friction 0.8 (rubber-like sole on a hard floor), flat at `z = 0`.
+    /// Friction 0.8 (rubber-like sole on a hard floor), flat at `z = 0`, no regions.
     fn default() -> Self {
-        Self { friction: 0.8, world_from_ground: Isometry3::identity() }
+        Self { friction: 0.8, regions: Vec::new(), world_from_ground: Isometry3::identity() }
+    }
+}
+
+impl GroundConfig {
+    /// The pieces of the ground: `(x_min, x_max, friction)` in the ground frame,
+    /// in order of x, tiling `[-GROUND_EXTENT_M, GROUND_EXTENT_M]`; one infinite
+    /// piece without regions. Assumes a validated config.
+    pub fn pieces(&self) -> Vec<(f64, f64, f64)> {
+        if self.regions.is_empty() {
+            return vec![(f64::NEG_INFINITY, f64::INFINITY, self.friction)];
+        }
+        let mut regions = self.regions.clone();
+        regions.sort_by(|a, b| a.x_min_m.total_cmp(&b.x_min_m));
+        let mut pieces = Vec::new();
+        let mut x = -GROUND_EXTENT_M;
+        for r in &regions {
+            if r.x_min_m > x {
+                pieces.push((x, r.x_min_m, self.friction));
+            }
+            pieces.push((r.x_min_m, r.x_max_m, r.friction));
+            x = r.x_max_m;
+        }
+        if x < GROUND_EXTENT_M {
+            pieces.push((x, GROUND_EXTENT_M, self.friction));
+        }
+        pieces
+    }
+
+    /// The friction coefficient of the ground at `x_in_ground` (m, ground frame).
+    pub fn friction_at(&self, x_in_ground: f64) -> f64 {
+        self.regions
+            .iter()
+            .find(|r| (r.x_min_m..r.x_max_m).contains(&x_in_ground))
+            .map_or(self.friction, |r| r.friction)
     }
 }
 
@@ -89,6 +152,20 @@ pub struct WorldConfig {
     /// Solver iterations per step (rapier's `num_solver_iterations`; in 0.36
     /// each one is a substep of `dt_s / solver_iterations`). Default 4.
     pub solver_iterations: usize,
+    /// PGS iterations inside each solver iteration (rapier's
+    /// `num_internal_pgs_iterations`, default 1): more constraint convergence
+    /// without more substeps (the multibody's mass matrix is rebuilt per
+    /// substep, not per PGS iteration).
+    pub pgs_iterations: usize,
+    /// Whether friction also acts in the solver's biased (penetration-recovery)
+    /// pass (rapier's `friction_in_bias_pass`, default off).
+    pub friction_in_bias_pass: bool,
+    /// Unbiased "relax" passes per substep (rapier's
+    /// `num_internal_stabilization_iterations`, default 1; 0 = none).
+    pub stabilization_iterations: usize,
+    /// Continuous collision detection (rapier's `max_ccd_substeps` 1, its
+    /// default, or 0 = off for the whole world).
+    pub ccd: bool,
     /// rapier's `length_unit` (m): the size of a typical object. It scales the
     /// contact prediction distance, the largest penetration-recovery speed and
     /// other tolerances. Default 0.1 m, the size of a foot (rapier's default,
@@ -110,6 +187,10 @@ impl Default for WorldConfig {
         Self {
             dt_s: 1e-3,
             solver_iterations: 4,
+            pgs_iterations: 1,
+            friction_in_bias_pass: false,
+            stabilization_iterations: 1,
+            ccd: true,
             length_unit_m: 0.1,
             contact_recycling: false,
             ground: Some(GroundConfig::default()),
@@ -131,6 +212,7 @@ impl WorldConfig {
             self.solver_iterations as f64,
             "1..=1000",
         )?;
+        check((1..=100).contains(&self.pgs_iterations), "pgs_iterations", self.pgs_iterations as f64, "1..=100")?;
         check(
             self.length_unit_m.is_finite() && self.length_unit_m > 0.0,
             "length_unit_m",
@@ -144,6 +226,36 @@ impl WorldConfig {
                 ground.friction,
                 "a finite coefficient >= 0",
             )?;
+            let mut regions: Vec<&GroundRegion> = ground.regions.iter().collect();
+            regions.sort_by(|a, b| a.x_min_m.total_cmp(&b.x_min_m));
+            for (i, r) in regions.iter().enumerate() {
+                check(
+                    r.friction.is_finite() && r.friction >= 0.0,
+                    "ground.regions.friction",
+                    r.friction,
+                    "a finite coefficient >= 0",
+                )?;
+                check(
+                    r.x_min_m.is_finite() && r.x_min_m > -GROUND_EXTENT_M,
+                    "ground.regions.x_min_m",
+                    r.x_min_m,
+                    "a finite x inside the ground (|x| < 50 m)",
+                )?;
+                check(
+                    r.x_max_m.is_finite() && r.x_max_m > r.x_min_m && r.x_max_m < GROUND_EXTENT_M,
+                    "ground.regions.x_max_m",
+                    r.x_max_m,
+                    "a finite x above x_min_m, inside the ground (|x| < 50 m)",
+                )?;
+                if i > 0 {
+                    check(
+                        r.x_min_m >= regions[i - 1].x_max_m,
+                        "ground.regions.x_min_m",
+                        r.x_min_m,
+                        "regions that do not overlap (x_min_m >= the previous region's x_max_m)",
+                    )?;
+                }
+            }
             let t = ground.world_from_ground.translation.vector;
             let q = ground.world_from_ground.rotation.coords;
             check(
@@ -174,6 +286,10 @@ impl WorldConfig {
         IntegrationParameters {
             dt: self.dt_s as f32,
             num_solver_iterations: self.solver_iterations,
+            num_internal_pgs_iterations: self.pgs_iterations,
+            friction_in_bias_pass: self.friction_in_bias_pass,
+            num_internal_stabilization_iterations: self.stabilization_iterations,
+            max_ccd_substeps: usize::from(self.ccd),
             length_unit: self.length_unit_m as f32,
             contact_recycling: self.contact_recycling,
             friction_model: FrictionModel::Coulomb,
@@ -182,13 +298,14 @@ impl WorldConfig {
     }
 }
 
-/// Handles of the ground's fixed body and half-space collider.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// Handles of the ground's fixed body and its colliders.
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Ground {
     /// The fixed rigid body.
     pub body: RigidBodyHandle,
-    /// The half-space collider.
-    pub collider: ColliderHandle,
+    /// The half-space collider, or with [`GroundConfig::regions`] the boxes, in
+    /// the order of [`GroundConfig::pieces`].
+    pub colliders: Vec<ColliderHandle>,
 }
 
 /// The rapier world of the testbed: all of rapier's sets and its pipeline
@@ -229,16 +346,29 @@ impl PhysicsWorld {
         let ground = config.ground.as_ref().map(|ground| {
             let body =
                 rapier.insert_body(RigidBodyBuilder::fixed().pose(pose_from_isometry(&ground.world_from_ground)));
-            let collider = rapier.insert_collider(
-                ColliderBuilder::new(SharedShape::halfspace(Vector::Z))
-                    .friction(ground.friction as f32)
-                    .friction_combine_rule(CoefficientCombineRule::Min)
-                    .restitution(0.0)
-                    .collision_groups(ground_collision_groups()),
-                Some(body),
-            );
+            let colliders = ground
+                .pieces()
+                .into_iter()
+                .map(|(x_min, x_max, friction)| {
+                    let builder = if x_min.is_finite() {
+                        let half = [(x_max - x_min) / 2.0, GROUND_EXTENT_M, 0.5];
+                        ColliderBuilder::cuboid(half[0] as f32, half[1] as f32, half[2] as f32)
+                            .translation(Vector::new(((x_min + x_max) / 2.0) as f32, 0.0, -0.5))
+                    } else {
+                        ColliderBuilder::new(SharedShape::halfspace(Vector::Z))
+                    };
+                    rapier.insert_collider(
+                        builder
+                            .friction(friction as f32)
+                            .friction_combine_rule(CoefficientCombineRule::Min)
+                            .restitution(0.0)
+                            .collision_groups(ground_collision_groups()),
+                        Some(body),
+                    )
+                })
+                .collect();
             labels.insert(body, "ground".to_owned());
-            Ground { body, collider }
+            Ground { body, colliders }
         });
 
         Ok(Self { rapier, config, ground, labels, step_count: 0 })
@@ -265,8 +395,8 @@ impl PhysicsWorld {
     }
 
     /// The ground's handles, if there is a ground.
-    pub fn ground(&self) -> Option<Ground> {
-        self.ground
+    pub fn ground(&self) -> Option<&Ground> {
+        self.ground.as_ref()
     }
 
     /// The rapier state, read-only.
@@ -293,12 +423,13 @@ impl PhysicsWorld {
     }
 
     /// Attaches a collider to a body, set up to touch the ground only
-    /// ([`body_collision_groups`]), with the ground's friction and no restitution.
+    /// ([`body_collision_groups`]), with no restitution and friction
+    /// [`BODY_FRICTION_UNSET`], so that its ground contacts get the ground's
+    /// coefficient (lower it afterwards for a slippery body).
     pub fn attach_collider(&mut self, collider: impl Into<Collider>, body: RigidBodyHandle) -> ColliderHandle {
         let mut collider = collider.into();
         collider.set_collision_groups(body_collision_groups());
-        let friction = self.config.ground.as_ref().map_or(0.0, |g| g.friction);
-        collider.set_friction(friction as f32);
+        collider.set_friction(BODY_FRICTION_UNSET as f32);
         collider.set_friction_combine_rule(CoefficientCombineRule::Min);
         collider.set_restitution(0.0);
         self.rapier.insert_collider(collider, Some(body))
@@ -324,13 +455,28 @@ impl PhysicsWorld {
     }
 
     /// A body's linear velocity (of its centre of mass) in the world frame (m/s).
+    ///
+    /// For a multibody link this is the velocity at the start of the last
+    /// step's last substep (rapier does not refresh it after the last one);
+    /// use the joint velocities or finite differences of poses for current values.
     pub fn body_linvel_in_world(&self, body: RigidBodyHandle) -> Result<Vector3<f64>, SimError> {
         Ok(na_from_vector(self.rigid_body(body)?.linvel()))
     }
 
-    /// A body's angular velocity in the world frame (rad/s).
+    /// A body's angular velocity in the world frame (rad/s); for a multibody
+    /// link, as stale as [`Self::body_linvel_in_world`].
     pub fn body_angvel_in_world(&self, body: RigidBodyHandle) -> Result<Vector3<f64>, SimError> {
         Ok(na_from_vector(self.rigid_body(body)?.angvel()))
+    }
+
+    /// Sets the external force (N, world frame) on a body's centre of mass for
+    /// the coming steps, replacing any force set before (gravity is separate).
+    pub fn set_body_force(&mut self, body: RigidBodyHandle, force_in_world: &Vector3<f64>) -> Result<(), SimError> {
+        self.rigid_body(body)?;
+        let rb = &mut self.rapier.bodies[body];
+        rb.reset_forces(false);
+        rb.add_force(vector_from_na(force_in_world), false);
+        Ok(())
     }
 
     /// Advances the simulation by one step of `dt_s`, then checks the state
@@ -396,14 +542,53 @@ impl PhysicsWorld {
                 }
             }
         }
+        // The bodies' velocities of multibody links are those of the start of the
+        // step's last substep (rapier updates them before each substep but the
+        // first, not after the last), so the multibody's own generalized
+        // velocities are checked too: linear DOFs against the speed limit,
+        // angular ones against the angular-speed limit.
         for multibody in self.rapier.multibody_joints.multibodies() {
-            if multibody.generalized_velocity().iter().any(|v| !v.is_finite()) {
+            let velocities = multibody.generalized_velocity();
+            if velocities.iter().any(|v| !v.is_finite()) {
                 return Err(SimError::NonFinite {
                     body: self.body_label(multibody.root().rigid_body_handle()),
                     quantity: "multibody joint velocities",
                     step,
                     time_s,
                 });
+            }
+            for link in multibody.links() {
+                let locked = link.joint.data.locked_axes.bits();
+                let mut dof = link.assembly_id();
+                let mut linear = Vec::new();
+                let mut angular = Vec::new();
+                for axis in 0..6 {
+                    if locked & (1 << axis) == 0 {
+                        let v = f64::from(velocities[dof]);
+                        if axis < 3 {
+                            linear.push(v)
+                        } else {
+                            angular.push(v)
+                        }
+                        dof += 1;
+                    }
+                }
+                let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+                for (quantity, value, limit) in [
+                    ("joint speed (m/s)", norm(&linear), limits.max_speed_m_per_s),
+                    ("joint angular speed (rad/s)", norm(&angular), limits.max_angular_speed_rad_per_s),
+                ] {
+                    if value > limit {
+                        return Err(SimError::Runaway {
+                            body: self.body_label(link.rigid_body_handle()),
+                            quantity,
+                            value,
+                            limit,
+                            step,
+                            time_s,
+                        });
+                    }
+                }
             }
         }
         Ok(())

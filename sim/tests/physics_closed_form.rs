@@ -181,7 +181,7 @@ struct SlopeRun {
 /// with Coulomb friction `friction`, simulated for `seconds`.
 fn box_on_slope(kind: BoxKind, angle_rad: f64, friction: f64, seconds: f64) -> SlopeRun {
     let world_from_ground = incline(angle_rad);
-    let mut world = world_with_ground(GroundConfig { friction, world_from_ground });
+    let mut world = world_with_ground(GroundConfig { friction, world_from_ground, ..GroundConfig::default() });
     let half = [0.05, 0.05, 0.025];
     let world_from_box = world_from_ground * Isometry3::translation(0.0, 0.0, half[2]);
     let mut contact_bodies = Vec::new();
@@ -704,4 +704,61 @@ fn free_floating_root_keeps_its_spin() {
     assert_relative_eq!(root_spin.z, f64::from(spin), max_relative = 1e-4);
     assert_relative_eq!(child_spin.z, f64::from(spin), max_relative = 1e-4);
     assert!(root_spin.xy().norm() < 1e-4);
+}
+
+/// A free-floating root (1 kg) whose centre of mass sits `com_offset_m` along
+/// x from its body frame's origin, with a light child hinged on the vertical
+/// line through that centre of mass, both spinning about z at 2 rad/s in free
+/// fall. Returns the horizontal drift (m) of the whole system's centre of mass
+/// after 0.5 s: free fall has no horizontal force, so it must stay put.
+fn spinning_root_com_drift(com_offset_m: f64) -> f64 {
+    let mut world = world_without_ground();
+    let props = rapier3d::dynamics::MassProperties::new(
+        Vector::new(com_offset_m as f32, 0.0, 0.0),
+        1.0,
+        Vector::new(2e-3, 2e-3, 2e-3),
+    );
+    let root = world.insert_body("root", RigidBodyBuilder::dynamic().additional_mass_properties(props));
+    world.attach_collider(ColliderBuilder::cuboid(0.05, 0.05, 0.05).density(0.0), root);
+    let child = world.insert_body("child", RigidBodyBuilder::dynamic());
+    world.attach_collider(ColliderBuilder::cuboid(0.01, 0.01, 0.01).mass(0.01), child);
+    let spec = RevoluteSpec::new(Isometry3::translation(com_offset_m, 0.0, -0.06), Vector3::z_axis());
+    let joint = world.insert_revolute(root, child, &spec).unwrap();
+    {
+        let (multibody, _) = world.rapier_mut().multibody_joints.get_mut(joint).unwrap();
+        // The root's free joint: linear then angular velocity.
+        multibody.generalized_velocity_mut()[5] = 2.0;
+    }
+    let com = |w: &PhysicsWorld| -> Vector3<f64> {
+        (w.body_com_in_world(root).unwrap().coords * 1.0 + w.body_com_in_world(child).unwrap().coords * 0.01) / 1.01
+    };
+    run_for(&mut world, 0.01, |_| {});
+    let start = com(&world);
+    run_for(&mut world, 0.5, |_| {});
+    (com(&world) - start).xy().norm()
+}
+
+/// Regression guard for a rapier 0.36.1 multibody bug: the free joint of a
+/// multibody root integrates the root's pose about its body frame origin,
+/// while the multibody's velocities and Jacobians treat the root's linear
+/// velocity as that of its centre of mass (the root link's `shift23` is never
+/// set). A root whose centre of mass is off its frame origin therefore moves
+/// its centre of mass by `omega x r_com` that no force explains. The robot
+/// builder puts the torso's body frame on its centre of mass for this reason;
+/// should this test start failing, rapier fixed it and the workaround can go.
+#[test]
+fn multibody_root_with_offset_com_drifts_but_centred_does_not() {
+    let offset = spinning_root_com_drift(0.1);
+    let centred = spinning_root_com_drift(0.0);
+    println!(
+        "spinning free-floating root, 2 rad/s, 0.5 s of free fall: horizontal COM drift {:.3} mm with the \
+         COM 100 mm off the frame origin, {:.5} mm with the frame on the COM",
+        offset * 1e3,
+        centred * 1e3
+    );
+    // Physics: 0. rapier moves the COM round a circle of radius 0.1 m about the
+    // frame origin: after 1 rad, a chord of 2 r sin(0.5) = 96 mm.
+    assert!(offset > 0.05, "the offset root's COM drifted only {offset} m: has rapier fixed the root integration?");
+    // 10 micrometres: f32 rounding.
+    assert!(centred < 1e-5, "the centred root's COM drifted {centred} m");
 }

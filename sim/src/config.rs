@@ -1,0 +1,344 @@
+//! What a simulated walk is run with: [`SimConfig`], its servo gains and its
+//! disturbances. SI units; [`SimConfig::default`] is the documented baseline.
+
+use nalgebra::Vector3;
+
+use crate::robot::Base;
+use crate::{BlowUpLimits, DX117_STALL_TORQUE_NM, GroundRegion, SimError};
+
+/// Default servo stiffness (N m/rad): a Dynamixel DX-117 at its stiffest
+/// compliance slope (2) drives full PWM, i.e. its stall torque 3.6 N m, from 2
+/// position units of error (2 x 0.293 deg = 0.586 deg = 0.0102 rad) on:
+/// 3.6 N m / 0.0102 rad = 352 N m/rad. See the crate docs.
+pub const DEFAULT_KP_NM_PER_RAD: f64 = 352.0;
+
+/// Default servo damping (N m s/rad): the DX-117's back-EMF damping, stall
+/// torque over no-load speed, 3.6 N m / (60 deg per 0.1 s = 10.5 rad/s) = 0.34.
+pub const DEFAULT_KD_NM_S_PER_RAD: f64 = 0.34;
+
+/// Gains of the joint servos (the same for all twelve).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MotorGains {
+    /// Stiffness (N m/rad).
+    pub kp_nm_per_rad: f64,
+    /// Damping (N m s/rad).
+    pub kd_nm_s_per_rad: f64,
+    /// Torque limit (N m); `None` = each joint's URDF effort limit (3.6 N m, the
+    /// DX-117's stall torque, for the thesis robot).
+    pub max_torque_nm: Option<f64>,
+}
+
+impl Default for MotorGains {
+    /// [`DEFAULT_KP_NM_PER_RAD`], [`DEFAULT_KD_NM_S_PER_RAD`], the URDF effort.
+    fn default() -> Self {
+        Self { kp_nm_per_rad: DEFAULT_KP_NM_PER_RAD, kd_nm_s_per_rad: DEFAULT_KD_NM_S_PER_RAD, max_torque_nm: None }
+    }
+}
+
+/// A push on the torso, in the world frame, at the torso's centre of mass.
+/// Times are walk time: 0 = the start of the walk (negative = during the settle).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Disturbance {
+    /// An impulse (N s), delivered as the constant force `impulse / dt` during
+    /// the one physics step whose interval `[t, t + dt)` contains `t_s`.
+    Impulse {
+        /// When (s).
+        t_s: f64,
+        /// The impulse (N s), world frame.
+        impulse_n_s: Vector3<f64>,
+    },
+    /// A constant force (N) from `t_s` for `duration_s`; a step that covers part
+    /// of the interval gets the matching fraction, so the impulse is exact.
+    Force {
+        /// Start (s).
+        t_s: f64,
+        /// Duration (s), > 0.
+        duration_s: f64,
+        /// The force (N), world frame.
+        force_n: Vector3<f64>,
+    },
+}
+
+impl Disturbance {
+    /// The mean force (N) this disturbance applies during the step `[t0, t0 + dt)`.
+    pub fn force_during(&self, t0_s: f64, dt_s: f64) -> Vector3<f64> {
+        match *self {
+            Disturbance::Impulse { t_s, impulse_n_s } => {
+                if (t0_s..t0_s + dt_s).contains(&t_s) {
+                    impulse_n_s / dt_s
+                } else {
+                    Vector3::zeros()
+                }
+            }
+            Disturbance::Force { t_s, duration_s, force_n } => {
+                let overlap = (t0_s + dt_s).min(t_s + duration_s) - t0_s.max(t_s);
+                if overlap > 0.0 { force_n * (overlap / dt_s) } else { Vector3::zeros() }
+            }
+        }
+    }
+}
+
+/// Everything a simulated walk is run with.
+///
+/// Defaults ([`SimConfig::default`]) and why:
+///
+/// | field | default | why |
+/// |---|---|---|
+/// | `dt_s` | 1 ms | 20 physics steps per 20 ms plan sample; converged (halving it changes the walk by < 10 %, a test) |
+/// | `solver_iterations` | 2 | each is a substep (0.5 ms); see the crate docs' performance notes |
+/// | `length_unit_m` | 0.1 m | the size of a foot: 0.5 mm allowed error, 2 mm contact prediction |
+/// | `friction` | 0.8 | rubber-like sole on a hard floor |
+/// | `gains` | 88 N m/rad, 0.34 N m s/rad, URDF effort | a stiff DX-117 (see the crate docs) |
+/// | `settle_s` | 1 s | the contact springs and the servos come to rest in ~0.3 s |
+/// | `hold_s` | 0.5 s | after the last sample, holding the last pose: does it stay up? |
+/// | `start_clearance_m` | 0.1 mm | soles just above the ground at the start |
+/// | `fall_tilt_rad` | 45 deg | far beyond any recoverable lean of this robot |
+/// | `contact_threshold_n` | 0.3 N | 1 % of the robot's weight (29.6 N) |
+/// | `support_debounce_s` | 50 ms | 2.5 plan samples: shorter mismatches are touch-down/lift-off timing |
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimConfig {
+    /// Physics time step (s).
+    pub dt_s: f64,
+    /// rapier solver iterations per step (each one a substep of `dt_s / solver_iterations`).
+    pub solver_iterations: usize,
+    /// PGS iterations per solver iteration (rapier's `num_internal_pgs_iterations`).
+    pub pgs_iterations: usize,
+    /// Friction in the solver's penetration-recovery pass too (rapier's `friction_in_bias_pass`).
+    pub friction_in_bias_pass: bool,
+    /// Unbiased relax passes per substep (rapier's `num_internal_stabilization_iterations`).
+    pub stabilization_iterations: usize,
+    /// Continuous collision detection (nothing here moves fast enough to need it).
+    pub ccd: bool,
+    /// rapier's `length_unit` (m): scales contact tolerances.
+    pub length_unit_m: f64,
+    /// Ground friction coefficient (Coulomb, static = kinetic).
+    pub friction: f64,
+    /// Strips of the ground along world x with their own friction.
+    pub ground_regions: Vec<GroundRegion>,
+    /// Friction coefficient of the left and right sole, `None` = the ground's.
+    /// A contact gets the lower of the sole's and the ground's coefficient.
+    pub sole_friction: [Option<f64>; 2],
+    /// Servo gains and torque limit.
+    pub gains: MotorGains,
+    /// Whether the URDF joint limits act as mechanical stops.
+    pub joint_limits: bool,
+    /// Free-floating torso (a walk) or fixed in the air (servo tracking only; no ground).
+    pub base: Base,
+    /// How long the first configuration is held on the ground before the walk (s).
+    pub settle_s: f64,
+    /// How long the last configuration is held after the walk (s).
+    pub hold_s: f64,
+    /// Height of the lowest sole corner above the ground at the start (m).
+    pub start_clearance_m: f64,
+    /// Torso tilt (angle of its z axis from the vertical) that counts as a fall (rad).
+    pub fall_tilt_rad: f64,
+    /// A foot is in contact when its ground contacts carry more than this (N).
+    pub contact_threshold_n: f64,
+    /// A support mismatch (planned vs actual contact of a foot) counts only when
+    /// it lasts longer than this (s).
+    pub support_debounce_s: f64,
+    /// Scale of the simulated torso's mass and inertia: a mass error of the
+    /// physical robot against the planned one (the plan keeps the nominal robot).
+    pub torso_mass_scale: f64,
+    /// Pushes on the torso.
+    pub disturbances: Vec<Disturbance>,
+    /// What counts as a numerical blow-up.
+    pub limits: BlowUpLimits,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        Self {
+            dt_s: 1e-3,
+            solver_iterations: 1,
+            pgs_iterations: 4,
+            friction_in_bias_pass: false,
+            stabilization_iterations: 1,
+            ccd: false,
+            length_unit_m: 0.1,
+            friction: 0.8,
+            ground_regions: Vec::new(),
+            sole_friction: [None, None],
+            gains: MotorGains::default(),
+            joint_limits: true,
+            base: Base::Floating,
+            settle_s: 1.0,
+            hold_s: 0.5,
+            start_clearance_m: 1e-4,
+            fall_tilt_rad: 45f64.to_radians(),
+            contact_threshold_n: 0.3,
+            support_debounce_s: 0.05,
+            torso_mass_scale: 1.0,
+            disturbances: Vec::new(),
+            limits: BlowUpLimits::default(),
+        }
+    }
+}
+
+fn check(ok: bool, field: &'static str, value: f64, expected: &'static str) -> Result<(), SimError> {
+    if ok { Ok(()) } else { Err(SimError::InvalidConfig { field, value, expected }) }
+}
+
+fn finite_non_negative(field: &'static str, value: f64) -> Result<(), SimError> {
+    check(value.is_finite() && value >= 0.0, field, value, "a finite value >= 0")
+}
+
+impl SimConfig {
+    /// The default configuration with the torso fixed in the air (servo tracking only).
+    pub fn fixed_torso() -> Self {
+        Self { base: Base::FixedInAir { lift_m: 0.1 }, ..Self::default() }
+    }
+
+    /// Checks every value's range; the error names the field.
+    pub fn validate(&self) -> Result<(), SimError> {
+        check(self.dt_s.is_finite() && self.dt_s > 0.0 && self.dt_s <= 0.01, "dt_s", self.dt_s, "0 < dt_s <= 10 ms")?;
+        check(
+            (1..=100).contains(&self.solver_iterations),
+            "solver_iterations",
+            self.solver_iterations as f64,
+            "1..=100",
+        )?;
+        check(
+            self.length_unit_m.is_finite() && self.length_unit_m > 0.0,
+            "length_unit_m",
+            self.length_unit_m,
+            "> 0 m",
+        )?;
+        finite_non_negative("friction", self.friction)?;
+        for mu in self.sole_friction.iter().flatten() {
+            finite_non_negative("sole_friction", *mu)?;
+        }
+        let g = &self.gains;
+        check(
+            g.kp_nm_per_rad.is_finite() && g.kp_nm_per_rad > 0.0,
+            "gains.kp_nm_per_rad",
+            g.kp_nm_per_rad,
+            "a finite stiffness > 0",
+        )?;
+        finite_non_negative("gains.kd_nm_s_per_rad", g.kd_nm_s_per_rad)?;
+        if let Some(max) = g.max_torque_nm {
+            check(max.is_finite() && max > 0.0, "gains.max_torque_nm", max, "a finite torque > 0")?;
+        }
+        if let Base::FixedInAir { lift_m } = self.base {
+            check(lift_m.is_finite() && lift_m > 0.0, "base.lift_m", lift_m, "a finite height > 0")?;
+        }
+        finite_non_negative("settle_s", self.settle_s)?;
+        finite_non_negative("hold_s", self.hold_s)?;
+        check(
+            self.start_clearance_m.is_finite() && (0.0..=0.05).contains(&self.start_clearance_m),
+            "start_clearance_m",
+            self.start_clearance_m,
+            "0..=50 mm",
+        )?;
+        check(
+            self.fall_tilt_rad.is_finite() && self.fall_tilt_rad > 0.0 && self.fall_tilt_rad <= std::f64::consts::PI,
+            "fall_tilt_rad",
+            self.fall_tilt_rad,
+            "0 < tilt <= pi",
+        )?;
+        finite_non_negative("contact_threshold_n", self.contact_threshold_n)?;
+        finite_non_negative("support_debounce_s", self.support_debounce_s)?;
+        check(
+            self.torso_mass_scale.is_finite() && self.torso_mass_scale > 0.0,
+            "torso_mass_scale",
+            self.torso_mass_scale,
+            "a finite scale > 0",
+        )?;
+        for d in &self.disturbances {
+            match d {
+                Disturbance::Impulse { t_s, impulse_n_s } => {
+                    check(t_s.is_finite(), "disturbances.t_s", *t_s, "a finite time")?;
+                    for v in impulse_n_s.iter() {
+                        check(v.is_finite(), "disturbances.impulse_n_s", *v, "a finite impulse")?;
+                    }
+                }
+                Disturbance::Force { t_s, duration_s, force_n } => {
+                    check(t_s.is_finite(), "disturbances.t_s", *t_s, "a finite time")?;
+                    check(
+                        duration_s.is_finite() && *duration_s > 0.0,
+                        "disturbances.duration_s",
+                        *duration_s,
+                        "a finite duration > 0",
+                    )?;
+                    for v in force_n.iter() {
+                        check(v.is_finite(), "disturbances.force_n", *v, "a finite force")?;
+                    }
+                }
+            }
+        }
+        self.world_config().validate()
+    }
+
+    /// The physics world these settings stand for.
+    pub fn world_config(&self) -> crate::WorldConfig {
+        crate::WorldConfig {
+            dt_s: self.dt_s,
+            solver_iterations: self.solver_iterations,
+            pgs_iterations: self.pgs_iterations,
+            friction_in_bias_pass: self.friction_in_bias_pass,
+            stabilization_iterations: self.stabilization_iterations,
+            ccd: self.ccd,
+            length_unit_m: self.length_unit_m,
+            contact_recycling: false,
+            ground: match self.base {
+                Base::Floating => Some(crate::GroundConfig {
+                    friction: self.friction,
+                    regions: self.ground_regions.clone(),
+                    world_from_ground: nalgebra::Isometry3::identity(),
+                }),
+                Base::FixedInAir { .. } => None,
+            },
+            limits: self.limits.clone(),
+        }
+    }
+
+    /// The servo of a joint with the given URDF effort limit.
+    pub fn motor(&self, effort_nm: f64) -> crate::PdMotor {
+        crate::PdMotor {
+            kp_nm_per_rad: self.gains.kp_nm_per_rad,
+            kd_nm_s_per_rad: self.gains.kd_nm_s_per_rad,
+            max_torque_nm: self.gains.max_torque_nm.unwrap_or(if effort_nm > 0.0 {
+                effort_nm
+            } else {
+                DX117_STALL_TORQUE_NM
+            }),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn defaults_are_valid() {
+        SimConfig::default().validate().unwrap();
+        SimConfig::fixed_torso().validate().unwrap();
+    }
+
+    #[test]
+    fn errors_name_the_field() {
+        let cfg =
+            SimConfig { gains: MotorGains { kp_nm_per_rad: -1.0, ..MotorGains::default() }, ..SimConfig::default() };
+        assert!(matches!(cfg.validate(), Err(SimError::InvalidConfig { field: "gains.kp_nm_per_rad", .. })));
+        let cfg = SimConfig {
+            disturbances: vec![Disturbance::Force { t_s: 1.0, duration_s: 0.0, force_n: Vector3::x() }],
+            ..SimConfig::default()
+        };
+        assert!(matches!(cfg.validate(), Err(SimError::InvalidConfig { field: "disturbances.duration_s", .. })));
+        let cfg = SimConfig { dt_s: f64::NAN, ..SimConfig::default() };
+        assert!(cfg.validate().unwrap_err().to_string().contains("dt_s"));
+    }
+
+    #[test]
+    fn disturbances_deliver_their_impulse_exactly() {
+        let dt = 1e-3;
+        let push = Disturbance::Impulse { t_s: 0.0105, impulse_n_s: Vector3::new(0.5, 0.0, 0.0) };
+        let total: Vector3<f64> = (0..100).map(|i| push.force_during(i as f64 * dt, dt) * dt).sum();
+        assert_relative_eq!(total, Vector3::new(0.5, 0.0, 0.0), epsilon = 1e-12);
+        let force = Disturbance::Force { t_s: 0.0102, duration_s: 0.0301, force_n: Vector3::new(0.0, 2.0, 0.0) };
+        let total: Vector3<f64> = (0..100).map(|i| force.force_during(i as f64 * dt, dt) * dt).sum();
+        assert_relative_eq!(total, Vector3::new(0.0, 2.0 * 0.0301, 0.0), epsilon = 1e-12);
+    }
+}

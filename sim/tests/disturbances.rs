@@ -1,0 +1,103 @@
+//! Disturbances and their reporting: pushes, friction per ground region and per
+//! sole, and a mass error. Each run is the thesis walk with one change; the
+//! assertions check the mechanism, the printed numbers say what happened.
+
+use std::sync::OnceLock;
+
+use biped_gait::{Plan, PlanConfig, plan};
+use biped_model::Robot;
+use biped_sim::{Disturbance, GroundRegion, SimConfig, SimReport, simulate};
+use nalgebra::Vector3;
+
+fn thesis() -> &'static (Robot, Plan) {
+    static THESIS: OnceLock<(Robot, Plan)> = OnceLock::new();
+    THESIS.get_or_init(|| {
+        let robot = Robot::thesis();
+        let p = plan(&robot, &PlanConfig::thesis()).unwrap();
+        (robot, p)
+    })
+}
+
+fn report(cfg: &SimConfig) -> SimReport {
+    let (robot, p) = thesis();
+    let r = simulate(robot, p, cfg).unwrap().report;
+    println!(
+        "fell {} at {:?} ({:?}); distance {:.1} mm, lateral {:.1} mm, max tilt {:.2} deg, slip L/R {:.2}/{:.2} mm",
+        r.fell,
+        r.fall_time_s,
+        r.fall_cause,
+        r.distance_mm,
+        r.lateral_drift_mm,
+        r.max_tilt_deg,
+        r.max_slip_mm.left,
+        r.max_slip_mm.right
+    );
+    r
+}
+
+#[test]
+fn a_sideways_push_in_single_support_topples_the_robot() {
+    // 1 N s to the left at t = 1 s, mid single support on the left foot: the
+    // COG is ~27 mm inside the left sole's outer edge and 0.33 m/s of extra
+    // sideways speed carries it over. A fall, with its time and cause.
+    let cfg = SimConfig {
+        disturbances: vec![Disturbance::Impulse { t_s: 1.0, impulse_n_s: Vector3::new(0.0, 1.0, 0.0) }],
+        ..SimConfig::default()
+    };
+    let r = report(&cfg);
+    assert!(r.fell && !r.numerical_failure && !r.completed);
+    let t = r.fall_time_s.unwrap();
+    assert!(t > 1.0 && t < 3.0, "fell at {t} s");
+    assert!(r.lateral_drift_mm > 50.0, "fell to the left: {} mm", r.lateral_drift_mm);
+    assert!(r.first_disagreement_s.unwrap() <= t);
+}
+
+#[test]
+fn a_slippery_strip_under_the_robot_makes_the_soles_slide() {
+    // The ground from x = -0.2 m to 0.3 m (everything the walk touches) at
+    // friction 0.1 instead of 0.8: built as boxes instead of the half-space.
+    let cfg = SimConfig {
+        ground_regions: vec![GroundRegion { x_min_m: -0.2, x_max_m: 0.3, friction: 0.1 }],
+        ..SimConfig::default()
+    };
+    let slippery = report(&cfg);
+    let uniform = report(&SimConfig { friction: 0.1, ..SimConfig::default() });
+    assert!(!slippery.numerical_failure);
+    assert!(
+        slippery.max_slip_mm.left > 5.0 && slippery.max_slip_mm.right > 5.0,
+        "slip {:?} mm on friction 0.1",
+        slippery.max_slip_mm
+    );
+    // The strip and a uniform ground of the same friction agree (1 mm: the same
+    // physics through a box instead of a half-space).
+    assert_eq!(slippery.fell, uniform.fell);
+    assert!((slippery.max_slip_mm.left - uniform.max_slip_mm.left).abs() < 1.0);
+}
+
+#[test]
+fn a_slippery_left_sole_slides_more_than_the_right() {
+    // Left sole at friction 0.1 (a contact takes the lower of the sole's and
+    // the ground's 0.8), right sole unchanged. On the default ground both soles
+    // slip ~2 mm in an episode (the solver's creep, see the crate docs).
+    let cfg = SimConfig { sole_friction: [Some(0.1), None], ..SimConfig::default() };
+    let r = report(&cfg);
+    assert!(!r.numerical_failure);
+    assert!(r.max_slip_mm.left > 5.0, "left sole slid {} mm", r.max_slip_mm.left);
+    assert!(
+        r.max_slip_mm.left > r.max_slip_mm.right,
+        "left {} mm, right {} mm",
+        r.max_slip_mm.left,
+        r.max_slip_mm.right
+    );
+}
+
+#[test]
+fn a_heavier_torso_than_planned_is_simulated_not_planned() {
+    // The plan keeps the nominal robot; the physics torso weighs 30 % more.
+    let cfg = SimConfig { torso_mass_scale: 1.3, ..SimConfig::default() };
+    let r = report(&cfg);
+    let nominal = 3.016585192;
+    assert!((r.plan_mass_kg - nominal).abs() < 1e-6);
+    assert!((r.mass_kg - (nominal + 0.3 * 1.8790305)).abs() < 1e-6, "simulated {} kg", r.mass_kg);
+    assert!(!r.numerical_failure);
+}

@@ -1,0 +1,115 @@
+//! The thesis's reference walk (spec section 9: h 20, l 30, s 50, d 40 mm,
+//! t 2 s, 4 steps, cubic spline every 20 ms) executed in physics at the crate's
+//! defaults, friction 0.8. Run with `--nocapture` to see the measured numbers.
+
+use std::sync::OnceLock;
+
+use biped_gait::{Plan, PlanConfig, plan};
+use biped_model::Robot;
+use biped_sim::{SimConfig, SimRun, simulate};
+
+fn thesis() -> &'static (Robot, Plan) {
+    static THESIS: OnceLock<(Robot, Plan)> = OnceLock::new();
+    THESIS.get_or_init(|| {
+        let robot = Robot::thesis();
+        let plan = plan(&robot, &PlanConfig::thesis()).expect("the thesis plan is valid");
+        (robot, plan)
+    })
+}
+
+fn run(cfg: &SimConfig) -> SimRun {
+    let (robot, plan) = thesis();
+    simulate(robot, plan, cfg).expect("valid input")
+}
+
+/// The default run, shared by the tests of this file.
+fn default_run() -> &'static SimRun {
+    static RUN: OnceLock<SimRun> = OnceLock::new();
+    RUN.get_or_init(|| run(&SimConfig::default()))
+}
+
+#[test]
+fn thesis_walk_stays_upright_and_walks_the_planned_distance() {
+    let r = &default_run().report;
+    println!("{}", serde_json::to_string_pretty(r).unwrap());
+    assert!(!r.numerical_failure, "numerical failure: {:?}", r.numerical_failure_message);
+    assert!(!r.fell, "fell at {:?} s: {:?}", r.fall_time_s, r.fall_cause);
+    assert!(r.completed);
+    // The plan's forward travel: (steps - 1) x l = 3 x 30 mm.
+    assert!((r.predicted_distance_mm - 90.0).abs() < 1e-6, "planned {} mm", r.predicted_distance_mm);
+    // 10 mm: where a foot lands is kinematic, but relative to a torso that
+    // leans by up to ~4 deg while the robot rocks and sags with the servos'
+    // compliance; 0.5 deg of pitch at touch-down is 2 mm over the 0.23 m leg,
+    // so ~2 mm per step over 4 steps, plus the ~2 mm that rapier lets a loaded
+    // sole creep in an episode (see the crate docs' limitations).
+    assert!((r.distance_mm - 90.0).abs() < 10.0, "walked {:.1} mm, planned 90 mm", r.distance_mm);
+    // Straight: a few mm sideways, a degree or so of yaw.
+    assert!(r.lateral_drift_mm.abs() < 10.0, "drifted {:.1} mm sideways", r.lateral_drift_mm);
+    assert!(r.yaw_drift_deg.abs() < 3.0, "turned {:.2} deg", r.yaw_drift_deg);
+    // The soles hold: no slip beyond the solver's creep.
+    assert!(r.max_slip_mm.left < 5.0 && r.max_slip_mm.right < 5.0, "slip {:?} mm", r.max_slip_mm);
+    // Servos far from their limit: the static gait needs < 2 N m.
+    assert!(r.max_torque_nm < 3.0 && r.torque_saturation_ratio == 0.0, "torque {} N m", r.max_torque_nm);
+}
+
+#[test]
+fn thesis_walk_static_prediction_fails_by_rocking_not_by_falling() {
+    // The plan is statically stable throughout (margin >= 17.6 mm), but it does
+    // not start at rest: the spline's first joint velocities move the body
+    // sideways at 0.13 m/s from t = 0, and the robot rocks onto its right foot
+    // at once (the left sole lifts within 10 ms). In every weight shift the
+    // spline then puts the unloading foot up to 3.3 mm below ground height; its
+    // leg pushes the robot onto the stance sole's outer edge and the other foot
+    // lifts before the plan lifts it. It does not fall. This guards that
+    // finding: should it change, the crate docs' account of the thesis walk is
+    // stale.
+    let r = &default_run().report;
+    assert!(r.predicted_statically_stable);
+    assert!((r.predicted_min_margin_mm - 17.6).abs() < 0.1, "plan margin {}", r.predicted_min_margin_mm);
+    assert!(!r.prediction_held);
+    let tip = r.first_tip_s.expect("a planned stance foot lifts");
+    assert!(tip < 0.05, "first tipping at {tip} s");
+    assert_eq!(r.first_disagreement_s, Some(tip));
+    assert!(r.first_disagreement.as_deref().unwrap_or("").contains("left"), "{:?}", r.first_disagreement);
+    assert!(r.max_tilt_deg > 2.0 && r.max_tilt_deg < 10.0, "max tilt {} deg", r.max_tilt_deg);
+    // Rocked onto one foot, the COG leaves the one-foot polygon: the simulated
+    // static margin goes negative although the plan's never does.
+    assert!(r.simulated_min_margin_mm.unwrap() < 0.0);
+}
+
+#[test]
+fn halving_the_timestep_keeps_the_outcome() {
+    let coarse = &default_run().report;
+    let fine = run(&SimConfig { dt_s: 0.5e-3, ..SimConfig::default() }).report;
+    let change = (fine.distance_mm - coarse.distance_mm) / coarse.distance_mm;
+    println!(
+        "dt 1 ms: fell {}, {:.2} mm; dt 0.5 ms: fell {}, {:.2} mm ({:+.2} %); max tilt {:.2} / {:.2} deg",
+        coarse.fell,
+        coarse.distance_mm,
+        fine.fell,
+        fine.distance_mm,
+        change * 100.0,
+        coarse.max_tilt_deg,
+        fine.max_tilt_deg
+    );
+    assert!(!fine.numerical_failure && !coarse.numerical_failure);
+    assert_eq!(fine.fell, coarse.fell, "the outcome depends on the timestep");
+    assert!(change.abs() < 0.10, "distance changed by {:.1} %", change * 100.0);
+}
+
+#[test]
+fn same_run_twice_is_identical() {
+    let first = default_run();
+    let second = run(&SimConfig::default());
+    let strip = |r: &biped_sim::SimReport| {
+        let mut v = serde_json::to_value(r).unwrap();
+        let o = v.as_object_mut().unwrap();
+        for wall in ["wall_time_s", "steps_per_wall_s", "realtime_factor"] {
+            assert!(o.remove(wall).is_some(), "{wall} is in the report");
+        }
+        v
+    };
+    assert_eq!(strip(&first.report), strip(&second.report), "two runs of the same input differ");
+    assert!(first.csv_bytes() == second.csv_bytes(), "the CSVs differ");
+    assert_eq!(first.samples.len(), 401 + 50 + 25, "settle 1 s + walk 8 s + hold 0.5 s every 20 ms");
+}
