@@ -1,8 +1,14 @@
-//! The `biped` command-line program's library half: scenario files and the
-//! outputs of `biped plan` (CSV, JSON, plots, servo export), so that integration
-//! tests can use them directly.
+//! The `biped` command-line program's library half: scenario files, running a
+//! scenario (plan + physics), the outputs of `biped plan` (CSV, JSON, plots, servo
+//! export), Rerun recordings and parameter sweeps, so that integration tests can
+//! use them directly.
 
 pub mod expect;
 pub mod plan_out;
 pub mod plots;
+pub mod record;
+pub mod runner;
 pub mod scenario;
+pub mod sweep;
+pub mod sweep_plots;
+pub mod sweep_run;

@@ -5,6 +5,7 @@
 
 mod model_cmd;
 mod plan_cmd;
+mod sim_cmd;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -21,7 +22,7 @@ pub const EXIT_INFEASIBLE: u8 = 3;
     version,
     about = "Statically planned biped gaits (2007 Mannheim thesis robot), checked in kinematics and physics",
     after_help = "Exit codes: 0 done, 2 bad input, 3 computed but infeasible (e.g. no IK solution).\n\
-                  Without a command, `biped` prints the robot model summary."
+                  Without a command, `biped` simulates the thesis walk (scenarios/thesis-walk.toml) and prints the summary."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -96,6 +97,21 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Plan and simulate a walk in physics (rapier3d); report.json and sim.csv in --out.
+    #[command(after_help = "Exit codes: 0 simulated and the scenario's [expect] holds; 2 bad input; \
+                            4 an [expect] of the scenario failed; 5 the simulation blew up (numerical failure).")]
+    Simulate {
+        #[command(flatten)]
+        gait: plan_cmd::GaitArgs,
+        #[command(flatten)]
+        physics: sim_cmd::PhysicsArgs,
+        /// Output folder.
+        #[arg(long, default_value = "out/sim")]
+        out: PathBuf,
+        /// Print report.json instead of the summary table.
+        #[arg(long)]
+        json: bool,
+    },
     /// Print the URDF generated from the thesis tables (the source of assets/fellmann_biped.urdf).
     Urdf,
 }
@@ -103,7 +119,14 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        None => model_cmd::model(&RobotArgs { urdf: None, json: false }),
+        None => sim_cmd::simulate(
+            &plan_cmd::GaitArgs::default(),
+            &sim_cmd::PhysicsArgs::default(),
+            &sim_cmd::SimOptions { out: PathBuf::from("out/sim"), json: false },
+        ),
+        Some(Command::Simulate { gait, physics, out, json }) => {
+            sim_cmd::simulate(&gait, &physics, &sim_cmd::SimOptions { out, json })
+        }
         Some(Command::Model { robot }) => model_cmd::model(&robot),
         Some(Command::Fk { leg, deg, robot }) => model_cmd::fk(&leg, &deg, &robot),
         Some(Command::Ik { leg, target, seed_deg, knee, robot }) => {

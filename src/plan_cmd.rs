@@ -45,7 +45,8 @@ pub struct GaitArgs {
 }
 
 impl GaitArgs {
-    fn overrides(&self) -> GaitToml {
+    /// The flags as a `[gait]` overlay.
+    pub fn overrides(&self) -> GaitToml {
         GaitToml {
             step_height_mm: self.step_height_mm,
             step_length_mm: self.step_length_mm,
@@ -71,14 +72,6 @@ impl GaitArgs {
                 None,
             )?,
         })
-    }
-}
-
-/// Loads the scenario's robot: its URDF, or the built-in one.
-pub fn robot_for(scenario: &Scenario) -> Result<Robot> {
-    match &scenario.urdf {
-        Some(p) => Ok(Robot::from_urdf_file(p)?),
-        None => Ok(Robot::thesis()),
     }
 }
 
@@ -113,7 +106,7 @@ pub struct PlanOptions<'a> {
 pub fn run(args: &GaitArgs, opts: &PlanOptions) -> Result<(Scenario, Robot, Plan)> {
     let ids = parse_ids(opts.servo_ids)?;
     let scenario = args.scenario()?;
-    let robot = robot_for(&scenario)?;
+    let robot = biped::runner::robot_for(&scenario)?;
     let plan = biped_gait::plan(&robot, &scenario.plan).map_err(|e| anyhow::anyhow!("{}: {e}", scenario.source))?;
     std::fs::create_dir_all(opts.out).with_context(|| format!("cannot create output folder {}", opts.out.display()))?;
     plan_out::write_csv(&plan, &opts.out.join("plan.csv"))?;

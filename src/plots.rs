@@ -12,14 +12,16 @@ const FONT: &str = "sans-serif";
 static FONT_BYTES: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();
 
-fn register_font() {
+/// Registers the bundled font with plotters (once).
+pub fn register_font() {
     REGISTER.call_once(|| {
         // The bundled font is valid (a test renders every plot); failing here is a bug.
         plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES).ok().expect("bundled font is valid");
     });
 }
 
-fn pe<E: std::fmt::Display>(e: E) -> anyhow::Error {
+/// A plotters error as an anyhow error.
+pub fn pe<E: std::fmt::Display>(e: E) -> anyhow::Error {
     anyhow!("plotting failed: {e}")
 }
 

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Installs the Rerun command-line tools that check .rrd recordings in the tests
+# (`rerun rrd verify|stats|print`): the `rerun-sdk` Python package, pinned to the
+# version of the Rust `rerun` crate in Cargo.toml, so the reader matches the writer.
+# Idempotent: does nothing when the right version is already installed.
+# Usage: bash .ci/install-rerun.sh   (CI calls it from .ci/run; developers may too)
+set -euo pipefail
+
+RERUN_VERSION="0.36.3"
+PYTHON="${PYTHON:-python3}"
+
+installed="$("$PYTHON" -c 'import importlib.metadata as m; print(m.version("rerun-sdk"))' 2>/dev/null || true)"
+if [ "$installed" = "$RERUN_VERSION" ] && command -v rerun >/dev/null 2>&1; then
+    echo "rerun-sdk $RERUN_VERSION already installed ($(command -v rerun))"
+    exit 0
+fi
+
+echo "installing rerun-sdk==$RERUN_VERSION (found: ${installed:-none})"
+"$PYTHON" -m pip install --quiet --disable-pip-version-check --root-user-action=ignore "rerun-sdk==$RERUN_VERSION"
+
+# pyenv installs console scripts behind shims that only appear after a rehash.
+if command -v pyenv >/dev/null 2>&1; then
+    pyenv rehash || true
+fi
+
+if ! command -v rerun >/dev/null 2>&1; then
+    echo "error: rerun-sdk installed, but no \`rerun\` executable on PATH" >&2
+    echo "       (looked in: $PATH); add pip's script folder to PATH" >&2
+    exit 1
+fi
+echo "rerun: $(command -v rerun) ($(rerun --version 2>/dev/null | head -n 1))"

@@ -1,0 +1,94 @@
+//! Running a scenario: the plan, the physics, and the outcome its `[expect]` is checked against.
+
+use crate::expect::{Outcome, SimOutcome};
+use crate::scenario::{DisturbanceSpec, PhysicsSpec, Scenario};
+use anyhow::Result;
+use biped_gait::Plan;
+use biped_model::Robot;
+use biped_sim::{Disturbance, GroundRegion, SimConfig, SimReport, SimRun};
+use nalgebra::Vector3;
+
+/// Loads the scenario's robot: its URDF, or the built-in one.
+pub fn robot_for(scenario: &Scenario) -> Result<Robot> {
+    match &scenario.urdf {
+        Some(p) => Ok(Robot::from_urdf_file(p)?),
+        None => Ok(Robot::thesis()),
+    }
+}
+
+/// The sim crate's configuration for a scenario's physics (defaults where unset).
+pub fn sim_config(p: &PhysicsSpec) -> SimConfig {
+    let mut c = SimConfig::default();
+    if let Some(mu) = p.friction {
+        c.friction = mu;
+    }
+    c.sole_friction = p.foot_friction;
+    if let Some(dt) = p.dt_s {
+        c.dt_s = dt;
+    }
+    if let Some(n) = p.solver_iterations {
+        c.solver_iterations = n;
+    }
+    if let Some(s) = p.settle_s {
+        c.settle_s = s;
+    }
+    if let Some(s) = p.after_s {
+        c.hold_s = s;
+    }
+    if let Some(kp) = p.kp_nm_per_rad {
+        c.gains.kp_nm_per_rad = kp;
+    }
+    if let Some(kd) = p.kd_nm_s_per_rad {
+        c.gains.kd_nm_s_per_rad = kd;
+    }
+    if let Some(t) = p.fall_tilt_rad {
+        c.fall_tilt_rad = t;
+    }
+    c.torso_mass_scale = p.torso_mass_scale;
+    c.ground_regions = p
+        .friction_regions
+        .iter()
+        .map(|&(x_min_m, x_max_m, friction)| GroundRegion { x_min_m, x_max_m, friction })
+        .collect();
+    c.disturbances = p
+        .disturbances
+        .iter()
+        .map(|d| match *d {
+            DisturbanceSpec::Impulse { t_s, impulse_n_s } => {
+                Disturbance::Impulse { t_s, impulse_n_s: Vector3::from(impulse_n_s) }
+            }
+            DisturbanceSpec::Force { t_s, duration_s, force_n } => {
+                Disturbance::Force { t_s, duration_s, force_n: Vector3::from(force_n) }
+            }
+        })
+        .collect();
+    c
+}
+
+/// The `[expect]` outcome of a plan and its run.
+pub fn outcome(plan: &Plan, report: Option<&SimReport>) -> Outcome {
+    Outcome {
+        statically_stable: plan.statically_stable(),
+        ik_ok: plan.ik_ok(),
+        limits_ok: plan.limits_ok(),
+        min_margin_mm: plan.min_margin_m() * 1e3,
+        sim: report.map(|r| SimOutcome {
+            fell: r.fell,
+            numerical_failure: r.numerical_failure,
+            distance_mm: r.distance_mm,
+            lateral_drift_mm: r.lateral_drift_mm,
+            max_tilt_deg: r.max_tilt_deg,
+            max_slip_mm: r.max_slip_mm.left.max(r.max_slip_mm.right),
+            prediction_held: r.prediction_held,
+        }),
+    }
+}
+
+/// Plans and simulates a scenario.
+pub fn run_scenario(scenario: &Scenario) -> Result<(Plan, SimRun)> {
+    let robot = robot_for(scenario)?;
+    let plan = biped_gait::plan(&robot, &scenario.plan).map_err(|e| anyhow::anyhow!("{}: {e}", scenario.source))?;
+    let cfg = sim_config(&scenario.physics);
+    let run = biped_sim::simulate(&robot, &plan, &cfg).map_err(|e| anyhow::anyhow!("{}: {e}", scenario.source))?;
+    Ok((plan, run))
+}

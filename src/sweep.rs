@@ -1,0 +1,778 @@
+//! Parameter sweeps: many variants of a base scenario, each planned and simulated,
+//! classified by prediction (static check) against outcome (physics).
+//!
+//! Rows are deterministic: a variant's row depends only on its parameters, never on
+//! the number of threads, the shard or the order of completion. Rows are streamed
+//! to `rows.csv` as variants finish (flushed one by one, so an interrupted sweep
+//! resumes where it stopped); `sweep.csv` (sorted by variant) and `sweep.json` are
+//! written at the end by [`finalize`], which `biped sweep merge` uses too, so a
+//! merged set of shards gives the same bytes as a single run.
+
+use crate::scenario::{GaitToml, PhysicsToml, ScenarioToml};
+use serde::{Deserialize, Serialize};
+use serde_json::{Value, json};
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// What can be wrong with a sweep.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum SweepError {
+    /// A `--grid` argument that is not `KEY=START:STOP:STEP` or `KEY=V1,V2,...`.
+    #[error("--grid `{spec}`: {problem}")]
+    Grid {
+        /// The argument as given.
+        spec: String,
+        /// What is wrong with it.
+        problem: String,
+    },
+    /// A `--shard` that is not `K/N` with 0 <= K < N.
+    #[error("shard `{spec}`: {problem}")]
+    Shard {
+        /// The value as given (or the environment variables).
+        spec: String,
+        /// What is wrong with it.
+        problem: String,
+    },
+    /// Reading or writing a sweep folder failed.
+    #[error("{path}: {message}")]
+    Io {
+        /// The file.
+        path: String,
+        /// What went wrong.
+        message: String,
+    },
+    /// Folders that do not belong to the same sweep, or an incomplete set.
+    #[error("{0}")]
+    Mismatch(String),
+}
+
+fn io_err(path: &Path, e: impl std::fmt::Display) -> SweepError {
+    SweepError::Io { path: path.display().to_string(), message: e.to_string() }
+}
+
+/// The keys a grid may vary: the scenario's parameters named as the plan's and
+/// simulate's flags with underscores, with the table they live in.
+pub const KEYS: &[(&str, &str)] = &[
+    ("step_height_mm", "gait"),
+    ("step_length_mm", "gait"),
+    ("lateral_shift_mm", "gait"),
+    ("lowering_mm", "gait"),
+    ("step_duration_s", "gait"),
+    ("steps", "gait"),
+    ("friction", "physics"),
+    ("torso_mass_scale", "physics"),
+    ("kp_nm_per_rad", "physics"),
+    ("kd_nm_s_per_rad", "physics"),
+    ("dt_ms", "physics"),
+];
+
+/// Most variants one sweep may have (a typo like `:0.0001` should not start a month of work).
+pub const MAX_VARIANTS: usize = 1_000_000;
+
+/// One axis of the grid.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Axis {
+    /// The key, e.g. `step_length_mm`.
+    pub key: String,
+    /// Its values, in order.
+    pub values: Vec<f64>,
+}
+
+fn number(spec: &str, what: &str, text: &str) -> Result<f64, SweepError> {
+    let v: f64 = text.trim().parse().map_err(|_| SweepError::Grid {
+        spec: spec.to_string(),
+        problem: format!("{what} `{text}` is not a number"),
+    })?;
+    if !v.is_finite() {
+        return Err(SweepError::Grid { spec: spec.to_string(), problem: format!("{what} `{text}` is not finite") });
+    }
+    Ok(v)
+}
+
+/// Rounds away the binary noise of `start + i * step` (12 significant digits).
+fn tidy(v: f64) -> f64 {
+    if v == 0.0 {
+        return 0.0;
+    }
+    let digits = 12 - v.abs().log10().ceil() as i32;
+    let scale = 10f64.powi(digits.clamp(-300, 300));
+    (v * scale).round() / scale
+}
+
+/// Parses `KEY=START:STOP:STEP` (STOP included when the steps land on it) or `KEY=V1,V2,...`.
+pub fn parse_axis(spec: &str) -> Result<Axis, SweepError> {
+    let err = |problem: String| SweepError::Grid { spec: spec.to_string(), problem };
+    let (key, rest) =
+        spec.split_once('=').ok_or_else(|| err("expected KEY=START:STOP:STEP or KEY=V1,V2,...".into()))?;
+    let key = key.trim();
+    if !KEYS.iter().any(|(k, _)| *k == key) {
+        let known: Vec<&str> = KEYS.iter().map(|(k, _)| *k).collect();
+        return Err(err(format!("unknown key `{key}`; expected one of {}", known.join(", "))));
+    }
+    let values = if rest.contains(':') {
+        let parts: Vec<&str> = rest.split(':').collect();
+        if parts.len() != 3 {
+            return Err(err("a range is START:STOP:STEP".into()));
+        }
+        let (start, stop, step) =
+            (number(spec, "START", parts[0])?, number(spec, "STOP", parts[1])?, number(spec, "STEP", parts[2])?);
+        if step <= 0.0 {
+            return Err(err(format!("STEP must be > 0, got {step}")));
+        }
+        if stop < start {
+            return Err(err(format!("empty range: STOP {stop} is below START {start}")));
+        }
+        let n = ((stop - start) / step + 1e-9).floor() as usize + 1;
+        if n > MAX_VARIANTS {
+            return Err(err(format!("{n} values: at most {MAX_VARIANTS}")));
+        }
+        (0..n).map(|i| tidy(start + i as f64 * step)).collect()
+    } else {
+        let values: Vec<f64> = rest.split(',').map(|t| number(spec, "value", t)).collect::<Result<_, _>>()?;
+        if values.is_empty() {
+            return Err(err("no values".into()));
+        }
+        values
+    };
+    if key == "steps" && values.iter().any(|v| v.fract() != 0.0 || *v < 1.0) {
+        return Err(err("steps must be whole numbers >= 1".into()));
+    }
+    Ok(Axis { key: key.to_string(), values })
+}
+
+/// The whole grid: the cartesian product of its axes, the first axis varying slowest.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Grid {
+    /// The axes, in the order given.
+    pub axes: Vec<Axis>,
+}
+
+impl Grid {
+    /// Parses every `--grid` argument; a key given twice is an error.
+    pub fn parse(specs: &[String]) -> Result<Grid, SweepError> {
+        if specs.is_empty() {
+            return Err(SweepError::Grid { spec: String::new(), problem: "give at least one --grid".into() });
+        }
+        let mut axes: Vec<Axis> = Vec::new();
+        for s in specs {
+            let a = parse_axis(s)?;
+            if axes.iter().any(|b| b.key == a.key) {
+                return Err(SweepError::Grid { spec: s.clone(), problem: format!("key `{}` given twice", a.key) });
+            }
+            axes.push(a);
+        }
+        let g = Grid { axes };
+        let n = g.axes.iter().try_fold(1usize, |acc, a| acc.checked_mul(a.values.len()));
+        match n {
+            Some(n) if n <= MAX_VARIANTS => Ok(g),
+            _ => Err(SweepError::Grid { spec: specs.join(" "), problem: format!("more than {MAX_VARIANTS} variants") }),
+        }
+    }
+
+    /// Number of variants.
+    pub fn len(&self) -> usize {
+        self.axes.iter().map(|a| a.values.len()).product()
+    }
+
+    /// Whether the grid is empty (never, for a parsed grid).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The values of variant `i`, one per axis.
+    pub fn variant(&self, mut i: usize) -> Vec<f64> {
+        let mut out = vec![0.0; self.axes.len()];
+        for (k, a) in self.axes.iter().enumerate().rev() {
+            out[k] = a.values[i % a.values.len()];
+            i /= a.values.len();
+        }
+        out
+    }
+
+    /// The base scenario with variant `i`'s values set.
+    pub fn apply(&self, base: &ScenarioToml, i: usize) -> ScenarioToml {
+        let mut s = base.clone();
+        let mut gait = GaitToml::default();
+        let mut physics = PhysicsToml::default();
+        for (axis, v) in self.axes.iter().zip(self.variant(i)) {
+            match axis.key.as_str() {
+                "step_height_mm" => gait.step_height_mm = Some(v),
+                "step_length_mm" => gait.step_length_mm = Some(v),
+                "lateral_shift_mm" => gait.lateral_shift_mm = Some(v),
+                "lowering_mm" => gait.lowering_mm = Some(v),
+                "step_duration_s" => gait.step_duration_s = Some(v),
+                "steps" => gait.steps = Some(v as i64),
+                "friction" => physics.friction = Some(v),
+                "torso_mass_scale" => physics.torso_mass_scale = Some(v),
+                "kp_nm_per_rad" => physics.kp_nm_per_rad = Some(v),
+                "kd_nm_s_per_rad" => physics.kd_nm_s_per_rad = Some(v),
+                "dt_ms" => physics.dt_ms = Some(v),
+                other => unreachable!("key `{other}` was validated against KEYS"),
+            }
+        }
+        s.gait.overlay(&gait);
+        s.physics.overlay(&physics);
+        s
+    }
+}
+
+/// Which part of a sweep this process runs: variants `i` with `i % count == index`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// 0-based index.
+    pub index: usize,
+    /// Number of shards.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole sweep.
+    pub const ALL: Shard = Shard { index: 0, count: 1 };
+
+    /// Parses `K/N` (0-based K).
+    pub fn parse(spec: &str) -> Result<Shard, SweepError> {
+        let err = |p: &str| SweepError::Shard { spec: spec.to_string(), problem: p.to_string() };
+        let (k, n) = spec.split_once('/').ok_or_else(|| err("expected K/N, e.g. 0/4 (K counts from 0)"))?;
+        let index: usize = k.trim().parse().map_err(|_| err("K is not a whole number"))?;
+        let count: usize = n.trim().parse().map_err(|_| err("N is not a whole number"))?;
+        if count == 0 || index >= count {
+            return Err(err("expected 0 <= K < N"));
+        }
+        Ok(Shard { index, count })
+    }
+
+    /// From the environment of a Slurm job array (`SLURM_ARRAY_TASK_ID`, minus
+    /// `SLURM_ARRAY_TASK_MIN` if set, over `SLURM_ARRAY_TASK_COUNT`) or a Kubernetes
+    /// indexed Job (`JOB_COMPLETION_INDEX` over `count`, which Kubernetes does not
+    /// export: give `--shard-count`). `None` when neither is set.
+    pub fn from_env(get: impl Fn(&str) -> Option<String>, count: Option<usize>) -> Result<Option<Shard>, SweepError> {
+        let num = |name: &str| -> Result<Option<usize>, SweepError> {
+            get(name)
+                .map(|v| {
+                    v.trim().parse::<usize>().map_err(|_| SweepError::Shard {
+                        spec: format!("{name}={v}"),
+                        problem: "not a whole number".into(),
+                    })
+                })
+                .transpose()
+        };
+        if let Some(id) = num("SLURM_ARRAY_TASK_ID")? {
+            let min = num("SLURM_ARRAY_TASK_MIN")?.unwrap_or(0);
+            let n = match num("SLURM_ARRAY_TASK_COUNT")?.or(count) {
+                Some(n) => n,
+                None => {
+                    return Err(SweepError::Shard {
+                        spec: format!("SLURM_ARRAY_TASK_ID={id}"),
+                        problem: "SLURM_ARRAY_TASK_COUNT is not set; give --shard-count".into(),
+                    });
+                }
+            };
+            return Shard::parse(&format!("{}/{n}", id.saturating_sub(min))).map(Some);
+        }
+        if let Some(idx) = num("JOB_COMPLETION_INDEX")? {
+            let Some(n) = count else {
+                return Err(SweepError::Shard {
+                    spec: format!("JOB_COMPLETION_INDEX={idx}"),
+                    problem: "a Kubernetes indexed Job needs --shard-count (the Job's completions)".into(),
+                });
+            };
+            return Shard::parse(&format!("{idx}/{n}")).map(Some);
+        }
+        Ok(None)
+    }
+
+    /// Whether variant `i` is this shard's.
+    pub fn owns(&self, i: usize) -> bool {
+        i % self.count == self.index
+    }
+}
+
+/// How a variant came out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Class {
+    /// Predicted statically stable, and the robot stayed upright.
+    PredictedStableUpright,
+    /// Predicted statically stable, but the robot fell: the static check misled.
+    PredictedStableFell,
+    /// Predicted unstable, but the robot stayed upright: the static check was conservative.
+    PredictedUnstableUpright,
+    /// Predicted unstable, and the robot fell.
+    PredictedUnstableFell,
+    /// No executable plan (IK failure or joint range): not simulated.
+    InfeasiblePlan,
+    /// The simulation blew up: no verdict.
+    NumericalFailure,
+}
+
+impl Class {
+    /// All classes, in report order.
+    pub const ALL: [Class; 6] = [
+        Class::PredictedStableUpright,
+        Class::PredictedStableFell,
+        Class::PredictedUnstableUpright,
+        Class::PredictedUnstableFell,
+        Class::InfeasiblePlan,
+        Class::NumericalFailure,
+    ];
+
+    /// The snake_case name used in the CSV.
+    pub fn name(self) -> &'static str {
+        match self {
+            Class::PredictedStableUpright => "predicted_stable_upright",
+            Class::PredictedStableFell => "predicted_stable_fell",
+            Class::PredictedUnstableUpright => "predicted_unstable_upright",
+            Class::PredictedUnstableFell => "predicted_unstable_fell",
+            Class::InfeasiblePlan => "infeasible_plan",
+            Class::NumericalFailure => "numerical_failure",
+        }
+    }
+
+    /// Parses a CSV name.
+    pub fn from_name(s: &str) -> Option<Class> {
+        Class::ALL.into_iter().find(|c| c.name() == s)
+    }
+
+    /// A colour for the maps (RGB).
+    pub fn rgb(self) -> (u8, u8, u8) {
+        match self {
+            Class::PredictedStableUpright => (46, 160, 67),
+            Class::PredictedStableFell => (214, 39, 40),
+            Class::PredictedUnstableUpright => (255, 190, 50),
+            Class::PredictedUnstableFell => (120, 60, 160),
+            Class::InfeasiblePlan => (150, 150, 150),
+            Class::NumericalFailure => (20, 20, 20),
+        }
+    }
+}
+
+/// What one variant gave: the plan's verdict and, if simulated, the physics'.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct VariantResult {
+    /// The plan is statically stable throughout.
+    pub predicted_statically_stable: bool,
+    /// The plan's smallest margin, mm.
+    pub predicted_min_margin_mm: f64,
+    /// Smallest stable_x over the plan.
+    pub min_stable_x: Option<f64>,
+    /// Smallest stable_y over the plan.
+    pub min_stable_y: Option<f64>,
+    /// Samples with an IK failure (either leg).
+    pub ik_violations: usize,
+    /// Joint-range violations (joint-samples).
+    pub range_violations: usize,
+    /// The physics' outcome; `None` when the plan was infeasible.
+    pub sim: Option<SimFields>,
+    /// Why the variant could not be run at all (bad parameters), if so.
+    pub error: Option<String>,
+}
+
+/// The physics columns of a row.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SimFields {
+    /// The robot fell.
+    pub fell: bool,
+    /// When, s.
+    pub fall_time_s: Option<f64>,
+    /// The simulation blew up.
+    pub numerical_failure: bool,
+    /// Torso forward travel, mm.
+    pub distance_mm: f64,
+    /// Largest torso tilt, deg.
+    pub max_tilt_deg: f64,
+    /// Largest slip of either foot, mm.
+    pub max_slip_mm: f64,
+    /// Smallest simulated margin, mm.
+    pub simulated_min_margin_mm: Option<f64>,
+    /// The static prediction held.
+    pub prediction_held: bool,
+}
+
+impl VariantResult {
+    /// The class of the row.
+    pub fn class(&self) -> Class {
+        let feasible = self.error.is_none() && self.ik_violations == 0 && self.range_violations == 0;
+        match &self.sim {
+            _ if !feasible => Class::InfeasiblePlan,
+            None => Class::InfeasiblePlan,
+            Some(s) if s.numerical_failure => Class::NumericalFailure,
+            Some(s) => match (self.predicted_statically_stable, s.fell) {
+                (true, false) => Class::PredictedStableUpright,
+                (true, true) => Class::PredictedStableFell,
+                (false, false) => Class::PredictedUnstableUpright,
+                (false, true) => Class::PredictedUnstableFell,
+            },
+        }
+    }
+}
+
+/// The result columns after the axis values, in order.
+pub const RESULT_COLUMNS: [&str; 16] = [
+    "predicted_statically_stable",
+    "predicted_min_margin_mm",
+    "min_stable_x",
+    "min_stable_y",
+    "ik_violations",
+    "range_violations",
+    "fell",
+    "fall_time_s",
+    "numerical_failure",
+    "distance_mm",
+    "max_tilt_deg",
+    "max_slip_mm",
+    "simulated_min_margin_mm",
+    "prediction_held",
+    "class",
+    "error",
+];
+
+/// The CSV header for a grid.
+pub fn header(grid: &Grid) -> Vec<String> {
+    let mut h = vec!["variant".to_string()];
+    h.extend(grid.axes.iter().map(|a| a.key.clone()));
+    h.extend(RESULT_COLUMNS.iter().map(|s| s.to_string()));
+    h
+}
+
+/// Fixed-precision formatting so rows compare byte for byte whatever the platform's shortest repr.
+fn num(v: f64) -> String {
+    if v.is_finite() { format!("{:.6}", v) } else { v.to_string() }
+}
+
+/// One CSV row.
+pub fn row(grid: &Grid, variant: usize, r: &VariantResult) -> Vec<String> {
+    let mut out = vec![variant.to_string()];
+    out.extend(grid.variant(variant).iter().map(|v| tidy(*v).to_string()));
+    let b = |x: bool| if x { "1".to_string() } else { "0".to_string() };
+    let o = |x: Option<f64>| x.map(num).unwrap_or_default();
+    out.push(b(r.predicted_statically_stable));
+    out.push(num(r.predicted_min_margin_mm));
+    out.push(o(r.min_stable_x));
+    out.push(o(r.min_stable_y));
+    out.push(r.ik_violations.to_string());
+    out.push(r.range_violations.to_string());
+    match &r.sim {
+        Some(s) => {
+            out.push(b(s.fell));
+            out.push(o(s.fall_time_s));
+            out.push(b(s.numerical_failure));
+            out.push(num(s.distance_mm));
+            out.push(num(s.max_tilt_deg));
+            out.push(num(s.max_slip_mm));
+            out.push(o(s.simulated_min_margin_mm));
+            out.push(b(s.prediction_held));
+        }
+        None => out.extend(std::iter::repeat_n(String::new(), 8)),
+    }
+    out.push(r.class().name().to_string());
+    out.push(r.error.clone().unwrap_or_default());
+    out
+}
+
+/// What identifies a sweep: the base scenario (as text) and the grid. Shards of the
+/// same sweep have the same spec; `sweep-spec.json` in each output folder holds it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepSpec {
+    /// Where the base scenario came from.
+    pub base_source: String,
+    /// The base scenario as TOML text.
+    pub base_toml: String,
+    /// The grid.
+    pub grid: Grid,
+}
+
+/// Output file names in a sweep folder.
+pub mod files {
+    /// The sweep's identity.
+    pub const SPEC: &str = "sweep-spec.json";
+    /// Rows as they finish.
+    pub const ROWS: &str = "rows.csv";
+    /// Rows sorted by variant: the result.
+    pub const CSV: &str = "sweep.csv";
+    /// Summary.
+    pub const JSON: &str = "sweep.json";
+}
+
+/// Prepares an output folder: writes the spec, or checks that the one already there is
+/// the same sweep; returns the variants already done (from `rows.csv`) for resuming.
+pub fn prepare(out: &Path, spec: &SweepSpec) -> Result<std::collections::BTreeSet<usize>, SweepError> {
+    std::fs::create_dir_all(out).map_err(|e| io_err(out, e))?;
+    let spec_path = out.join(files::SPEC);
+    let text = serde_json::to_string_pretty(spec).map_err(|e| io_err(&spec_path, e))? + "\n";
+    if spec_path.exists() {
+        let old = std::fs::read_to_string(&spec_path).map_err(|e| io_err(&spec_path, e))?;
+        let old: SweepSpec = serde_json::from_str(&old).map_err(|e| io_err(&spec_path, e))?;
+        if &old != spec {
+            return Err(SweepError::Mismatch(format!(
+                "{} holds a different sweep (other base scenario or grid); use another --out or delete it",
+                out.display()
+            )));
+        }
+    } else {
+        std::fs::write(&spec_path, text).map_err(|e| io_err(&spec_path, e))?;
+    }
+    let rows_path = out.join(files::ROWS);
+    let mut done = std::collections::BTreeSet::new();
+    if rows_path.exists() {
+        for r in read_rows(&rows_path, &spec.grid)? {
+            done.insert(r.0);
+        }
+    }
+    Ok(done)
+}
+
+/// Reads `rows.csv`: (variant, the row's fields). Checks the header; a truncated
+/// last line (an interrupted write) is dropped.
+pub fn read_rows(path: &Path, grid: &Grid) -> Result<Vec<(usize, Vec<String>)>, SweepError> {
+    let text = std::fs::read_to_string(path).map_err(|e| io_err(path, e))?;
+    let complete = if text.ends_with('\n') { &text[..] } else { &text[..text.rfind('\n').map_or(0, |i| i + 1)] };
+    let mut rdr = csv::ReaderBuilder::new().has_headers(true).from_reader(complete.as_bytes());
+    let want = header(grid);
+    let got: Vec<String> = rdr.headers().map_err(|e| io_err(path, e))?.iter().map(String::from).collect();
+    if got != want {
+        return Err(SweepError::Mismatch(format!(
+            "{}: columns {:?} do not match the sweep's {:?}",
+            path.display(),
+            got,
+            want
+        )));
+    }
+    let mut out = Vec::new();
+    for rec in rdr.records() {
+        let rec = rec.map_err(|e| io_err(path, e))?;
+        let v: usize = rec[0].parse().map_err(|_| io_err(path, format!("bad variant number `{}`", &rec[0])))?;
+        out.push((v, rec.iter().map(String::from).collect()));
+    }
+    Ok(out)
+}
+
+/// Opens `rows.csv` for appending (writing the header if new).
+pub fn open_rows(out: &Path, grid: &Grid) -> Result<csv::Writer<std::fs::File>, SweepError> {
+    let path = out.join(files::ROWS);
+    // Drop a truncated last line left by an interrupted run before appending.
+    if path.exists() {
+        let text = std::fs::read_to_string(&path).map_err(|e| io_err(&path, e))?;
+        if !text.is_empty() && !text.ends_with('\n') {
+            let keep = text.rfind('\n').map_or(0, |i| i + 1);
+            std::fs::write(&path, &text[..keep]).map_err(|e| io_err(&path, e))?;
+        }
+    }
+    let fresh = !path.exists() || std::fs::metadata(&path).map(|m| m.len() == 0).unwrap_or(true);
+    let file = std::fs::OpenOptions::new().create(true).append(true).open(&path).map_err(|e| io_err(&path, e))?;
+    let mut w = csv::WriterBuilder::new().has_headers(false).from_writer(file);
+    if fresh {
+        w.write_record(header(grid)).map_err(|e| io_err(&path, e))?;
+        w.flush().map_err(|e| io_err(&path, e))?;
+    }
+    Ok(w)
+}
+
+/// Joins the rows of one or more folders of the same sweep and writes `sweep.csv`,
+/// `sweep.json` (and returns the parsed rows for the pictures) into `out`.
+pub fn finalize(dirs: &[PathBuf], out: &Path) -> Result<(SweepSpec, Vec<Vec<String>>), SweepError> {
+    let mut spec: Option<SweepSpec> = None;
+    let mut rows: BTreeMap<usize, Vec<String>> = BTreeMap::new();
+    for d in dirs {
+        let p = d.join(files::SPEC);
+        let s: SweepSpec = serde_json::from_str(&std::fs::read_to_string(&p).map_err(|e| io_err(&p, e))?)
+            .map_err(|e| io_err(&p, e))?;
+        match &spec {
+            None => spec = Some(s),
+            Some(first) if *first != s => {
+                return Err(SweepError::Mismatch(format!(
+                    "{} belongs to a different sweep than {}",
+                    d.display(),
+                    dirs[0].display()
+                )));
+            }
+            _ => {}
+        }
+        let grid = &spec.as_ref().expect("set above").grid;
+        for (v, r) in read_rows(&d.join(files::ROWS), grid)? {
+            if let Some(old) = rows.insert(v, r.clone())
+                && old != r
+            {
+                return Err(SweepError::Mismatch(format!("variant {v} has two different rows (in {})", d.display())));
+            }
+        }
+    }
+    let spec = spec.ok_or_else(|| SweepError::Mismatch("no sweep folders given".into()))?;
+    let n = spec.grid.len();
+    let missing: Vec<usize> = (0..n).filter(|v| !rows.contains_key(v)).collect();
+    if !missing.is_empty() {
+        return Err(SweepError::Mismatch(format!(
+            "{} of {n} variants are missing (first: {:?}); run the missing shards or resume the sweep",
+            missing.len(),
+            &missing[..missing.len().min(5)]
+        )));
+    }
+    std::fs::create_dir_all(out).map_err(|e| io_err(out, e))?;
+    let csv_path = out.join(files::CSV);
+    let mut w = csv::Writer::from_path(&csv_path).map_err(|e| io_err(&csv_path, e))?;
+    w.write_record(header(&spec.grid)).map_err(|e| io_err(&csv_path, e))?;
+    for r in rows.values() {
+        w.write_record(r).map_err(|e| io_err(&csv_path, e))?;
+    }
+    w.flush().map_err(|e| io_err(&csv_path, e))?;
+    let rows: Vec<Vec<String>> = rows.into_values().collect();
+    let summary = summary_json(&spec, &rows);
+    let json_path = out.join(files::JSON);
+    std::fs::write(&json_path, serde_json::to_string_pretty(&summary).map_err(|e| io_err(&json_path, e))? + "\n")
+        .map_err(|e| io_err(&json_path, e))?;
+    Ok((spec, rows))
+}
+
+/// Column index of `name` in a row of this grid.
+pub fn column(grid: &Grid, name: &str) -> usize {
+    header(grid).iter().position(|h| h == name).expect("known column")
+}
+
+/// The summary: the grid, the confusion matrix, and per axis where the class changes.
+pub fn summary_json(spec: &SweepSpec, rows: &[Vec<String>]) -> Value {
+    let g = &spec.grid;
+    let ci = column(g, "class");
+    let class_of = |r: &Vec<String>| Class::from_name(&r[ci]).expect("rows were written by this program");
+    let mut counts: BTreeMap<Class, usize> = BTreeMap::new();
+    for r in rows {
+        *counts.entry(class_of(r)).or_default() += 1;
+    }
+    let c = |k: Class| counts.get(&k).copied().unwrap_or(0);
+    let confusion = json!({
+        "predicted_stable": {"upright": c(Class::PredictedStableUpright), "fell": c(Class::PredictedStableFell)},
+        "predicted_unstable": {"upright": c(Class::PredictedUnstableUpright), "fell": c(Class::PredictedUnstableFell)},
+        "infeasible_plan": c(Class::InfeasiblePlan),
+        "numerical_failure": c(Class::NumericalFailure),
+    });
+    // Boundaries: along each axis, with the other axes fixed, where the class changes.
+    let mut boundaries = Vec::new();
+    for (k, axis) in g.axes.iter().enumerate() {
+        let stride: usize = g.axes[k + 1..].iter().map(|a| a.values.len()).product();
+        let len = axis.values.len();
+        let mut changes = Vec::new();
+        for base in 0..g.len() {
+            if !(base / stride).is_multiple_of(len) {
+                continue;
+            }
+            for j in 0..len.saturating_sub(1) {
+                let (a, b) = (base + j * stride, base + (j + 1) * stride);
+                let (ca, cb) = (class_of(&rows[a]), class_of(&rows[b]));
+                if ca != cb {
+                    let others: BTreeMap<&str, f64> = g
+                        .axes
+                        .iter()
+                        .enumerate()
+                        .filter(|(m, _)| *m != k)
+                        .map(|(m, ax)| (ax.key.as_str(), g.variant(a)[m]))
+                        .collect();
+                    changes.push(json!({
+                        "between": [axis.values[j], axis.values[j + 1]],
+                        "from": ca.name(),
+                        "to": cb.name(),
+                        "others": others,
+                    }));
+                }
+            }
+        }
+        boundaries.push(json!({"axis": axis.key, "changes": changes}));
+    }
+    let mut text = String::new();
+    for a in &g.axes {
+        let _ = write!(text, "{} x{} ", a.key, a.values.len());
+    }
+    json!({
+        "base": spec.base_source,
+        "grid": g.axes.iter().map(|a| json!({"key": a.key, "values": a.values})).collect::<Vec<_>>(),
+        "variants": rows.len(),
+        "classes": Class::ALL.iter().map(|k| (k.name().to_string(), json!(c(*k)))).collect::<serde_json::Map<_, _>>(),
+        "confusion_matrix": confusion,
+        "boundaries": boundaries,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_include_the_stop_and_lose_binary_noise() {
+        let a = parse_axis("step_length_mm=10:30:10").unwrap();
+        assert_eq!(a.values, vec![10.0, 20.0, 30.0]);
+        let b = parse_axis("step_duration_s=0.1:0.3:0.1").unwrap();
+        assert_eq!(b.values, vec![0.1, 0.2, 0.3]);
+        let c = parse_axis("friction=0.05,0.2,0.8").unwrap();
+        assert_eq!(c.values, vec![0.05, 0.2, 0.8]);
+    }
+
+    #[test]
+    fn bad_grids_say_what_is_wrong() {
+        for (spec, needle) in [
+            ("step_lenght_mm=1:2:1", "unknown key `step_lenght_mm`"),
+            ("step_length_mm=30:10:5", "empty range"),
+            ("step_length_mm=10:30:0", "STEP must be > 0"),
+            ("step_length_mm=10:abc:5", "`abc` is not a number"),
+            ("step_length_mm", "expected KEY="),
+            ("friction=0.1,,0.2", "is not a number"),
+            ("steps=1.5,2", "whole numbers"),
+        ] {
+            let e = parse_axis(spec).unwrap_err().to_string();
+            assert!(e.contains(needle), "`{spec}` gave `{e}`");
+        }
+        let e = Grid::parse(&["friction=1".into(), "friction=2".into()]).unwrap_err().to_string();
+        assert!(e.contains("twice"));
+    }
+
+    #[test]
+    fn variants_enumerate_the_product_first_axis_slowest() {
+        let g = Grid::parse(&["step_length_mm=10,20".into(), "friction=0.1,0.2,0.3".into()]).unwrap();
+        assert_eq!(g.len(), 6);
+        assert_eq!(g.variant(0), vec![10.0, 0.1]);
+        assert_eq!(g.variant(2), vec![10.0, 0.3]);
+        assert_eq!(g.variant(3), vec![20.0, 0.1]);
+        let s = g.apply(&ScenarioToml::default(), 4);
+        assert_eq!(s.gait.step_length_mm, Some(20.0));
+        assert_eq!(s.physics.friction, Some(0.2));
+    }
+
+    #[test]
+    fn shards_partition_the_variants() {
+        let shards: Vec<Shard> = (0..3).map(|k| Shard::parse(&format!("{k}/3")).unwrap()).collect();
+        for i in 0..20 {
+            assert_eq!(shards.iter().filter(|s| s.owns(i)).count(), 1);
+        }
+        assert!(Shard::parse("3/3").is_err() && Shard::parse("1").is_err() && Shard::parse("0/0").is_err());
+    }
+
+    #[test]
+    fn shard_from_slurm_and_kubernetes_environments() {
+        let env = |pairs: &'static [(&'static str, &'static str)]| {
+            move |k: &str| pairs.iter().find(|(n, _)| *n == k).map(|(_, v)| v.to_string())
+        };
+        let s = Shard::from_env(
+            env(&[("SLURM_ARRAY_TASK_ID", "5"), ("SLURM_ARRAY_TASK_MIN", "1"), ("SLURM_ARRAY_TASK_COUNT", "8")]),
+            None,
+        )
+        .unwrap()
+        .unwrap();
+        assert_eq!(s, Shard { index: 4, count: 8 });
+        let k = Shard::from_env(env(&[("JOB_COMPLETION_INDEX", "2")]), Some(4)).unwrap().unwrap();
+        assert_eq!(k, Shard { index: 2, count: 4 });
+        assert!(Shard::from_env(env(&[("JOB_COMPLETION_INDEX", "2")]), None).is_err());
+        assert_eq!(Shard::from_env(env(&[]), None).unwrap(), None);
+    }
+
+    #[test]
+    fn classes_follow_prediction_and_outcome() {
+        let mut r =
+            VariantResult { predicted_statically_stable: true, sim: Some(SimFields::default()), ..Default::default() };
+        assert_eq!(r.class(), Class::PredictedStableUpright);
+        r.sim.as_mut().unwrap().fell = true;
+        assert_eq!(r.class(), Class::PredictedStableFell);
+        r.sim.as_mut().unwrap().numerical_failure = true;
+        assert_eq!(r.class(), Class::NumericalFailure);
+        r.ik_violations = 1;
+        assert_eq!(r.class(), Class::InfeasiblePlan);
+    }
+}
