@@ -5,7 +5,9 @@
 
 mod model_cmd;
 mod plan_cmd;
+mod record_cmd;
 mod sim_cmd;
+mod sweep_cmd;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -96,6 +98,8 @@ enum Command {
         /// Print the plan summary (plan.json) instead of a table.
         #[arg(long)]
         json: bool,
+        #[command(flatten)]
+        record: record_cmd::RecordArgs,
     },
     /// Plan and simulate a walk in physics (rapier3d); report.json and sim.csv in --out.
     #[command(after_help = "Exit codes: 0 simulated and the scenario's [expect] holds; 2 bad input; \
@@ -111,7 +115,12 @@ enum Command {
         /// Print report.json instead of the summary table.
         #[arg(long)]
         json: bool,
+        #[command(flatten)]
+        record: record_cmd::RecordArgs,
     },
+    /// Plan and simulate every combination of a parameter grid; sweep.csv, sweep.json and maps in --out.
+    #[command(after_help = sweep_cmd::AFTER_HELP)]
+    Sweep(sweep_cmd::SweepCmd),
     /// Print the URDF generated from the thesis tables (the source of assets/fellmann_biped.urdf).
     Urdf,
 }
@@ -122,17 +131,18 @@ fn main() -> ExitCode {
         None => sim_cmd::simulate(
             &plan_cmd::GaitArgs::default(),
             &sim_cmd::PhysicsArgs::default(),
-            &sim_cmd::SimOptions { out: PathBuf::from("out/sim"), json: false },
+            &sim_cmd::SimOptions { out: PathBuf::from("out/sim"), json: false, record: Default::default() },
         ),
-        Some(Command::Simulate { gait, physics, out, json }) => {
-            sim_cmd::simulate(&gait, &physics, &sim_cmd::SimOptions { out, json })
+        Some(Command::Simulate { gait, physics, out, json, record }) => {
+            sim_cmd::simulate(&gait, &physics, &sim_cmd::SimOptions { out, json, record })
         }
+        Some(Command::Sweep(cmd)) => sweep_cmd::sweep(&cmd),
         Some(Command::Model { robot }) => model_cmd::model(&robot),
         Some(Command::Fk { leg, deg, robot }) => model_cmd::fk(&leg, &deg, &robot),
         Some(Command::Ik { leg, target, seed_deg, knee, robot }) => {
             model_cmd::ik(&leg, &target, seed_deg.as_deref(), &knee, &robot)
         }
-        Some(Command::Plan { gait, out, export_servo, servo_ids, no_plots, json }) => plan_cmd::plan(
+        Some(Command::Plan { gait, out, export_servo, servo_ids, no_plots, json, record }) => plan_cmd::plan(
             &gait,
             &plan_cmd::PlanOptions {
                 out: &out,
@@ -140,6 +150,7 @@ fn main() -> ExitCode {
                 servo_ids: &servo_ids,
                 json,
                 plots: !no_plots,
+                record: &record,
             },
         ),
         Some(Command::Urdf) => {

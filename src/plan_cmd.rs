@@ -100,6 +100,8 @@ pub struct PlanOptions<'a> {
     pub servo_ids: &'a str,
     pub json: bool,
     pub plots: bool,
+    /// The Rerun recording to write, if any.
+    pub record: &'a crate::record_cmd::RecordArgs,
 }
 
 /// Runs the planner and writes its outputs; returns the plan for callers that go on.

@@ -68,6 +68,8 @@ pub struct SimOptions {
     pub out: PathBuf,
     /// Print report.json instead of the table.
     pub json: bool,
+    /// The Rerun recording to write, if any.
+    pub record: crate::record_cmd::RecordArgs,
 }
 
 /// `biped simulate`.

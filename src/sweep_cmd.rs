@@ -1,0 +1,282 @@
+//! `biped sweep`: a parameter grid, every variant planned and simulated, classified
+//! by prediction (static check) against outcome (physics); and `biped sweep merge`.
+
+use crate::sim_cmd::THESIS_WALK_TOML;
+use anyhow::{Context, Result, bail};
+use biped::runner::{robot_for, sim_config};
+use biped::scenario::{Scenario, ScenarioToml};
+use biped::sweep::{self, Class, Grid, Shard, SimFields, SweepSpec, VariantResult};
+use biped::{sweep_plots, sweep_run};
+use biped_gait::ViolationKind;
+use biped_model::Robot;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// The text after `biped sweep --help`.
+pub const AFTER_HELP: &str = "\
+Grid keys: step_height_mm, step_length_mm, lateral_shift_mm, lowering_mm, step_duration_s, steps,
+friction, torso_mass_scale, kp_nm_per_rad, kd_nm_s_per_rad, dt_ms (the physics step).
+  --grid step_length_mm=20:80:10     START:STOP:STEP, STOP included
+  --grid friction=0.1,0.3,0.8        a list
+
+Rows go to DIR/rows.csv as variants finish; a sweep run again with the same --out skips the
+variants already there. At the end DIR/sweep.csv (one row per variant, sorted), DIR/sweep.json
+(grid, confusion matrix, boundaries) and PNG maps are written.
+
+Shards: `--shard K/N` runs variants i with i % N == K (K from 0) and writes only rows.csv;
+`biped sweep merge DIR... --out DIR` joins them into the files a single run writes.
+Without --shard, SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT (Slurm job array) or
+JOB_COMPLETION_INDEX with --shard-count (Kubernetes indexed Job) choose the shard.
+
+Exit codes: 0 done; 2 bad input (grid, scenario, shard, a folder of another sweep).";
+
+/// `biped sweep [run flags] | biped sweep merge …`.
+#[derive(clap::Args, Debug)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub struct SweepCmd {
+    #[command(subcommand)]
+    action: Option<SweepAction>,
+    #[command(flatten)]
+    run: SweepArgs,
+}
+
+#[derive(clap::Subcommand, Debug)]
+enum SweepAction {
+    /// Join the outputs of shards of one sweep into sweep.csv, sweep.json and the maps.
+    Merge {
+        /// The shards' output folders.
+        #[arg(required = true, value_name = "DIR")]
+        dirs: Vec<PathBuf>,
+        /// Where to write the joined files.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        #[command(flatten)]
+        plots: PlotArgs,
+    },
+}
+
+/// Which pictures to draw.
+#[derive(clap::Args, Debug, Clone, Default)]
+struct PlotArgs {
+    /// A class map over two grid axes, `X_KEY,Y_KEY` (repeatable) [default: the first two axes].
+    #[arg(long, value_name = "X,Y")]
+    map: Vec<String>,
+    /// Skip the PNG pictures.
+    #[arg(long)]
+    no_plots: bool,
+}
+
+/// Flags of a sweep run.
+#[derive(clap::Args, Debug, Clone)]
+struct SweepArgs {
+    /// Base scenario (TOML) that the grid varies [default: the thesis walk].
+    #[arg(long, value_name = "BASE.toml")]
+    scenario: Option<PathBuf>,
+    /// A grid axis, `KEY=START:STOP:STEP` or `KEY=V1,V2,...` (repeatable; see below).
+    #[arg(long, value_name = "KEY=RANGE", required = true, allow_hyphen_values = true)]
+    grid: Vec<String>,
+    /// Threads [default: all cores].
+    #[arg(long, value_name = "N")]
+    jobs: Option<usize>,
+    /// Run only shard K of N (K from 0): variants i with i % N == K.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
+    /// Number of shards when the shard index comes from JOB_COMPLETION_INDEX (Kubernetes).
+    #[arg(long, value_name = "N")]
+    shard_count: Option<usize>,
+    /// Output folder.
+    #[arg(long, default_value = "out/sweep", value_name = "DIR")]
+    out: PathBuf,
+    #[command(flatten)]
+    plots: PlotArgs,
+}
+
+/// `biped sweep`.
+pub fn sweep(cmd: &SweepCmd) -> Result<ExitCode> {
+    match &cmd.action {
+        Some(SweepAction::Merge { dirs, out, plots }) => {
+            let (spec, rows) = sweep::finalize(dirs, out)?;
+            report(&spec, &rows, out, plots)?;
+            Ok(ExitCode::SUCCESS)
+        }
+        None => run(&cmd.run),
+    }
+}
+
+/// The base scenario: its file's text and where it came from, parsed.
+fn base(args: &SweepArgs) -> Result<(String, String, Option<PathBuf>, ScenarioToml)> {
+    let (source, text, dir) = match &args.scenario {
+        Some(p) => (
+            p.display().to_string(),
+            std::fs::read_to_string(p).with_context(|| format!("cannot read scenario {}", p.display()))?,
+            p.parent().map(Path::to_path_buf),
+        ),
+        None => ("scenarios/thesis-walk.toml (built in)".to_string(), THESIS_WALK_TOML.to_string(), None),
+    };
+    let toml = ScenarioToml::parse(&text, &source)?;
+    // The base must be valid on its own, so that a typo there is one error, not N.
+    Scenario::resolve(toml.clone(), &source, dir.as_deref())?;
+    Ok((source, text, dir, toml))
+}
+
+fn run(args: &SweepArgs) -> Result<ExitCode> {
+    // Everything that can be wrong with the input is checked before any work starts.
+    let grid = Grid::parse(&args.grid)?;
+    let (source, text, dir, toml) = base(args)?;
+    let shard = match &args.shard {
+        Some(s) => Shard::parse(s)?,
+        None => Shard::from_env(|k| std::env::var(k).ok(), args.shard_count)?.unwrap_or(Shard::ALL),
+    };
+    let jobs = match args.jobs {
+        Some(0) => bail!("--jobs 0: expected at least 1 thread"),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    for m in &args.plots.map {
+        map_axes(&grid, m)?;
+    }
+    // A value out of a parameter's range (friction -1, lowering 300 mm) is bad input,
+    // not an outcome: every variant's scenario is validated here, before any work.
+    for i in 0..grid.len() {
+        let values: Vec<String> =
+            grid.axes.iter().zip(grid.variant(i)).map(|(a, v)| format!("{}={v}", a.key)).collect();
+        let origin = format!("--grid variant {i} ({})", values.join(", "));
+        Scenario::resolve(grid.apply(&toml, i), &origin, dir.as_deref())?;
+    }
+    let robot = robot_for(&Scenario::resolve(toml.clone(), &source, dir.as_deref())?)?;
+    let spec = SweepSpec { base_source: source.clone(), base_toml: text, grid };
+    eprintln!(
+        "sweep: {} variants over {} (shard {}/{}), {jobs} threads, base {source}, out {}",
+        spec.grid.len(),
+        spec.grid.axes.iter().map(|a| format!("{} ({})", a.key, a.values.len())).collect::<Vec<_>>().join(" x "),
+        shard.index,
+        shard.count,
+        args.out.display()
+    );
+    let start = Instant::now();
+    let stats = sweep_run::run(&spec, &toml, shard, jobs, &args.out, |variant, i| {
+        run_variant(&robot, variant, &format!("{source} variant {i}"), dir.as_deref())
+    })?;
+    let wall = start.elapsed().as_secs_f64();
+    eprintln!(
+        "sweep: ran {} variants in {wall:.1} s ({:.1} variants/min), {} already done",
+        stats.ran,
+        if wall > 0.0 { stats.ran as f64 / wall * 60.0 } else { 0.0 },
+        stats.skipped
+    );
+    if shard.count > 1 {
+        println!(
+            "shard {}/{} done: {} variants in {}/{}; join the shards with `biped sweep merge DIR... --out DIR`",
+            shard.index,
+            shard.count,
+            stats.owned,
+            args.out.display(),
+            sweep::files::ROWS
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    let (spec, rows) = sweep::finalize(std::slice::from_ref(&args.out), &args.out)?;
+    report(&spec, &rows, &args.out, &args.plots)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Plans and simulates one variant. Deterministic in its input: no clock, no
+/// thread identity reaches the result.
+fn run_variant(robot: &Robot, toml: &ScenarioToml, origin: &str, dir: Option<&Path>) -> VariantResult {
+    let failed = |e: String| VariantResult { error: Some(e), ..Default::default() };
+    let scenario = match Scenario::resolve(toml.clone(), origin, dir) {
+        Ok(s) => s,
+        Err(e) => return failed(e.to_string()),
+    };
+    let plan = match biped_gait::plan(robot, &scenario.plan) {
+        Ok(p) => p,
+        Err(e) => return failed(format!("{origin}: {e}")),
+    };
+    let min = |f: fn(&biped_gait::Stability) -> Option<f64>| {
+        plan.samples.iter().filter_map(|s| f(&s.stability)).reduce(f64::min)
+    };
+    let mut r = VariantResult {
+        predicted_statically_stable: plan.statically_stable(),
+        predicted_min_margin_mm: plan.min_margin_m() * 1e3,
+        min_stable_x: min(|s| s.stable_x),
+        min_stable_y: min(|s| s.stable_y),
+        ik_violations: plan.violations.iter().filter(|v| matches!(v.kind, ViolationKind::Ik { .. })).count(),
+        range_violations: plan.violations.iter().filter(|v| matches!(v.kind, ViolationKind::JointRange { .. })).count(),
+        sim: None,
+        error: None,
+    };
+    if !plan.feasible() {
+        // IK failures or joint ranges: the robot cannot follow this plan; no physics.
+        return r;
+    }
+    match biped_sim::simulate(robot, &plan, &sim_config(&scenario.physics)) {
+        Ok(run) => {
+            let s = &run.report;
+            r.sim = Some(SimFields {
+                fell: s.fell,
+                fall_time_s: s.fall_time_s,
+                numerical_failure: s.numerical_failure,
+                distance_mm: s.distance_mm,
+                max_tilt_deg: s.max_tilt_deg,
+                max_slip_mm: s.max_slip_mm.left.max(s.max_slip_mm.right),
+                simulated_min_margin_mm: s.simulated_min_margin_mm,
+                prediction_held: s.prediction_held,
+            })
+        }
+        Err(e) => r.error = Some(format!("{origin}: {e}")),
+    }
+    r
+}
+
+/// The two axis keys of a `--map X,Y`, checked against the grid.
+fn map_axes<'a>(grid: &Grid, spec: &'a str) -> Result<(&'a str, &'a str)> {
+    let Some((x, y)) = spec.split_once(',') else {
+        bail!("--map `{spec}`: expected X_KEY,Y_KEY (two grid axes)");
+    };
+    let (x, y) = (x.trim(), y.trim());
+    for k in [x, y] {
+        if !grid.axes.iter().any(|a| a.key == k) {
+            bail!(
+                "--map `{spec}`: `{k}` is not an axis of this grid ({})",
+                grid.axes.iter().map(|a| a.key.as_str()).collect::<Vec<_>>().join(", ")
+            );
+        }
+    }
+    if x == y {
+        bail!("--map `{spec}`: the two axes must differ");
+    }
+    Ok((x, y))
+}
+
+/// Pictures and the printed summary of a finished sweep.
+fn report(spec: &SweepSpec, rows: &[Vec<String>], out: &Path, plots: &PlotArgs) -> Result<()> {
+    let grid = &spec.grid;
+    let mut written = vec![sweep::files::CSV.to_string(), sweep::files::JSON.to_string()];
+    if !plots.no_plots {
+        let maps: Vec<(String, String)> = if plots.map.is_empty() {
+            match grid.axes.as_slice() {
+                [a, b, ..] => vec![(a.key.clone(), b.key.clone())],
+                _ => vec![],
+            }
+        } else {
+            plots.map.iter().map(|m| map_axes(grid, m).map(|(x, y)| (x.to_string(), y.to_string()))).collect::<Result<_>>()?
+        };
+        for (x, y) in maps {
+            let name = format!("map_{x}_{y}.png");
+            sweep_plots::class_map(grid, rows, &x, &y, &out.join(&name))?;
+            written.push(name);
+        }
+        let name = "margin_vs_outcome.png".to_string();
+        sweep_plots::margin_vs_outcome(grid, rows, &out.join(&name))?;
+        written.push(name);
+    }
+    let ci = sweep::column(grid, "class");
+    println!("sweep over {} variants ({})", rows.len(), spec.base_source);
+    for class in Class::ALL {
+        let n = rows.iter().filter(|r| r[ci] == class.name()).count();
+        println!("  {:<32} {n:>6}", class.name());
+    }
+    println!("  wrote {} in {}", written.join(", "), out.display());
+    Ok(())
+}
