@@ -260,7 +260,11 @@ fn report(spec: &SweepSpec, rows: &[Vec<String>], out: &Path, plots: &PlotArgs) 
                 _ => vec![],
             }
         } else {
-            plots.map.iter().map(|m| map_axes(grid, m).map(|(x, y)| (x.to_string(), y.to_string()))).collect::<Result<_>>()?
+            plots
+                .map
+                .iter()
+                .map(|m| map_axes(grid, m).map(|(x, y)| (x.to_string(), y.to_string())))
+                .collect::<Result<_>>()?
         };
         for (x, y) in maps {
             let name = format!("map_{x}_{y}.png");

@@ -80,7 +80,15 @@ fn rows_do_not_depend_on_threads_shards_or_resuming() {
     ok(&sweep(&s1, &[], &[("SLURM_ARRAY_TASK_ID", "1"), ("SLURM_ARRAY_TASK_COUNT", "2")]));
     assert_eq!(read(&s1.join("rows.csv")).lines().count(), 1 + 3, "shard 1/2 of 6 owns 3 variants");
     ok(&biped(
-        &["sweep", "merge", s0.to_str().unwrap(), s1.to_str().unwrap(), "--out", merged.to_str().unwrap(), "--no-plots"],
+        &[
+            "sweep",
+            "merge",
+            s0.to_str().unwrap(),
+            s1.to_str().unwrap(),
+            "--out",
+            merged.to_str().unwrap(),
+            "--no-plots",
+        ],
         &[],
     ));
     assert_eq!(csv1, read(&merged.join("sweep.csv")), "merged shards differ from a single run");
@@ -185,11 +193,18 @@ fn merging_incomplete_or_foreign_shards_is_an_error() {
     ok(&sweep(&a, &["--shard", "0/2"], &[]));
     let o = biped(&["sweep", "merge", a.to_str().unwrap(), "--out", dir("foreign_m").to_str().unwrap()], &[]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("3 of 6 variants are missing"), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("3 of 6 variants are missing"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let base = base();
     let args = ["sweep", "--scenario", base.to_str().unwrap(), "--grid", "friction=0.8", "--out", b.to_str().unwrap()];
     ok(&biped(&args, &[]));
-    let o = biped(&["sweep", "merge", a.to_str().unwrap(), b.to_str().unwrap(), "--out", dir("foreign_m2").to_str().unwrap()], &[]);
+    let o = biped(
+        &["sweep", "merge", a.to_str().unwrap(), b.to_str().unwrap(), "--out", dir("foreign_m2").to_str().unwrap()],
+        &[],
+    );
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("different sweep"), "{}", String::from_utf8_lossy(&o.stderr));
     // Running another grid into a folder that holds a sweep is refused too.
