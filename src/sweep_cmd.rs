@@ -70,11 +70,14 @@ struct PlotArgs {
 /// Flags of a sweep run.
 #[derive(clap::Args, Debug, Clone)]
 struct SweepArgs {
-    /// Base scenario (TOML) that the grid varies [default: the thesis walk].
+    /// A sweep file (TOML: `base`, `grid`, `maps`; see scenarios/sweeps/); flags add to it.
+    #[arg(long, value_name = "SWEEP.toml")]
+    sweep: Option<PathBuf>,
+    /// Base scenario (TOML) that the grid varies [default: the sweep file's `base`, else the thesis walk].
     #[arg(long, value_name = "BASE.toml")]
     scenario: Option<PathBuf>,
     /// A grid axis, `KEY=START:STOP:STEP` or `KEY=V1,V2,...` (repeatable; see below).
-    #[arg(long, value_name = "KEY=RANGE", required = true, allow_hyphen_values = true)]
+    #[arg(long, value_name = "KEY=RANGE", required_unless_present = "sweep", allow_hyphen_values = true)]
     grid: Vec<String>,
     /// Threads [default: all cores].
     #[arg(long, value_name = "N")]
@@ -104,6 +107,47 @@ pub fn sweep(cmd: &SweepCmd) -> Result<ExitCode> {
     }
 }
 
+/// A sweep file: a base scenario, grid axes and maps, so that a sweep that answers a
+/// question is kept in the repository (scenarios/sweeps/) and rerun with one command.
+#[derive(Debug, Default, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SweepFile {
+    /// What the sweep asks.
+    name: Option<String>,
+    /// In words.
+    description: Option<String>,
+    /// The base scenario, relative to the sweep file [default: the thesis walk].
+    base: Option<PathBuf>,
+    /// Grid axes, as `--grid` takes them.
+    grid: Vec<String>,
+    /// Maps, as `--map` takes them.
+    #[serde(default)]
+    maps: Vec<String>,
+}
+
+/// The run's flags with a sweep file's contents merged in (flags add to the file).
+fn with_sweep_file(args: &SweepArgs) -> Result<SweepArgs> {
+    let Some(path) = &args.sweep else { return Ok(args.clone()) };
+    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read sweep file {}", path.display()))?;
+    let file: SweepFile = toml::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    if file.grid.is_empty() {
+        bail!("{}: `grid` is empty: expected at least one axis like \"step_length_mm=10:100:10\"", path.display());
+    }
+    eprintln!(
+        "sweep `{}` ({}): {}",
+        file.name.as_deref().unwrap_or("unnamed"),
+        path.display(),
+        file.description.as_deref().unwrap_or("")
+    );
+    let mut out = args.clone();
+    out.grid = file.grid.into_iter().chain(args.grid.iter().cloned()).collect();
+    out.plots.map = file.maps.into_iter().chain(args.plots.map.iter().cloned()).collect();
+    if out.scenario.is_none() {
+        out.scenario = file.base.map(|b| path.parent().unwrap_or(Path::new(".")).join(b));
+    }
+    Ok(out)
+}
+
 /// The base scenario: its file's text and where it came from, parsed.
 fn base(args: &SweepArgs) -> Result<(String, String, Option<PathBuf>, ScenarioToml)> {
     let (source, text, dir) = match &args.scenario {
@@ -122,6 +166,7 @@ fn base(args: &SweepArgs) -> Result<(String, String, Option<PathBuf>, ScenarioTo
 
 fn run(args: &SweepArgs) -> Result<ExitCode> {
     // Everything that can be wrong with the input is checked before any work starts.
+    let args = &with_sweep_file(args)?;
     let grid = Grid::parse(&args.grid)?;
     let (source, text, dir, toml) = base(args)?;
     let shard = match &args.shard {

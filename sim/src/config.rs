@@ -85,10 +85,11 @@ impl Disturbance {
 /// | field | default | why |
 /// |---|---|---|
 /// | `dt_s` | 1 ms | 20 physics steps per 20 ms plan sample; converged (halving it changes the walk by < 10 %, a test) |
-/// | `solver_iterations` | 2 | each is a substep (0.5 ms); see the crate docs' performance notes |
+/// | `solver_iterations` | 1 | each is a substep of `dt_s`; see the crate docs' speed notes |
+/// | `pgs_iterations` | 4 | converged: 20 change the walk by < 0.5 mm |
 /// | `length_unit_m` | 0.1 m | the size of a foot: 0.5 mm allowed error, 2 mm contact prediction |
 /// | `friction` | 0.8 | rubber-like sole on a hard floor |
-/// | `gains` | 88 N m/rad, 0.34 N m s/rad, URDF effort | a stiff DX-117 (see the crate docs) |
+/// | `gains` | 352 N m/rad, 0.34 N m s/rad, URDF effort | the DX-117's compliance: full torque at 0.586 deg error (see the crate docs) |
 /// | `settle_s` | 1 s | the contact springs and the servos come to rest in ~0.3 s |
 /// | `hold_s` | 0.5 s | after the last sample, holding the last pose: does it stay up? |
 /// | `start_clearance_m` | 0.1 mm | soles just above the ground at the start |

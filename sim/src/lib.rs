@@ -170,7 +170,8 @@
 //! The simulated COG leaves the polygon of the feet in contact by up to 26 mm
 //! (the plan keeps a 17.6 mm margin); the robot does not fall, and it keeps
 //! rocking in the hold. It is marginal: a 1 N s sideways push in single
-//! support, or a torso 30 % heavier than planned, makes it fall. The B-spline
+//! support, or a torso 15 % heavier than planned, makes it fall
+//! (`scenarios/heavy-torso.toml`). The B-spline
 //! plan, which never goes below ground height, rocks 1.4 deg at most and
 //! walks 83.8 mm.
 //!
