@@ -1,0 +1,136 @@
+//! `biped simulate` (and `biped` without arguments) as a user runs it: the report's
+//! fields, determinism, exit codes, errors.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn biped_in(cwd: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_biped")).current_dir(cwd).args(args).output().expect("run biped")
+}
+
+fn biped(args: &[&str]) -> Output {
+    biped_in(Path::new(env!("CARGO_MANIFEST_DIR")), args)
+}
+
+fn dir(name: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli_simulate").join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn text(o: &Output) -> String {
+    format!("stdout:\n{}\nstderr:\n{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+}
+
+fn report(out: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap()
+}
+
+/// The report without the fields that measure the machine, not the walk.
+fn without_timing(mut v: Value) -> Value {
+    for k in ["wall_time_s", "realtime_factor", "steps_per_wall_s"] {
+        v.as_object_mut().unwrap().remove(k).unwrap_or_else(|| panic!("report has no `{k}`"));
+    }
+    v
+}
+
+/// A short walk (2 steps of 1 s, short settle and hold): seconds to simulate.
+fn short() -> [&'static str; 4] {
+    ["--steps", "2", "--step-duration-s", "2"]
+}
+
+#[test]
+fn report_has_every_field_the_issue_names_and_runs_are_identical() {
+    let (a, b) = (dir("det_a"), dir("det_b"));
+    for d in [&a, &b] {
+        let mut args = vec!["simulate", "--out", d.to_str().unwrap()];
+        args.extend(short());
+        let o = biped(&args);
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    }
+    let r = report(&a);
+    for k in [
+        "fell",
+        "fall_time_s",
+        "numerical_failure",
+        "distance_mm",
+        "lateral_drift_mm",
+        "yaw_drift_deg",
+        "max_tilt_deg",
+        "max_slip_mm",
+        "predicted_statically_stable",
+        "predicted_min_margin_mm",
+        "simulated_min_margin_mm",
+        "prediction_held",
+        "first_disagreement_s",
+        "max_tracking_error_deg",
+        "torque_saturation_ratio",
+        "wall_time_s",
+        "sim_time_s",
+    ] {
+        assert!(r.get(k).is_some(), "report.json lacks `{k}`: {r:#}");
+    }
+    assert!(r["max_slip_mm"]["left"].is_number() && r["max_slip_mm"]["right"].is_number());
+    assert_eq!(r["fell"], false, "two slow thesis steps stay upright: {r:#}");
+    assert!(r["fall_time_s"].is_null());
+    assert!(r["sim_time_s"].as_f64().unwrap() > 2.0 * 2.0, "walk time of 2 steps of 2 s");
+    // One half step of l = 30 mm forward: 2 steps walk (2 - 1) x l.
+    let d = r["distance_mm"].as_f64().unwrap();
+    assert!((20.0..45.0).contains(&d), "distance {d} mm");
+    // Determinism: every field but the timing, and the time series byte for byte.
+    assert_eq!(without_timing(r), without_timing(report(&b)));
+    let (ca, cb) = (std::fs::read(a.join("sim.csv")).unwrap(), std::fs::read(b.join("sim.csv")).unwrap());
+    assert!(ca == cb, "sim.csv differs between two identical runs");
+    let header = String::from_utf8_lossy(&ca).lines().next().unwrap().to_string();
+    for col in ["t_s", "contact_l", "fn_l_n", "ft_l_n", "cop_x_mm", "slip_l_mm", "tilt_deg", "margin_mm", "margin_pred_mm"] {
+        assert!(header.split(',').any(|c| c == col), "sim.csv lacks `{col}`: {header}");
+    }
+}
+
+#[test]
+fn no_arguments_simulates_the_thesis_walk_and_prints_the_summary() {
+    let cwd = dir("noargs");
+    let o = biped_in(&cwd, &[]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    for want in ["thesis-walk", "fell", "distance walked", "prediction held", "real time", "expectations"] {
+        assert!(out.contains(want), "summary lacks `{want}`:\n{out}");
+    }
+    let r = report(&cwd.join("out/sim"));
+    assert_eq!(r["scenario"]["name"], "thesis-walk");
+    assert_eq!(r["expectations_hold"], true, "{:#}", r["expectations"]);
+}
+
+#[test]
+fn a_failed_expectation_is_exit_code_4() {
+    let d = dir("expect");
+    let scenario = d.join("wrong.toml");
+    // Two slow steps do not fall: expecting a fall must fail.
+    std::fs::write(&scenario, "name = \"wrong\"\n[gait]\nsteps = 2\n[expect]\nfell = true\n").unwrap();
+    let o = biped(&["simulate", scenario.to_str().unwrap(), "--out", d.join("out").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(4), "{}", text(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("FAIL"), "{}", text(&o));
+    assert_eq!(report(&d.join("out"))["expectations_hold"], false);
+}
+
+#[test]
+fn bad_input_is_exit_code_2_with_the_field_named() {
+    let d = dir("bad");
+    let cases: [(&[&str], &str); 4] = [
+        (&["simulate", "--friction", "-1"], "friction"),
+        (&["simulate", "--sim-dt-ms", "0"], "dt"),
+        (&["simulate", "no/such/scenario.toml"], "no/such/scenario.toml"),
+        (&["simulate", "--torso-mass-scale", "nan"], "torso_mass_scale"),
+    ];
+    for (args, want) in cases {
+        let mut a = args.to_vec();
+        a.extend(["--out", d.to_str().unwrap()]);
+        let o = biped(&a);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", text(&o));
+        assert!(err.contains(want), "{args:?}: expected `{want}` in: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}
