@@ -84,7 +84,9 @@ fn report_has_every_field_the_issue_names_and_runs_are_identical() {
     let (ca, cb) = (std::fs::read(a.join("sim.csv")).unwrap(), std::fs::read(b.join("sim.csv")).unwrap());
     assert!(ca == cb, "sim.csv differs between two identical runs");
     let header = String::from_utf8_lossy(&ca).lines().next().unwrap().to_string();
-    for col in ["t_s", "contact_l", "fn_l_n", "ft_l_n", "cop_x_mm", "slip_l_mm", "tilt_deg", "margin_mm", "margin_pred_mm"] {
+    for col in
+        ["t_s", "contact_l", "fn_l_n", "ft_l_n", "cop_x_mm", "slip_l_mm", "tilt_deg", "margin_mm", "margin_pred_mm"]
+    {
         assert!(header.split(',').any(|c| c == col), "sim.csv lacks `{col}`: {header}");
     }
 }
