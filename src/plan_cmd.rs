@@ -129,11 +129,15 @@ pub fn run(args: &GaitArgs, opts: &PlanOptions) -> Result<(Scenario, Robot, Plan
 
 /// `biped plan`: exit 0 when the plan has no violation, 3 when it was written with some.
 pub fn plan(args: &GaitArgs, opts: &PlanOptions) -> Result<ExitCode> {
-    let (scenario, _robot, plan) = run(args, opts)?;
+    let rrd = opts.record.target(opts.out, "plan.rrd")?;
+    let (scenario, robot, plan) = run(args, opts)?;
     if opts.json {
         println!("{}", serde_json::to_string_pretty(&plan_out::summary_json(&plan, &scenario))?);
     } else {
         print_summary(&scenario, &plan, opts.out);
+    }
+    if let Some(path) = rrd {
+        opts.record.finish(biped::record::record_plan(&robot, &plan, &scenario, &path), opts.json)?;
     }
     Ok(if plan.violations.is_empty() { ExitCode::SUCCESS } else { ExitCode::from(EXIT_INFEASIBLE) })
 }

@@ -82,7 +82,8 @@
 use crate::scenario::Scenario;
 use biped_gait::{Plan, Support};
 use biped_model::{LegJoints, Robot, Shape, Side};
-use nalgebra::{Isometry3, Point3};
+use biped_sim::{Phase, SimRun, SimSample};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion};
 use rerun::blueprint::{
     Blueprint, ContainerLike, Horizontal, Spatial3DView, StateTimelineView, Tabs, TextDocumentView, TextLogView,
     TimePanel, TimeSeriesView, Vertical,
@@ -111,6 +112,23 @@ pub const DEFAULT_LINK_COLOUR: [u8; 4] = [180, 180, 185, 255];
 
 /// Height above the ground at which ground markings (COG, polygon, paths) are drawn, m.
 pub const MARKING_LIFT_M: f64 = 0.001;
+
+/// Series colours of a leg's six joints, hip roll first (RGBA).
+const JOINT_COLOURS: [[u8; 4]; 6] = [
+    [31, 119, 180, 255],
+    [255, 127, 14, 255],
+    [44, 160, 44, 255],
+    [214, 39, 40, 255],
+    [148, 103, 189, 255],
+    [140, 86, 75, 255],
+];
+
+/// Series colours of the left and the right foot (RGBA).
+const FOOT_COLOURS: [[u8; 4]; 2] = [[66, 165, 245, 255], [255, 167, 38, 255]];
+
+/// The support lane's states and colours (which feet are down).
+const SUPPORT_STATES: &[(&str, [u8; 4])] =
+    &[("both", [120, 120, 120, 255]), ("left", FOOT_COLOURS[0]), ("right", FOOT_COLOURS[1])];
 
 /// What can go wrong while writing a recording.
 #[derive(Debug, Error)]
@@ -143,6 +161,9 @@ pub enum RecordError {
     /// There is nothing to record.
     #[error("the plan has no samples: nothing to record")]
     EmptyPlan,
+    /// The simulation recorded no sample.
+    #[error("the simulation run has no samples: nothing to record")]
+    EmptyRun,
 }
 
 /// Whose quantities an entity shows: the plan's prediction or the simulation.
@@ -273,6 +294,49 @@ pub mod paths {
     pub fn events(layer: Layer) -> EntityPath {
         join(&["events", layer.name()])
     }
+
+    /// Root of the torso attitude series.
+    pub const TORSO_DEG: &str = "plots/torso_deg";
+    /// Root of the per-foot slip series.
+    pub const SLIP_MM: &str = "plots/slip_mm";
+    /// Root of the per-foot normal force series.
+    pub const NORMAL_FORCE_N: &str = "plots/normal_force_n";
+    /// Root of the per-joint tracking error series.
+    pub const TRACKING_ERROR_DEG: &str = "plots/tracking_error_deg";
+    /// Root of the per-joint motor torque series.
+    pub const TORQUE_NM: &str = "plots/torque_nm";
+
+    /// `world/sim/contacts/{left|right}/{what}`: a simulated foot's contact
+    /// `points`, centre of pressure `cop` and normal `force` arrow.
+    pub fn contact(side: Side, what: &str) -> EntityPath {
+        join(&["world", "sim", "contacts", side.name(), what])
+    }
+
+    /// `world/sim/cop`: the centre of pressure of all the feet's ground contacts.
+    pub fn cop() -> EntityPath {
+        join(&["world", "sim", "cop"])
+    }
+
+    /// `plots/torso_deg/{roll|pitch}/{layer}`.
+    pub fn torso_deg(layer: Layer, axis: &str) -> EntityPath {
+        join(&["plots", "torso_deg", axis, layer.name()])
+    }
+
+    /// `{root}/{left|right}/sim`: a simulated per-foot series under `root`
+    /// ([`SLIP_MM`], [`NORMAL_FORCE_N`]).
+    pub fn per_foot(root: &str, side: Side) -> EntityPath {
+        let mut parts: Vec<&str> = root.split('/').collect();
+        parts.extend([side.name(), Layer::Sim.name()]);
+        join(&parts)
+    }
+
+    /// `{root}/{left|right}/{joint}/sim`: a simulated per-joint series under
+    /// `root` ([`TRACKING_ERROR_DEG`], [`TORQUE_NM`]).
+    pub fn per_joint(root: &str, side: Side, joint: &str) -> EntityPath {
+        let mut parts: Vec<&str> = root.split('/').collect();
+        parts.extend([side.name(), joint, Layer::Sim.name()]);
+        join(&parts)
+    }
 }
 
 /// How important an event is (a `TextLog` level).
@@ -329,6 +393,17 @@ impl Ground {
     }
 }
 
+/// How the SDK groups logged rows into chunks: no time-based flush (Rerun's
+/// default ticks every 200 ms, which makes the chunking depend on the machine's
+/// speed), one flush per 8 MiB of pending data and at [`Recorder::finish`].
+/// Fewer, larger chunks: a third of the file size and half the logging time
+/// of the default on a simulated walk.
+const BATCHER: rerun::log::ChunkBatcherConfig = rerun::log::ChunkBatcherConfig {
+    flush_tick: std::time::Duration::MAX,
+    flush_num_bytes: 8 * 1024 * 1024,
+    ..rerun::log::ChunkBatcherConfig::DEFAULT
+};
+
 /// Writes one `.rrd` file; the methods log this project's entities (see the module docs).
 ///
 /// Create it with [`Recorder::create`], set the time with [`Recorder::set_time_s`]
@@ -369,10 +444,20 @@ impl Recorder {
     /// Recording is forced on (the `RERUN=off` environment variable does not
     /// silently produce an empty file).
     pub fn create(path: &Path, recording_name: &str) -> Result<Recorder, RecordError> {
+        Recorder::create_with_blueprint(path, recording_name, default_blueprint())
+    }
+
+    /// As [`Recorder::create`], with another layout (e.g. [`sim_blueprint`]).
+    pub fn create_with_blueprint(
+        path: &Path,
+        recording_name: &str,
+        blueprint: Blueprint,
+    ) -> Result<Recorder, RecordError> {
         let rec = rerun::RecordingStreamBuilder::new(APPLICATION_ID)
             .enabled(true)
             .recording_name(recording_name)
-            .with_blueprint(default_blueprint())
+            .batcher_config(BATCHER)
+            .with_blueprint(blueprint)
             .save(path)
             .map_err(|e| RecordError::Create { path: path.display().to_string(), message: e.to_string() })?;
         // Wall-clock time would make every file different and says nothing about the walk.
@@ -390,9 +475,16 @@ impl Recorder {
         &self.path
     }
 
-    /// Sets the current time on the [`TIMELINE`] (`sim_time`), s.
+    /// Sets the current time on the [`TIMELINE`] (`sim_time`), s; negative
+    /// times (the settle before a simulated walk) included, rounded to the
+    /// nanosecond. (`RecordingStream::set_duration_secs` goes through
+    /// `std::time::Duration` and silently drops a negative time: the rows would
+    /// land on no timeline.)
     pub fn set_time_s(&self, t_s: f64) {
-        self.rec.set_duration_secs(TIMELINE, t_s);
+        let nanos = (t_s * 1e9).round();
+        // Durations beyond +-292 years do not exist here; saturate like Rerun's own columns.
+        let nanos = nanos.clamp(-9.2e18, 9.2e18) as i64;
+        self.rec.set_time(TIMELINE, rerun::TimeCell::from_duration_nanos(nanos));
     }
 
     fn log(&self, entity: impl Into<EntityPath>, what: &impl rerun::AsComponents) -> Result<(), RecordError> {
@@ -573,6 +665,40 @@ impl Recorder {
         Ok(())
     }
 
+    /// A simulated sample's ground contacts at the current time: per foot the
+    /// contact points, the centre of pressure and the normal force as a vertical
+    /// arrow from it ([`FORCE_ARROW_M_PER_N`]), and the centre of pressure of
+    /// both feet; a foot without load clears its entities.
+    pub fn log_contacts(&self, s: &SimSample) -> Result<(), RecordError> {
+        for (f, side) in Side::BOTH.into_iter().enumerate() {
+            let foot = &s.feet[f];
+            let colour = FOOT_COLOURS[f];
+            let points: Vec<[f32; 3]> = foot.contact_points_in_world.iter().map(f3).collect();
+            self.log(
+                paths::contact(side, "points"),
+                &Points3D::new(points).with_colors([colour]).with_radii([0.0015f32]),
+            )?;
+            let cop: Vec<[f32; 3]> = foot.cop_in_world.iter().map(f3).collect();
+            self.log(
+                paths::contact(side, "cop"),
+                &Points3D::new(cop.clone()).with_colors([colour]).with_radii([0.003f32]),
+            )?;
+            let arrow = [0.0, 0.0, (foot.normal_force_n * FORCE_ARROW_M_PER_N) as f32];
+            let label = format!("{side}: N {:.1} N, T {:.1} N", foot.normal_force_n, foot.tangential_force_n);
+            self.log(
+                paths::contact(side, "force"),
+                &Arrows3D::from_vectors(cop.iter().map(|_| arrow))
+                    .with_origins(cop.clone())
+                    .with_colors([colour])
+                    .with_radii([0.001f32])
+                    .with_labels(cop.iter().map(|_| label.clone()))
+                    .with_show_labels(false),
+            )?;
+        }
+        let cop: Vec<[f32; 3]> = s.cop_in_world.iter().map(f3).collect();
+        self.log(paths::cop(), &Points3D::new(cop).with_colors([SIMULATED]).with_radii([0.005f32]))
+    }
+
     /// Static foot paths (world points in time order), one line strip per foot.
     pub fn log_foot_paths(&self, layer: Layer, left: &[Point3<f64>], right: &[Point3<f64>]) -> Result<(), RecordError> {
         let mut colour = layer.colour();
@@ -639,10 +765,59 @@ impl Recorder {
     }
 }
 
-/// The layout every recording carries: the 3D view and the plots (see the module docs).
+/// The layout of a plan recording: the 3D view and the plots (see the module docs).
 pub fn default_blueprint() -> Blueprint {
+    let stability = TimeSeriesView::new("stable_x, stable_y (|v| <= 1 inside)").with_origin(paths::STABILITY);
+    let margin = TimeSeriesView::new("COG margin to the polygon edge (mm)").with_origin(paths::MARGIN_MM);
+    let right = Vertical::new([
+        ContainerLike::from(stability),
+        ContainerLike::from(margin),
+        per_leg_tabs(&[(paths::JOINTS_DEG, "joints (deg)")]),
+    ]);
+    layout("support and static stability", right)
+}
+
+/// The layout of a simulation recording: the 3D view (simulated robot, plan
+/// ghost, contacts), the state lanes and events, and the predicted-vs-simulated
+/// series in tabs (stability and margin; torso attitude, slip and foot loads;
+/// joints, tracking errors and torques per leg).
+pub fn sim_blueprint() -> Blueprint {
+    let series = |title: &str, origin: &str| ContainerLike::from(TimeSeriesView::new(title).with_origin(origin));
+    let right = Vertical::new([
+        ContainerLike::from(Tabs::new([
+            series("stable_x, stable_y (|v| <= 1 inside)", paths::STABILITY),
+            series("COG margin to the polygon edge (mm)", paths::MARGIN_MM),
+        ])),
+        ContainerLike::from(Tabs::new([
+            series("torso roll, pitch (deg)", paths::TORSO_DEG),
+            series("slip per foot (mm)", paths::SLIP_MM),
+            series("normal force per foot (N)", paths::NORMAL_FORCE_N),
+        ])),
+        per_leg_tabs(&[
+            (paths::JOINTS_DEG, "joints (deg)"),
+            (paths::TRACKING_ERROR_DEG, "tracking error (deg)"),
+            (paths::TORQUE_NM, "motor torque (N m)"),
+        ]),
+    ]);
+    layout("support, contact and agreement", right)
+}
+
+/// One tab per leg and per `(series root, title)`: `{root}/left`, `{root}/right`.
+fn per_leg_tabs(roots: &[(&str, &str)]) -> ContainerLike {
+    let views = roots.iter().flat_map(|(root, title)| {
+        Side::BOTH.map(|side| {
+            ContainerLike::from(
+                TimeSeriesView::new(format!("{} leg {title}", side.name())).with_origin(format!("{root}/{side}")),
+            )
+        })
+    });
+    ContainerLike::from(Tabs::new(views))
+}
+
+/// The 3D view with the state lanes, the scenario and the events on the left, `right` on the right.
+fn layout(states_title: &str, right: Vertical) -> Blueprint {
     let view3d = Spatial3DView::new("robot (world, Z up)").with_origin(paths::WORLD);
-    let states = StateTimelineView::new("support and static stability").with_origin(paths::STATES);
+    let states = StateTimelineView::new(states_title).with_origin(paths::STATES);
     let events = TextLogView::new("events").with_origin(paths::EVENTS);
     let doc = TextDocumentView::new("scenario").with_origin(paths::SCENARIO_DOC);
     let left = Vertical::new([
@@ -651,16 +826,6 @@ pub fn default_blueprint() -> Blueprint {
         ContainerLike::from(Tabs::new([ContainerLike::from(doc), ContainerLike::from(events)])),
     ])
     .with_row_shares([0.62f32, 0.13, 0.25]);
-    let stability = TimeSeriesView::new("stable_x, stable_y (|v| <= 1 inside)").with_origin(paths::STABILITY);
-    let margin = TimeSeriesView::new("COG margin to the polygon edge (mm)").with_origin(paths::MARGIN_MM);
-    let joints_left = TimeSeriesView::new("left leg joints (deg)").with_origin(format!("{}/left", paths::JOINTS_DEG));
-    let joints_right =
-        TimeSeriesView::new("right leg joints (deg)").with_origin(format!("{}/right", paths::JOINTS_DEG));
-    let right = Vertical::new([
-        ContainerLike::from(stability),
-        ContainerLike::from(margin),
-        ContainerLike::from(Tabs::new([ContainerLike::from(joints_left), ContainerLike::from(joints_right)])),
-    ]);
     Blueprint::new(
         Horizontal::new([ContainerLike::from(left), ContainerLike::from(right)]).with_column_shares([0.58f32, 0.42]),
     )
@@ -772,18 +937,11 @@ fn fmt_opt(v: Option<f64>, digits: usize) -> String {
     v.map(|x| format!("{x:.digits$}")).unwrap_or_else(|| "—".into())
 }
 
-/// The scenario, its parameters and the plan's verdicts as markdown: what the recording shows.
-pub fn plan_markdown(plan: &Plan, scenario: &Scenario) -> String {
+/// The plan's gait parameters as a markdown table (with its heading).
+fn gait_table_md(plan: &Plan) -> String {
     use std::fmt::Write as _;
     let p = &plan.config.params;
-    let mut md = String::new();
-    let _ = writeln!(md, "# {}\n", scenario.name);
-    if !scenario.description.is_empty() {
-        let _ = writeln!(md, "{}\n", scenario.description);
-    }
-    let _ =
-        writeln!(md, "Source: `{}`. The kinematic robot follows the planned joints (no physics).\n", scenario.source);
-    let _ = writeln!(md, "## Gait parameters\n\n| parameter | value |\n|---|---|");
+    let mut md = String::from("## Gait parameters\n\n| parameter | value |\n|---|---|\n");
     for (k, v) in [
         ("step height h", format!("{} mm", p.step_height_m * 1e3)),
         ("step length l", format!("{} mm", p.step_length_m * 1e3)),
@@ -797,6 +955,52 @@ pub fn plan_markdown(plan: &Plan, scenario: &Scenario) -> String {
     ] {
         let _ = writeln!(md, "| {k} | {v} |");
     }
+    md
+}
+
+/// The scenario's `[physics]` table as given, as a markdown TOML block (empty if there is none).
+fn physics_md(scenario: &Scenario, heading: &str) -> String {
+    let physics = toml::to_string(&scenario.physics_toml).unwrap_or_default();
+    if physics.trim().is_empty() { String::new() } else { format!("\n## {heading}\n\n```toml\n{physics}```\n") }
+}
+
+/// The scenario, its parameters and the plan's verdicts as markdown: what the recording shows.
+pub fn plan_markdown(plan: &Plan, scenario: &Scenario) -> String {
+    use std::fmt::Write as _;
+    let mut md = header_md(scenario, "The kinematic robot follows the planned joints (no physics).");
+    md.push_str(&gait_table_md(plan));
+    md.push_str(&plan_verdicts_md(plan));
+    md.push_str(&physics_md(scenario, "Physics settings (for the simulation)"));
+    let _ = writeln!(
+        md,
+        "\n## Reading the recording\n\n\
+         * Timeline `sim_time` (s). World Z-up, metres, ground z = 0.\n\
+         * Placement: the anchor (stance) foot is held fixed in the world, its sole on the ground; \
+           the anchor passes to the other foot when the schedule lifts it.\n\
+         * Blue = predicted (plan); red is reserved for the simulation.\n\
+         * {STABILITY_NOTE}"
+    );
+    md
+}
+
+/// What `stable_x`, `stable_y` and `margin_mm` mean, for the documents.
+const STABILITY_NOTE: &str = "`stable_x`, `stable_y`: the COG's normalised position on the polygon chords \
+    (|v| <= 1 inside); `margin_mm`: signed distance of the COG to the polygon edge (positive inside).";
+
+/// Title, description and source of the scenario, and `note` on what the robot shows.
+fn header_md(scenario: &Scenario, note: &str) -> String {
+    let mut md = format!("# {}\n\n", scenario.name);
+    if !scenario.description.is_empty() {
+        md.push_str(&format!("{}\n\n", scenario.description));
+    }
+    md.push_str(&format!("Source: `{}`. {note}\n\n", scenario.source));
+    md
+}
+
+/// The plan's verdicts, its per-phase stability table and its violations.
+fn plan_verdicts_md(plan: &Plan) -> String {
+    use std::fmt::Write as _;
+    let mut md = String::new();
     let t_end = plan.samples.last().map_or(0.0, |s| s.t_s);
     let _ = writeln!(md, "\n## Plan\n");
     let _ = writeln!(md, "* {} samples over {t_end:.3} s; {}", plan.samples.len(), plan.sampling_note);
@@ -843,20 +1047,6 @@ pub fn plan_markdown(plan: &Plan, scenario: &Scenario) -> String {
             iv.detail
         );
     }
-    let physics = toml::to_string(&scenario.physics_toml).unwrap_or_default();
-    if !physics.trim().is_empty() {
-        let _ = writeln!(md, "\n## Physics settings (for the simulation)\n\n```toml\n{}```", physics);
-    }
-    let _ = writeln!(
-        md,
-        "\n## Reading the recording\n\n\
-         * Timeline `sim_time` (s). World Z-up, metres, ground z = 0.\n\
-         * Placement: the anchor (stance) foot is held fixed in the world, its sole on the ground; \
-           the anchor passes to the other foot when the schedule lifts it.\n\
-         * Blue = predicted (plan); red is reserved for the simulation.\n\
-         * `stable_x`, `stable_y`: the COG's normalised position on the polygon chords (|v| <= 1 inside); \
-           `margin_mm`: signed distance of the COG to the polygon edge (positive inside)."
-    );
     md
 }
 
@@ -897,14 +1087,6 @@ pub fn record_plan(
     colour_y[3] = 150;
     rec.style_series(paths::stability(layer, "stable_y"), &format!("stable_y ({})", layer.label()), colour_y)?;
     rec.style_series(paths::margin_mm(layer), &format!("margin mm ({})", layer.label()), colour)?;
-    const JOINT_COLOURS: [[u8; 4]; 6] = [
-        [31, 119, 180, 255],
-        [255, 127, 14, 255],
-        [44, 160, 44, 255],
-        [214, 39, 40, 255],
-        [148, 103, 189, 255],
-        [140, 86, 75, 255],
-    ];
     for leg in robot.legs() {
         for (k, j) in leg.joints.iter().enumerate() {
             rec.style_series(
@@ -914,10 +1096,7 @@ pub fn record_plan(
             )?;
         }
     }
-    rec.style_states(
-        paths::state(layer, "support"),
-        &[("both", [120, 120, 120, 255]), ("left", [66, 165, 245, 255]), ("right", [255, 167, 38, 255])],
-    )?;
+    rec.style_states(paths::state(layer, "support"), SUPPORT_STATES)?;
     rec.style_states(
         paths::state(layer, "static"),
         &[("stable", [67, 160, 71, 255]), ("unstable", [229, 57, 53, 255])],
@@ -987,6 +1166,384 @@ pub fn record_plan(
     let t0 = plan.samples[0].t_s;
     let t1 = plan.samples[plan.samples.len() - 1].t_s;
     Ok(RecordingSummary { path: path.to_path_buf(), samples: plan.samples.len(), time_range_s: (t0, t1), bytes })
+}
+
+/// Length of a foot's normal-force arrow per newton, m (the 3 kg robot's weight, 30 N, is 60 mm).
+pub const FORCE_ARROW_M_PER_N: f64 = 0.002;
+
+/// World pose of UKKS from a simulated sample: the UKKS origin `torso_in_world`
+/// and `R = RotZ(yaw) RotY(pitch) RotX(roll)` from `torso_rpy_rad`.
+pub fn sim_world_from_ukks(s: &SimSample) -> Isometry3<f64> {
+    let [roll, pitch, yaw] = s.torso_rpy_rad;
+    Isometry3::from_parts(
+        Translation3::from(s.torso_in_world.coords),
+        UnitQuaternion::from_euler_angles(roll, pitch, yaw),
+    )
+}
+
+/// The measured joint angles of a simulated sample as the two legs' `LegJoints`.
+pub fn sim_leg_joints(s: &SimSample) -> [LegJoints; 2] {
+    [LegJoints::from_fn(|k, _| s.q_rad[k]), LegJoints::from_fn(|k, _| s.q_rad[6 + k])]
+}
+
+/// The plan as the simulation predicts it, in the world: per plan sample the
+/// UKKS origin of [`biped_sim::simulate::planned_ukks_origins`] (planted feet
+/// do not slip, the torso stays upright), anchored where the simulation
+/// anchored it, at the torso (UKKS origin) of the run's first walk sample
+/// (t = 0, the settle's end). `None` when the run has no walk sample (a fall or
+/// a blow-up in the settle).
+pub fn predicted_ukks_origins(robot: &Robot, plan: &Plan, run: &SimRun) -> Option<Vec<Point3<f64>>> {
+    let start = run.samples.iter().find(|s| s.phase == Phase::Walk)?.torso_in_world;
+    Some(biped_sim::simulate::planned_ukks_origins(robot, plan, start))
+}
+
+/// The plan sample at or before walk time `t_s` (the first before the plan, the last after it).
+fn plan_index_at(plan: &Plan, t_s: f64) -> usize {
+    plan.samples.partition_point(|s| s.t_s <= t_s + 1e-9).max(1) - 1
+}
+
+/// The scenario, its parameters, the simulation's verdicts and the plan's as markdown.
+pub fn sim_markdown(plan: &Plan, run: &SimRun, scenario: &Scenario) -> String {
+    use std::fmt::Write as _;
+    let r = &run.report;
+    let mut md = header_md(
+        scenario,
+        "The robot is the rapier3d simulation, posed from the measured torso pose and joint angles; \
+         the translucent ghost is the plan as predicted (planted feet, upright torso).",
+    );
+    md.push_str(&gait_table_md(plan));
+    md.push_str(&physics_md(scenario, "Physics settings"));
+    let yes = |b: bool| if b { "yes" } else { "no" };
+    let opt_s = |t: Option<f64>| t.map_or("—".to_string(), |t| format!("{t:.3} s"));
+    let _ = writeln!(md, "\n## Simulation\n\n| | |\n|---|---|");
+    for (k, v) in [
+        ("prediction held", format!("**{}**", yes(r.prediction_held))),
+        ("fell", format!("**{}**{}", yes(r.fell), r.fall_time_s.map_or(String::new(), |t| format!(" at {t:.3} s")))),
+        ("fall cause", r.fall_cause.clone().unwrap_or_else(|| "—".into())),
+        (
+            "numerical failure",
+            format!("**{}** {}", yes(r.numerical_failure), r.numerical_failure_message.as_deref().unwrap_or("")),
+        ),
+        (
+            "first disagreement",
+            format!("{} {}", opt_s(r.first_disagreement_s), r.first_disagreement.as_deref().unwrap_or("")),
+        ),
+        ("first tipping / scuffing", format!("{} / {}", opt_s(r.first_tip_s), opt_s(r.first_scuff_s))),
+        ("tipping / scuffing time", format!("{:.2} s / {:.2} s", r.tip_time_s, r.scuff_time_s)),
+        ("distance walked", format!("{:.1} mm (predicted {:.1} mm)", r.distance_mm, r.predicted_distance_mm)),
+        ("lateral / yaw drift", format!("{:.1} mm / {:.2} deg", r.lateral_drift_mm, r.yaw_drift_deg)),
+        ("max torso tilt", format!("{:.2} deg", r.max_tilt_deg)),
+        ("max slip left / right", format!("{:.2} / {:.2} mm", r.max_slip_mm.left, r.max_slip_mm.right)),
+        (
+            "min margin predicted / simulated",
+            format!("{:.1} mm / {}", r.predicted_min_margin_mm, fmt_opt(r.simulated_min_margin_mm, 1) + " mm"),
+        ),
+        ("max COG error / CoP offset", format!("{:.1} mm / {:.1} mm", r.max_cog_error_mm, r.max_cop_offset_mm)),
+        ("tracking error max / rms", format!("{:.2} / {:.2} deg", r.max_tracking_error_deg, r.rms_tracking_error_deg)),
+        (
+            "torque max / saturated",
+            format!("{:.2} N m / {:.1} % of joint-steps", r.max_torque_nm, r.torque_saturation_ratio * 100.0),
+        ),
+        (
+            "settle",
+            format!("{:.2} s, sank {:.2} mm, tilt {:.2} deg", r.settle.settle_s, r.settle.sink_mm, r.settle.tilt_deg),
+        ),
+        (
+            "physics",
+            format!(
+                "dt {} ms, {} solver iterations, {} steps, {:.3} s simulated",
+                r.dt_s * 1e3,
+                r.solver_iterations,
+                r.steps,
+                r.sim_time_s
+            ),
+        ),
+        ("mass simulated / planned", format!("{:.3} kg / {:.3} kg", r.mass_kg, r.plan_mass_kg)),
+    ] {
+        let _ = writeln!(md, "| {k} | {v} |");
+    }
+    md.push_str(&plan_verdicts_md(plan));
+    let _ = writeln!(
+        md,
+        "\n## Reading the recording\n\n\
+         * Timeline `sim_time` (s): walk time, 0 at the plan's first sample. The simulation's samples \
+           start in the settle (negative times) and end after the hold; the prediction (plan layer) covers the walk.\n\
+         * World Z-up, metres, ground z = 0. Blue = predicted (plan), red = simulated.\n\
+         * Contacts: per foot the contact points, the centre of pressure and its normal force as a \
+           vertical arrow ({:.0} mm per N); `world/sim/cop` is the centre of pressure of both feet.\n\
+         * Slip: net sole displacement in the current contact episode. Tracking error: target - measured.\n\
+         * {STABILITY_NOTE}",
+        FORCE_ARROW_M_PER_N * 1e3
+    );
+    md
+}
+
+/// Writes the recording of a simulated walk to `path`.
+///
+/// On the `sim_time` timeline (walk time, s), **settle included**: every
+/// [`SimSample`] of the run is recorded, from the settle's first (negative t)
+/// through the walk and the hold to the last (or the fall's). The predicted
+/// (plan) layer starts at t = 0 and covers the plan's samples. In the world
+/// (Z-up, m):
+///
+/// * `world/sim/robot/{link}`: every link's URDF visuals, posed by the model's
+///   forward kinematics from the measured torso (UKKS origin and roll/pitch/yaw,
+///   [`sim_world_from_ukks`]) and joint angles `q_rad`;
+/// * `world/plan/robot/{link}`: a translucent ghost of the planned robot at the
+///   predicted torso position ([`predicted_ukks_origins`], upright, planned joints);
+/// * `world/sim/contacts/{left,right}/{points,cop,force}` and `world/sim/cop`;
+/// * `world/{plan,sim}/cog`, `world/{plan,sim}/polygon`: the predicted COG and
+///   the plan's polygon carried into the world, and the simulated COG over the
+///   polygon of the feet in contact; `world/plan/com` the predicted COM;
+/// * `world/{plan,sim}/foot_paths/{left,right}`: the planned foot-frame paths
+///   and the simulated ones (static).
+///
+/// Series under `plots/` (predicted and simulated stability, margin, torso
+/// roll/pitch, joint angles; simulated slip, normal force, tracking error and
+/// torque per joint), state lanes (`plots/states/plan/support`,
+/// `plots/states/sim/{contact,phase,verdict}`), events (`events/sim`: walk
+/// start and end, first disagreement, first tipping and scuffing, fall,
+/// blow-up) and the markdown document `info/scenario`.
+pub fn record_sim(
+    robot: &Robot,
+    plan: &Plan,
+    run: &SimRun,
+    scenario: &Scenario,
+    path: &Path,
+) -> Result<RecordingSummary, RecordError> {
+    let (Some(first), Some(last)) = (run.samples.first(), run.samples.last()) else {
+        return Err(RecordError::EmptyRun);
+    };
+    if plan.samples.is_empty() {
+        return Err(RecordError::EmptyPlan);
+    }
+    let origins = predicted_ukks_origins(robot, plan, run);
+    let planned_feet: [Vec<Point3<f64>>; 2] = Side::BOTH.map(|side| {
+        let leg = robot.leg(side);
+        origins
+            .iter()
+            .flat_map(|o| {
+                plan.samples.iter().zip(o).map(|(s, o)| o + (leg.ukks_from_bbks * s.leg(side).target_in_bbks).coords)
+            })
+            .collect()
+    });
+    let sim_feet: [Vec<Point3<f64>>; 2] =
+        [0, 1].map(|f| run.samples.iter().map(|s| s.feet[f].world_from_foot * Point3::origin()).collect());
+
+    let rec = Recorder::create_with_blueprint(path, &format!("simulate: {}", scenario.name), sim_blueprint())?;
+    rec.log_markdown(paths::SCENARIO_DOC, &sim_markdown(plan, run, scenario))?;
+    let all_feet = planned_feet.iter().chain(&sim_feet).flatten().copied();
+    rec.log_static_scene(&Ground::around(all_feet, 0.15))?;
+    rec.log_robot_geometry(Layer::Sim, robot, 1.0)?;
+    rec.log_robot_geometry(Layer::Plan, robot, GHOST_ALPHA)?;
+    rec.log_foot_paths(Layer::Plan, &planned_feet[0], &planned_feet[1])?;
+    rec.log_foot_paths(Layer::Sim, &sim_feet[0], &sim_feet[1])?;
+    style_sim_series(&rec, robot)?;
+
+    let mut last_contact: Option<&str> = None;
+    let mut last_phase: Option<Phase> = None;
+    let mut last_support: Option<Support> = None;
+    let mut plan_done: Option<usize> = None;
+    for s in &run.samples {
+        rec.set_time_s(s.t_s);
+        let w = sim_world_from_ukks(s);
+        let q = sim_leg_joints(s);
+        rec.log_robot_pose(Layer::Sim, link_poses_in_world(robot, &w, [&q[0], &q[1]]))?;
+        let polygon: Vec<Point3<f64>> = s.polygon_in_world.iter().map(|p| Point3::new(p.x, p.y, 0.0)).collect();
+        rec.log_cog_and_polygon(Layer::Sim, Point3::new(s.cog_in_world.x, s.cog_in_world.y, 0.0), None, &polygon)?;
+        rec.log_contacts(s)?;
+        log_stability(&rec, Layer::Sim, &s.stability)?;
+        rec.log_scalar(paths::torso_deg(Layer::Sim, "roll"), s.torso_rpy_rad[0].to_degrees())?;
+        rec.log_scalar(paths::torso_deg(Layer::Sim, "pitch"), s.torso_rpy_rad[1].to_degrees())?;
+        for (f, side) in Side::BOTH.into_iter().enumerate() {
+            rec.log_scalar(paths::per_foot(paths::SLIP_MM, side), s.feet[f].slip_m * 1e3)?;
+            rec.log_scalar(paths::per_foot(paths::NORMAL_FORCE_N, side), s.feet[f].normal_force_n)?;
+        }
+        for (l, leg) in robot.legs().iter().enumerate() {
+            for (k, j) in leg.joints.iter().enumerate() {
+                let i = 6 * l + k;
+                rec.log_scalar(paths::joint_deg(Layer::Sim, leg.side, &j.name), s.q_rad[i].to_degrees())?;
+                rec.log_scalar(
+                    paths::per_joint(paths::TRACKING_ERROR_DEG, leg.side, &j.name),
+                    (s.q_target_rad[i] - s.q_rad[i]).to_degrees(),
+                )?;
+                rec.log_scalar(paths::per_joint(paths::TORQUE_NM, leg.side, &j.name), s.torque_nm[i])?;
+            }
+        }
+        let contact = match (s.feet[0].contact, s.feet[1].contact) {
+            (true, true) => "both",
+            (true, false) => "left",
+            (false, true) => "right",
+            (false, false) => "none",
+        };
+        if last_contact != Some(contact) {
+            rec.log_state(paths::state(Layer::Sim, "contact"), contact)?;
+            last_contact = Some(contact);
+        }
+        if last_phase != Some(s.phase) {
+            rec.log_state(paths::state(Layer::Sim, "phase"), s.phase.as_str())?;
+            last_phase = Some(s.phase);
+        }
+
+        // The prediction at the walk's samples (the plan's grid).
+        let Some(origins) = &origins else { continue };
+        if s.phase != Phase::Walk {
+            continue;
+        }
+        let i = plan_index_at(plan, s.t_s);
+        if plan_done.is_some_and(|d| d >= i) {
+            continue; // a fall's own sample between two plan samples
+        }
+        plan_done = Some(i);
+        let ps = &plan.samples[i];
+        let o = origins[i];
+        rec.log_robot_pose(
+            Layer::Plan,
+            link_poses_in_world(robot, &Isometry3::from(Translation3::from(o.coords)), [&ps.legs[0].q, &ps.legs[1].q]),
+        )?;
+        let polygon: Vec<Point3<f64>> =
+            ps.polygon_in_ukks.iter().map(|p| Point3::new(o.x + p.x, o.y + p.y, 0.0)).collect();
+        let cog = Point3::new(s.predicted_cog_in_world.x, s.predicted_cog_in_world.y, 0.0);
+        rec.log_cog_and_polygon(Layer::Plan, cog, Some(o + ps.com_in_ukks.coords), &polygon)?;
+        log_stability(&rec, Layer::Plan, &s.predicted_stability)?;
+        // The static model's torso is upright.
+        rec.log_scalar(paths::torso_deg(Layer::Plan, "roll"), 0.0)?;
+        rec.log_scalar(paths::torso_deg(Layer::Plan, "pitch"), 0.0)?;
+        for (leg, ls) in robot.legs().iter().zip(&ps.legs) {
+            for (k, j) in leg.joints.iter().enumerate() {
+                rec.log_scalar(paths::joint_deg(Layer::Plan, leg.side, &j.name), ls.q[k].to_degrees())?;
+            }
+        }
+        if last_support != Some(ps.support) {
+            rec.log_state(paths::state(Layer::Plan, "support"), ps.support.as_str())?;
+            last_support = Some(ps.support);
+        }
+    }
+    log_sim_events(&rec, plan, run)?;
+    let bytes = rec.finish()?;
+    Ok(RecordingSummary {
+        path: path.to_path_buf(),
+        samples: run.samples.len(),
+        time_range_s: (first.t_s, last.t_s),
+        bytes,
+    })
+}
+
+/// Alpha of the planned robot's ghost beside the simulated one.
+pub const GHOST_ALPHA: f64 = 0.3;
+
+/// `stable_x`, `stable_y` (gaps where undefined) and `margin_mm` (a gap without a polygon) of a layer.
+fn log_stability(rec: &Recorder, layer: Layer, st: &biped_gait::Stability) -> Result<(), RecordError> {
+    rec.log_scalar(paths::stability(layer, "stable_x"), st.stable_x.unwrap_or(f64::NAN))?;
+    rec.log_scalar(paths::stability(layer, "stable_y"), st.stable_y.unwrap_or(f64::NAN))?;
+    rec.log_scalar(paths::margin_mm(layer), st.margin_m * 1e3)
+}
+
+/// Legend names and colours of the simulation recording's series, and its state lanes.
+fn style_sim_series(rec: &Recorder, robot: &Robot) -> Result<(), RecordError> {
+    for layer in [Layer::Plan, Layer::Sim] {
+        let colour = layer.colour();
+        let mut faded = colour;
+        faded[3] = 150;
+        for (axis, c) in [("stable_x", colour), ("stable_y", faded)] {
+            rec.style_series(paths::stability(layer, axis), &format!("{axis} ({})", layer.label()), c)?;
+        }
+        rec.style_series(paths::margin_mm(layer), &format!("margin mm ({})", layer.label()), colour)?;
+        for (axis, c) in [("roll", colour), ("pitch", faded)] {
+            rec.style_series(paths::torso_deg(layer, axis), &format!("torso {axis} ({})", layer.label()), c)?;
+        }
+    }
+    for side in Side::BOTH {
+        for root in [paths::SLIP_MM, paths::NORMAL_FORCE_N] {
+            rec.style_series(paths::per_foot(root, side), &format!("{side} foot"), FOOT_COLOURS[side_index(side)])?;
+        }
+    }
+    for leg in robot.legs() {
+        for (k, j) in leg.joints.iter().enumerate() {
+            for layer in [Layer::Plan, Layer::Sim] {
+                let mut c = JOINT_COLOURS[k];
+                if layer == Layer::Plan {
+                    c[3] = 110;
+                }
+                rec.style_series(
+                    paths::joint_deg(layer, leg.side, &j.name),
+                    &format!("{} ({})", j.name, layer.label()),
+                    c,
+                )?;
+            }
+            rec.style_series(
+                paths::per_joint(paths::TRACKING_ERROR_DEG, leg.side, &j.name),
+                &j.name,
+                JOINT_COLOURS[k],
+            )?;
+            rec.style_series(paths::per_joint(paths::TORQUE_NM, leg.side, &j.name), &j.name, JOINT_COLOURS[k])?;
+        }
+    }
+    rec.style_states(paths::state(Layer::Plan, "support"), SUPPORT_STATES)?;
+    let mut contact = SUPPORT_STATES.to_vec();
+    contact.push(("none", [229, 57, 53, 255]));
+    rec.style_states(paths::state(Layer::Sim, "contact"), &contact)?;
+    rec.style_states(
+        paths::state(Layer::Sim, "phase"),
+        &[("settle", [158, 158, 158, 255]), ("walk", [67, 160, 71, 255]), ("hold", [120, 144, 156, 255])],
+    )?;
+    rec.style_states(
+        paths::state(Layer::Sim, "verdict"),
+        &[
+            ("agrees", [67, 160, 71, 255]),
+            ("disagrees", [251, 140, 0, 255]),
+            ("fallen", [229, 57, 53, 255]),
+            ("blown up", [106, 27, 154, 255]),
+        ],
+    )
+}
+
+/// The run's events on `events/sim` and the `plots/states/sim/verdict` lane, each at its own time.
+fn log_sim_events(rec: &Recorder, plan: &Plan, run: &SimRun) -> Result<(), RecordError> {
+    let r = &run.report;
+    let Some(first) = run.samples.first() else { return Ok(()) };
+    let t_end = plan.samples.last().map_or(0.0, |s| s.t_s);
+    // (time, level, new verdict state, text)
+    let mut events: Vec<(f64, EventLevel, Option<&str>, String)> =
+        vec![(first.t_s, EventLevel::Info, Some("agrees"), "settle starts".into())];
+    if run.samples.iter().any(|s| s.phase == Phase::Walk) {
+        let text = format!(
+            "walk starts (the settle sank the torso {:.2} mm, tilt {:.2} deg)",
+            r.settle.sink_mm, r.settle.tilt_deg
+        );
+        events.push((0.0, EventLevel::Info, None, text));
+    }
+    if r.completed {
+        let text = format!("walk ends ({:.1} mm walked, {:.1} mm predicted)", r.distance_mm, r.predicted_distance_mm);
+        events.push((t_end, EventLevel::Info, None, text));
+    }
+    if let Some(t) = r.first_tip_s {
+        events.push((t, EventLevel::Warn, None, "first tipping (a planned stance foot off the ground)".into()));
+    }
+    if let Some(t) = r.first_scuff_s {
+        events.push((t, EventLevel::Warn, None, "first scuffing (a planned swing foot on the ground)".into()));
+    }
+    if let (Some(t), Some(what)) = (r.first_disagreement_s, &r.first_disagreement) {
+        events.push((t, EventLevel::Warn, Some("disagrees"), format!("first disagreement with the plan: {what}")));
+    }
+    if let (Some(t), Some(cause)) = (r.fall_time_s, &r.fall_cause) {
+        events.push((t, EventLevel::Error, Some("fallen"), format!("FALL: {cause}")));
+    }
+    if let Some(t) = r.numerical_failure_time_s {
+        let text = format!(
+            "numerical failure, the run says nothing about the robot: {}",
+            r.numerical_failure_message.as_deref().unwrap_or("")
+        );
+        events.push((t, EventLevel::Error, Some("blown up"), text));
+    }
+    for (t, level, state, text) in events {
+        rec.set_time_s(t);
+        if let Some(state) = state {
+            rec.log_state(paths::state(Layer::Sim, "verdict"), state)?;
+        }
+        rec.mark_event(Layer::Sim, level, &format!("t = {t:.3} s: {text}"))?;
+    }
+    Ok(())
 }
 
 /// Whether a Rerun viewer can be started: the path of the `rerun` executable

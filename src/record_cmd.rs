@@ -1,14 +1,68 @@
 //! `--rrd FILE` / `--spawn` of `biped plan` and `biped simulate`: the Rerun recording.
 
-use std::path::PathBuf;
+use anyhow::{Result, bail};
+use biped::record::{self, RecordError, RecordingSummary};
+use std::path::{Path, PathBuf};
 
 /// Recording flags, shared by `plan` and `simulate`.
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct RecordArgs {
     /// Also write a Rerun recording (.rrd) of the run to FILE (headless: no viewer needed).
+    /// Its folder must exist.
     #[arg(long, value_name = "FILE")]
     pub rrd: Option<PathBuf>,
-    /// Open the recording in the Rerun viewer (`rerun`, from `pip install rerun-sdk==0.36.3`) when done.
+    /// Open the recording in the Rerun viewer (`rerun`, from `pip install rerun-sdk==0.36.3`) when done;
+    /// without --rrd the recording goes to the output folder (plan.rrd or sim.rrd in --out).
     #[arg(long)]
     pub spawn: bool,
+}
+
+impl RecordArgs {
+    /// Where to record, if anywhere: `--rrd FILE`, or `out/default_name` with
+    /// `--spawn` alone. Checked before the run: an `--rrd` whose folder does not
+    /// exist is an error (bad input) naming the file and the folder.
+    pub fn target(&self, out: &Path, default_name: &str) -> Result<Option<PathBuf>> {
+        let Some(path) = &self.rrd else {
+            return Ok(self.spawn.then(|| out.join(default_name)));
+        };
+        let folder = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        if !folder.is_dir() {
+            bail!("--rrd {}: the folder `{}` does not exist (create it first)", path.display(), folder.display());
+        }
+        if path.is_dir() {
+            bail!(
+                "--rrd {}: is a folder, expected a file name such as {}",
+                path.display(),
+                path.join(default_name).display()
+            );
+        }
+        Ok(Some(path.clone()))
+    }
+
+    /// Reports a written recording (to stderr when stdout carries JSON) and
+    /// opens it in the viewer with `--spawn`. A missing viewer is a message, not
+    /// an error: the file is there to open later.
+    pub fn finish(&self, written: Result<RecordingSummary, RecordError>, json: bool) -> Result<()> {
+        let s = written?;
+        let line = format!(
+            "  recorded {} ({:.1} KiB, {} samples, sim_time {:.2}..{:.2} s)",
+            s.path.display(),
+            s.bytes as f64 / 1024.0,
+            s.samples,
+            s.time_range_s.0,
+            s.time_range_s.1
+        );
+        if json {
+            eprintln!("{}", line.trim_start());
+        } else {
+            println!("{line}");
+        }
+        if self.spawn {
+            match record::open_in_viewer(&s.path) {
+                Ok(_) => eprintln!("opened {} in the Rerun viewer", s.path.display()),
+                Err(message) => eprintln!("--spawn: {message}"),
+            }
+        }
+        Ok(())
+    }
 }

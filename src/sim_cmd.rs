@@ -75,6 +75,7 @@ pub struct SimOptions {
 /// `biped simulate`.
 pub fn simulate(gait: &GaitArgs, physics: &PhysicsArgs, opts: &SimOptions) -> Result<ExitCode> {
     let scenario = scenario(gait, physics)?;
+    let rrd = opts.record.target(&opts.out, "sim.rrd")?;
     let (plan, run) = run_scenario(&scenario)?;
     std::fs::create_dir_all(&opts.out).with_context(|| format!("cannot create {}", opts.out.display()))?;
     run.write_csv(opts.out.join("sim.csv")).map_err(|e| anyhow::anyhow!("{e}"))?;
@@ -87,6 +88,10 @@ pub fn simulate(gait: &GaitArgs, physics: &PhysicsArgs, opts: &SimOptions) -> Re
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
         print_summary(&scenario, &plan, &run.report, &checks, &opts.out);
+    }
+    if let Some(path) = rrd {
+        let robot = biped::runner::robot_for(&scenario)?;
+        opts.record.finish(biped::record::record_sim(&robot, &plan, &run, &scenario, &path), opts.json)?;
     }
     Ok(if run.report.numerical_failure {
         ExitCode::from(EXIT_NUMERICAL)

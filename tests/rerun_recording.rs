@@ -1,6 +1,7 @@
-//! The Rerun recording of a plan, checked with the real Rerun tools.
+//! The Rerun recordings of a plan and of a simulated walk, checked with the real Rerun tools.
 //!
-//! The recordings are written by the library ([`biped::record::record_plan`]) and
+//! The recordings are written by the library ([`biped::record::record_plan`],
+//! [`biped::record::record_sim`]) or by the `biped` binary (`--rrd`, `--spawn`) and
 //! read back by `rerun rrd verify|print|compare` of the `rerun-sdk` Python
 //! package at the crate's version (0.36.3), so the test checks what a viewer of
 //! that version will load, not what this crate believes it wrote.
@@ -15,6 +16,8 @@ use biped::record::{self, RecordingSummary};
 use biped::scenario::{GaitToml, Scenario, ScenarioToml};
 use biped_gait::Plan;
 use biped_model::Robot;
+use biped_sim::{Phase, SimRun};
+use nalgebra::Point3;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -158,13 +161,7 @@ fn one_step_plan_verifies_and_holds_robot_cog_polygon_and_series() {
         ]
         .map(String::from),
     );
-    let missing: Vec<&String> =
-        want.iter().filter(|p| !dump.contains(&format!("{p}\n")) && !dump.contains(&format!("{p} "))).collect();
-    assert!(
-        missing.is_empty(),
-        "entities missing from `rerun rrd print`: {missing:?}\n--- dump head ---\n{}",
-        &dump[..dump.len().min(4000)]
-    );
+    assert_entities(&dump, &want);
     let data = recording_store(&dump);
     assert!(data.contains("sim_time"), "no sim_time timeline in the recording");
     // The blueprint store always carries log_time; the data must not.
@@ -175,6 +172,17 @@ fn one_step_plan_verifies_and_holds_robot_cog_polygon_and_series() {
     let end = plan.samples.last().unwrap().t_s;
     assert!(t0.abs() <= dt, "sim_time starts at {t0} s, the plan at 0 s");
     assert!((t1 - end).abs() <= dt, "sim_time ends at {t1} s, the plan at {end} s (dt {dt} s)");
+}
+
+/// Every path of `want` is an entity of the `rerun rrd print -vv` dump.
+fn assert_entities(dump: &str, want: &[String]) {
+    let missing: Vec<&String> =
+        want.iter().filter(|p| !dump.contains(&format!("{p}\n")) && !dump.contains(&format!("{p} "))).collect();
+    assert!(
+        missing.is_empty(),
+        "entities missing from `rerun rrd print`: {missing:?}\n--- dump head ---\n{}",
+        dump.chars().take(4000).collect::<String>()
+    );
 }
 
 /// The chunks of a `rerun rrd print` dump that hold this project's data (entity
@@ -194,8 +202,11 @@ fn recording_store(dump: &str) -> String {
 }
 
 /// Seconds of an ISO 8601 duration as `rerun rrd print` shows `sim_time`
-/// (`P0D`, `PT0.02S`, `PT1M2.5S`, `PT1H…`); `None` for anything else.
+/// (`P0D`, `PT0.02S`, `PT1M2.5S`, `PT1H…`, negative `-PT0.98S`); `None` for anything else.
 fn iso_duration_s(cell: &str) -> Option<f64> {
+    if let Some(positive) = cell.strip_prefix('-') {
+        return iso_duration_s(positive).map(|s| -s);
+    }
     let rest = cell.strip_prefix('P')?;
     if rest == "0D" {
         return Some(0.0);
@@ -234,6 +245,8 @@ fn iso_durations_parse() {
     assert_eq!(iso_duration_s("PT0.02S"), Some(0.02));
     assert_eq!(iso_duration_s("PT1M2.5S"), Some(62.5));
     assert_eq!(iso_duration_s("PT1H"), Some(3600.0));
+    assert_eq!(iso_duration_s("-PT0.98S"), Some(-0.98));
+    assert_eq!(iso_duration_s("-PT1S"), Some(-1.0));
     assert_eq!(iso_duration_s("row_18F1"), None);
     assert_eq!(iso_duration_s("PTxS"), None);
 }
@@ -261,4 +274,217 @@ fn thesis_plan_recording_stays_small() {
         s.samples, s.bytes, per_s
     );
     assert!(per_s < 1.0e6, "{per_s:.0} bytes per simulated second: the recording grew");
+}
+
+// --- The simulation recording -------------------------------------------------
+
+/// The scenario of `steps` steps planned and simulated, recorded to `name`.
+fn write_sim(name: &str, steps: i64) -> (Robot, Plan, SimRun, RecordingSummary) {
+    let sc = scenario(steps);
+    let (plan, run) = biped::runner::run_scenario(&sc).expect("the thesis set simulates");
+    let robot = Robot::thesis();
+    let path = out_path(name);
+    let summary = record::record_sim(&robot, &plan, &run, &sc, &path).expect("recording written");
+    (robot, plan, run, summary)
+}
+
+#[test]
+fn one_step_simulation_verifies_and_holds_robot_contacts_cogs_polygons_and_series() {
+    let Some(cli) = rerun_cli() else { return };
+    let (robot, plan, run, s) = write_sim("sim_one_step.rrd", 1);
+    assert_eq!(s.samples, run.samples.len());
+    assert_eq!(std::fs::metadata(&s.path).unwrap().len(), s.bytes);
+    verify(cli, &s.path);
+    let dump = print_verbose(cli, &s.path);
+    let mut want: Vec<String> = record::robot_links(&robot)
+        .iter()
+        .flat_map(|l| [format!("/world/sim/robot/{}", l.name), format!("/world/plan/robot/{}", l.name)])
+        .collect();
+    want.extend(
+        [
+            "/world/ground",
+            "/world/sim/robot/torso/boxes",
+            "/world/sim/robot/r_shin/cylinders",
+            "/world/sim/contacts/left/points",
+            "/world/sim/contacts/left/cop",
+            "/world/sim/contacts/left/force",
+            "/world/sim/contacts/right/points",
+            "/world/sim/contacts/right/cop",
+            "/world/sim/contacts/right/force",
+            "/world/sim/cop",
+            "/world/sim/cog",
+            "/world/plan/cog",
+            "/world/plan/com",
+            "/world/sim/polygon",
+            "/world/plan/polygon",
+            "/world/sim/foot_paths/left",
+            "/world/plan/foot_paths/right",
+            "/plots/stability/stable_x/sim",
+            "/plots/stability/stable_y/plan",
+            "/plots/margin_mm/sim",
+            "/plots/margin_mm/plan",
+            "/plots/torso_deg/roll/sim",
+            "/plots/torso_deg/pitch/plan",
+            "/plots/slip_mm/left/sim",
+            "/plots/slip_mm/right/sim",
+            "/plots/normal_force_n/left/sim",
+            "/plots/joints_deg/left/l_knee/sim",
+            "/plots/joints_deg/left/l_knee/plan",
+            "/plots/tracking_error_deg/right/r_hip_pitch/sim",
+            "/plots/torque_nm/left/l_ankle_roll/sim",
+            "/plots/states/plan/support",
+            "/plots/states/sim/contact",
+            "/plots/states/sim/phase",
+            "/plots/states/sim/verdict",
+            "/events/sim",
+            "/info/scenario",
+        ]
+        .map(String::from),
+    );
+    assert_entities(&dump, &want);
+    assert!(!recording_store(&dump).contains("log_time"), "the wall-clock log_time timeline should be off");
+
+    // sim_time covers the run: the settle (negative walk time) to the end of the hold.
+    let (t0, t1) = record_time_range(cli, &s.path);
+    let dt = plan.config.dt_s;
+    let r = &run.report;
+    assert!(r.completed, "the one-step walk should complete: {r:?}");
+    assert!((t0 + r.settle.settle_s).abs() <= dt, "sim_time starts at {t0} s, the settle at -{} s", r.settle.settle_s);
+    let end = plan.samples.last().unwrap().t_s;
+    assert!(t1 > end, "sim_time ends at {t1} s, before the walk's end {end} s: the hold is missing");
+    assert!(
+        ((t1 - t0) - r.sim_time_s).abs() <= dt + 1e-9,
+        "sim_time spans {} s, the run simulated {} s (sample spacing {dt} s)",
+        t1 - t0,
+        r.sim_time_s
+    );
+    assert_eq!(s.time_range_s, (run.samples[0].t_s, run.samples.last().unwrap().t_s));
+}
+
+#[test]
+fn sim_robot_is_posed_where_the_physics_has_its_feet_and_the_ghost_where_the_sim_predicts() {
+    let sc = scenario(1);
+    let (plan, run) = biped::runner::run_scenario(&sc).expect("simulates");
+    let robot = Robot::thesis();
+    // The drawn robot: FK from the recorded torso pose and joint angles must put
+    // each sole where the physics measured its foot frame.
+    for s in &run.samples {
+        let w = record::sim_world_from_ukks(s);
+        let q = record::sim_leg_joints(s);
+        let poses = record::link_poses_in_world(&robot, &w, [&q[0], &q[1]]);
+        for (f, leg) in robot.legs().iter().enumerate() {
+            let (_, drawn) = poses.iter().find(|(name, _)| *name == leg.sole.name).expect("sole link drawn");
+            let measured = s.feet[f].world_from_foot;
+            let d = (drawn.translation.vector - measured.translation.vector).norm();
+            let a = drawn.rotation.angle_to(&measured.rotation);
+            assert!(d < 1e-4 && a < 1e-3, "t = {} s, {}: drawn sole {d} m / {a} rad off the physics", s.t_s, leg.side);
+        }
+    }
+    // The ghost: origins plus the plan's COM give the sim's own predicted COG.
+    let origins = record::predicted_ukks_origins(&robot, &plan, &run).expect("the run has a walk");
+    let mut compared = 0;
+    for s in run.samples.iter().filter(|s| s.phase == Phase::Walk) {
+        let Some(i) = plan.samples.iter().position(|p| (p.t_s - s.t_s).abs() < 1e-9) else { continue };
+        let cog = origins[i] + plan.samples[i].com_in_ukks.coords;
+        let d = (Point3::new(cog.x, cog.y, 0.0)
+            - Point3::new(s.predicted_cog_in_world.x, s.predicted_cog_in_world.y, 0.0))
+        .norm();
+        assert!(d < 1e-9, "t = {} s: ghost COG {d} m from the simulation's predicted COG", s.t_s);
+        compared += 1;
+    }
+    assert_eq!(compared, plan.samples.len(), "every plan sample has its walk sample");
+}
+
+#[test]
+fn the_same_walk_recorded_twice_compares_equal() {
+    let Some(cli) = rerun_cli() else { return };
+    let (_, _, _, a) = write_sim("sim_twice_a.rrd", 1);
+    let (_, _, _, b) = write_sim("sim_twice_b.rrd", 1);
+    verify(cli, &b.path);
+    let out = rerun(cli, &["rrd", "compare", "--unordered", a.path.to_str().unwrap(), b.path.to_str().unwrap()]);
+    assert!(out.status.success(), "the same walk recorded twice differs:\n{}", text(&out));
+}
+
+// --- The `biped` binary's --rrd and --spawn -----------------------------------
+
+fn biped(args: &[&str], envs: &[(&str, &str)]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_biped"))
+        .args(args)
+        .envs(envs.iter().copied())
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run biped {}: {e}", args.join(" ")))
+}
+
+fn fresh_dir(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("rerun_recording_cli").join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// report.json without the fields that measure the machine, not the walk.
+fn deterministic_report(path: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let obj = v.as_object_mut().expect("report.json is an object");
+    for key in ["wall_time_s", "realtime_factor", "steps_per_wall_s"] {
+        assert!(obj.remove(key).is_some(), "report.json has no `{key}`");
+    }
+    v
+}
+
+#[test]
+fn simulate_reports_the_same_walk_with_and_without_rrd() {
+    let a = fresh_dir("without");
+    let b = fresh_dir("with");
+    let rrd = b.join("x.rrd");
+    let plain = biped(&["simulate", "--steps", "1", "--out", a.to_str().unwrap()], &[]);
+    let recorded =
+        biped(&["simulate", "--steps", "1", "--out", b.to_str().unwrap(), "--rrd", rrd.to_str().unwrap()], &[]);
+    for (name, out) in [("without --rrd", &plain), ("with --rrd", &recorded)] {
+        assert_eq!(out.status.code(), Some(0), "biped simulate {name} failed:\n{}", text(out));
+    }
+    assert_eq!(deterministic_report(&a.join("report.json")), deterministic_report(&b.join("report.json")));
+    let (csv_a, csv_b) = (std::fs::read(a.join("sim.csv")).unwrap(), std::fs::read(b.join("sim.csv")).unwrap());
+    assert!(csv_a == csv_b, "sim.csv differs with --rrd ({} vs {} bytes)", csv_a.len(), csv_b.len());
+    assert!(!a.join("sim.rrd").exists(), "no recording was asked for, but sim.rrd was written");
+    // The summary names the recording and its size.
+    let stdout = String::from_utf8_lossy(&recorded.stdout);
+    let bytes = std::fs::metadata(&rrd).expect("x.rrd written").len();
+    assert!(stdout.contains(&format!("recorded {}", rrd.display())) && stdout.contains("KiB"), "{stdout}");
+    assert!(bytes > 10_000, "x.rrd is only {bytes} bytes");
+    if let Some(cli) = rerun_cli() {
+        verify(cli, &rrd);
+    }
+}
+
+#[test]
+fn rrd_into_a_missing_folder_is_a_bad_input_error_naming_it() {
+    let out_dir = fresh_dir("missing_folder");
+    let bad = out_dir.join("no/such/folder/walk.rrd");
+    for cmd in ["simulate", "plan"] {
+        let out =
+            biped(&[cmd, "--steps", "1", "--out", out_dir.to_str().unwrap(), "--rrd", bad.to_str().unwrap()], &[]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "biped {cmd} --rrd into a missing folder:\n{}", text(&out));
+        assert!(err.contains(bad.to_str().unwrap()) && err.contains("does not exist"), "{cmd}: {err}");
+        // Checked before the work: nothing was written.
+        assert!(!out_dir.join("report.json").exists() && !out_dir.join("plan.csv").exists(), "{cmd} ran anyway");
+    }
+}
+
+#[test]
+fn spawn_without_a_viewer_records_into_the_out_folder_and_says_how_to_get_one() {
+    let out_dir = fresh_dir("spawn_no_viewer");
+    let empty_path = fresh_dir("empty_path");
+    let out = biped(
+        &["plan", "--steps", "1", "--no-plots", "--out", out_dir.to_str().unwrap(), "--spawn"],
+        &[("PATH", empty_path.to_str().unwrap())],
+    );
+    assert_eq!(out.status.code(), Some(0), "biped plan --spawn without a viewer:\n{}", text(&out));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--spawn") && err.contains("pip install rerun-sdk==0.36.3"), "{err}");
+    let rrd = out_dir.join("plan.rrd");
+    let bytes = std::fs::read(&rrd).unwrap_or_else(|e| panic!("{}: {e}", rrd.display()));
+    assert_eq!(&bytes[..4], b"RRF2", "plan.rrd is not an .rrd stream");
 }
