@@ -1,5 +1,6 @@
-//! Rerun recordings (`.rrd`): the planned gait played by the kinematic robot,
-//! and the drawing kit that the simulation recording reuses.
+//! Rerun recordings (`.rrd`): the planned gait played by the kinematic robot
+//! ([`record_plan`]), the simulated walk beside its prediction ([`record_sim`]),
+//! and the drawing kit both use ([`Recorder`]).
 //!
 //! [`record_plan`] writes one file, headless (no viewer, no display): the robot's
 //! links as their URDF visuals moving with the planned joints, the ground, the
@@ -9,8 +10,17 @@
 //! `rerun FILE.rrd` (the viewer of the same version, e.g. from
 //! `pip install rerun-sdk==0.36.3`).
 //!
+//! [`record_sim`] writes the physics run (`biped_sim::SimRun`) the same way:
+//! the simulated robot (posed by forward kinematics from the measured torso
+//! pose and joint angles), a translucent ghost of the planned robot where the
+//! simulation's prediction has it, each foot's contact points, centre of
+//! pressure and normal-force arrow, both COGs and polygons, planned and actual
+//! foot paths, predicted and simulated series, the tracking error and torque of
+//! every joint, state lanes, the fall and the first disagreement as events, and
+//! the scenario with the report's verdicts as markdown (see its docs).
+//!
 //! [`Recorder`] is the reusable half: it wraps a `rerun::RecordingStream` and
-//! knows this project's entity paths, colours and the `sim_time` timeline. A
+//! knows this project's entity paths, colours and the `sim_time` timeline. The
 //! simulation recording calls the same methods with [`Layer::Sim`], so predicted
 //! and simulated quantities land side by side in the same views, in two colours
 //! ([`Layer::colour`]).
@@ -18,7 +28,8 @@
 //! # Time, frames and units
 //!
 //! * One timeline, [`TIMELINE`] = `sim_time`, a duration in seconds: the plan's
-//!   `t_s` (walk time, 0 at the first sample). Rerun's wall-clock `log_time`
+//!   `t_s` (walk time, 0 at the first sample). A simulation recording starts in
+//!   the settle, at negative times, and ends after the hold. Rerun's wall-clock `log_time`
 //!   timeline is switched off, so the recording's content depends only on its input.
 //! * The world is Z-up, metres ([`ViewCoordinates::RIGHT_HAND_Z_UP`], logged once,
 //!   static, at the root `/`); the ground is the plane z = 0.
@@ -66,18 +77,41 @@
 //! | `events/{layer}` | `TextLog`: support changes, violations | on event |
 //! | `info/scenario` | `TextDocument` (markdown): scenario, parameters, verdicts | static |
 //!
+//! A simulation recording ([`record_sim`]) has, besides `world/sim/...` and
+//! `world/plan/...` (the ghost) as above:
+//!
+//! | path | what | when |
+//! |---|---|---|
+//! | `world/sim/contacts/{left,right}/points` | the foot's ground contact points | per sample |
+//! | `world/sim/contacts/{left,right}/cop`, `world/sim/cop` | centre of pressure per foot, of both | per sample |
+//! | `world/sim/contacts/{left,right}/force` | normal force, a vertical arrow from the foot's CoP ([`FORCE_ARROW_M_PER_N`]) | per sample |
+//! | `plots/torso_deg/{roll,pitch}/{layer}` | torso attitude (the plan's is 0: upright) | per sample |
+//! | `plots/slip_mm/{left,right}/sim`, `plots/normal_force_n/{left,right}/sim` | slip in the contact episode, normal force | per sample |
+//! | `plots/tracking_error_deg/{left,right}/{joint}/sim`, `plots/torque_nm/{left,right}/{joint}/sim` | target - measured, servo torque | per sample |
+//! | `plots/states/sim/{contact,phase,verdict}` | feet in contact (both/left/right/none), settle/walk/hold, agrees/disagrees/fallen/blown up | on change |
+//!
 //! `{layer}` is `plan` (the prediction, [`PREDICTED`] colour) or `sim` (the
 //! simulation, [`SIMULATED`] colour).
 //!
 //! # Layout (blueprint)
 //!
 //! The Rust SDK 0.36 can send a blueprint ([`rerun::blueprint`], "experimental"
-//! in its docs); [`default_blueprint`] is written into every file and made the
+//! in its docs); [`default_blueprint`] is written into every plan file and made the
 //! active and default layout: the 3D view (origin `world`) with the support
 //! state timeline, the events and the scenario document below it, and the time
 //! series (stability, margin, left and right joints) on the right; the time
 //! panel is set to `sim_time`. "Reset to default blueprint" in the viewer brings
-//! it back.
+//! it back. [`sim_blueprint`] is the same left column with more series tabs on
+//! the right (torso, slip and foot loads; joints, tracking errors, torques per leg).
+//!
+//! # Limits
+//!
+//! * The sim crate reports per foot the contact points, the total normal force
+//!   and the *magnitude* of the friction force, not per-point forces or the
+//!   friction direction: the arrow is the normal force only (the friction
+//!   magnitude is in its label).
+//! * Rerun's own `set_duration_secs` cannot set negative times (it goes through
+//!   `std::time::Duration`); [`Recorder::set_time_s`] sets nanoseconds directly.
 
 use crate::scenario::Scenario;
 use biped_gait::{Plan, Support};
