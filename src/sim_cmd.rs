@@ -28,7 +28,7 @@ pub struct PhysicsArgs {
     /// Physics time step, ms [default: 1].
     #[arg(long = "sim-dt-ms", value_name = "DT", allow_hyphen_values = true)]
     pub sim_dt_ms: Option<f64>,
-    /// Solver iterations (substeps) per physics step [default: 2].
+    /// Solver iterations (substeps) per physics step [default: 1, with 4 PGS iterations each].
     #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub solver_iterations: Option<i64>,
     /// Simulated torso mass over the planned one (1.2 = 20 % heavier) [default: 1].
@@ -49,14 +49,28 @@ impl PhysicsArgs {
 }
 
 /// The scenario for `simulate`: the file, or the built-in thesis walk, with all flags applied.
+///
+/// A flag that changes the gait or the physics makes a different experiment: the
+/// scenario's `[expect]` block (written for the file's values) is then not checked,
+/// and a note says so.
 pub fn scenario(gait: &GaitArgs, physics: &PhysicsArgs) -> Result<Scenario> {
     let (gait_over, phys_over) = (gait.overrides(), physics.overrides());
+    let changed = gait_over != biped::scenario::GaitToml::default() || phys_over != PhysicsToml::default();
+    let mut scenario = scenario_with(gait, &gait_over, &phys_over)?;
+    if changed && scenario.expect != biped::scenario::ExpectToml::default() {
+        eprintln!("note: flags change `{}`, so its [expect] block is not checked", scenario.name);
+        scenario.expect = biped::scenario::ExpectToml::default();
+    }
+    Ok(scenario)
+}
+
+fn scenario_with(gait: &GaitArgs, gait_over: &biped::scenario::GaitToml, phys_over: &PhysicsToml) -> Result<Scenario> {
     Ok(match &gait.scenario {
-        Some(path) => Scenario::load_with(path, &gait_over, &phys_over)?,
+        Some(path) => Scenario::load_with(path, gait_over, phys_over)?,
         None => {
             let mut file = biped::scenario::ScenarioToml::parse(THESIS_WALK_TOML, "scenarios/thesis-walk.toml")?;
-            file.gait.overlay(&gait_over);
-            file.physics.overlay(&phys_over);
+            file.gait.overlay(gait_over);
+            file.physics.overlay(phys_over);
             Scenario::resolve(file, "scenarios/thesis-walk.toml (built in)", None)?
         }
     })
