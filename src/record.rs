@@ -1668,7 +1668,7 @@ mod tests {
     fn every_link_has_a_visual_to_draw() {
         let robot = Robot::thesis();
         let links = robot_links(&robot);
-        assert_eq!(links.len(), 13, "torso + 12 leg links");
+        assert_eq!(links.len(), 15, "torso + per leg 6 joint links and the sole");
         for l in links {
             assert!(!l.visuals.is_empty(), "link {} has no visual: the viewer would not show it", l.name);
         }
