@@ -1,7 +1,9 @@
 //! `biped`: the biped-testbed command-line program.
 //!
 //! Exit codes: 0 done; 2 bad input (arguments, files, parameters); 3 the
-//! computation ran but the answer is "no" (no IK solution). See `biped --help`.
+//! computation ran but the answer is "no" (no IK solution, a plan with
+//! violations); 4 a scenario's `[expect]` failed; 5 numerical failure in the
+//! simulation. See `biped --help`.
 
 mod model_cmd;
 mod plan_cmd;
@@ -23,7 +25,8 @@ pub const EXIT_INFEASIBLE: u8 = 3;
     name = "biped",
     version,
     about = "Statically planned biped gaits (2007 Mannheim thesis robot), checked in kinematics and physics",
-    after_help = "Exit codes: 0 done, 2 bad input, 3 computed but infeasible (e.g. no IK solution).\n\
+    after_help = "Exit codes: 0 done, 2 bad input, 3 computed but infeasible (no IK solution, a plan with violations),\n\
+                  4 a scenario's [expect] failed (simulate), 5 the simulation blew up (numerical failure).\n\
                   Without a command, `biped` simulates the thesis walk (scenarios/thesis-walk.toml) and prints the summary."
 )]
 struct Cli {

@@ -122,7 +122,16 @@ pub fn run(args: &GaitArgs, opts: &PlanOptions) -> Result<(Scenario, Robot, Plan
         plots::joints(&plan, &names, &opts.out.join("joints.png"))?;
     }
     if let Some(path) = opts.export_servo {
-        plan_out::write_servo_csv(&plan, &robot, &ids, path)?;
+        if plan.limits_ok() {
+            plan_out::write_servo_csv(&plan, &robot, &ids, path)?;
+        } else {
+            // The plan is still written (exit 3): only the replay file is withheld.
+            eprintln!(
+                "warning: servo export to {} skipped: the plan has joint-range violations (see plan.json); \
+                 a servo cannot replay it",
+                path.display()
+            );
+        }
     }
     Ok((scenario, robot, plan))
 }
@@ -134,7 +143,7 @@ pub fn plan(args: &GaitArgs, opts: &PlanOptions) -> Result<ExitCode> {
     if opts.json {
         println!("{}", serde_json::to_string_pretty(&plan_out::summary_json(&plan, &scenario))?);
     } else {
-        print_summary(&scenario, &plan, opts.out);
+        print_summary(&scenario, &plan, opts.out, opts.plots);
     }
     if let Some(path) = rrd {
         opts.record.finish(biped::record::record_plan(&robot, &plan, &scenario, &path), opts.json)?;
@@ -142,7 +151,7 @@ pub fn plan(args: &GaitArgs, opts: &PlanOptions) -> Result<ExitCode> {
     Ok(if plan.violations.is_empty() { ExitCode::SUCCESS } else { ExitCode::from(EXIT_INFEASIBLE) })
 }
 
-fn print_summary(scenario: &Scenario, plan: &Plan, out: &Path) {
+fn print_summary(scenario: &Scenario, plan: &Plan, out: &Path, plots: bool) {
     let p = &plan.config.params;
     println!("plan `{}` ({})", scenario.name, scenario.source);
     println!(
@@ -201,5 +210,6 @@ fn print_summary(scenario: &Scenario, plan: &Plan, out: &Path) {
             println!("    ... {} more in plan.json", intervals.len() - 12);
         }
     }
-    println!("\n  wrote {}/{{plan.csv, plan.json, stability.png, feet.png, joints.png}}", out.display());
+    let files = if plots { "plan.csv, plan.json, stability.png, feet.png, joints.png" } else { "plan.csv, plan.json" };
+    println!("\n  wrote {}/{{{files}}}", out.display());
 }

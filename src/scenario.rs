@@ -553,6 +553,15 @@ impl Scenario {
                     expected: format!("{n} entries (4 * steps + 1)"),
                 });
             }
+            // The walk's clock starts at 0 (disturbance times and sim_time count from it).
+            if times[0] != 0.0 {
+                return Err(ScenarioError::Invalid {
+                    path: origin.to_string(),
+                    field: "gait.phase_times_s[0]".into(),
+                    value: times[0].to_string(),
+                    expected: "0 (the walk starts at t = 0 s)".into(),
+                });
+            }
             for (i, w) in times.windows(2).enumerate() {
                 if !(w[0].is_finite() && w[1].is_finite() && w[1] > w[0]) {
                     return Err(ScenarioError::Invalid {
@@ -630,6 +639,7 @@ mod tests {
             ("[gait]\ndt_ms = nan\n", "gait.dt_ms = NaN"),
             ("[gait]\nsteps = 1\nphase_times_s = [0, 1, 1, 2, 3]\n", "gait.phase_times_s[2] = 1"),
             ("[gait]\nsteps = 1\nphase_times_s = [0, 1]\n", "gait.phase_times_s = 2 entries"),
+            ("[gait]\nsteps = 1\nphase_times_s = [-5, 1, 2, 3, 4]\n", "gait.phase_times_s[0] = -5"),
         ] {
             let e = resolve(text).unwrap_err().to_string();
             assert!(e.contains(key) && e.contains("expected"), "`{text}` gave `{e}`");

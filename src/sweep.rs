@@ -66,7 +66,7 @@ pub const KEYS: &[(&str, &str)] = &[
     ("torso_mass_scale", "physics"),
     ("kp_nm_per_rad", "physics"),
     ("kd_nm_s_per_rad", "physics"),
-    ("dt_ms", "physics"),
+    ("sim_dt_ms", "physics"),
 ];
 
 /// Most variants one sweep may have (a typo like `:0.0001` should not start a month of work).
@@ -125,10 +125,12 @@ pub fn parse_axis(spec: &str) -> Result<Axis, SweepError> {
         if stop < start {
             return Err(err(format!("empty range: STOP {stop} is below START {start}")));
         }
-        let n = ((stop - start) / step + 1e-9).floor() as usize + 1;
-        if n > MAX_VARIANTS {
-            return Err(err(format!("{n} values: at most {MAX_VARIANTS}")));
+        // Count in f64 first: a huge range must be an error, not an overflow.
+        let count = ((stop - start) / step + 1e-9).floor() + 1.0;
+        if !count.is_finite() || count > MAX_VARIANTS as f64 {
+            return Err(err(format!("{count:e} values: at most {MAX_VARIANTS}")));
         }
+        let n = count as usize;
         (0..n).map(|i| tidy(start + i as f64 * step)).collect()
     } else {
         let values: Vec<f64> = rest.split(',').map(|t| number(spec, "value", t)).collect::<Result<_, _>>()?;
@@ -209,7 +211,7 @@ impl Grid {
                 "torso_mass_scale" => physics.torso_mass_scale = Some(v),
                 "kp_nm_per_rad" => physics.kp_nm_per_rad = Some(v),
                 "kd_nm_s_per_rad" => physics.kd_nm_s_per_rad = Some(v),
-                "dt_ms" => physics.dt_ms = Some(v),
+                "sim_dt_ms" => physics.dt_ms = Some(v),
                 other => unreachable!("key `{other}` was validated against KEYS"),
             }
         }
@@ -540,10 +542,24 @@ pub fn read_rows(path: &Path, grid: &Grid) -> Result<Vec<(usize, Vec<String>)>, 
             want
         )));
     }
+    let class_col = want.iter().position(|h| h == "class").expect("the header has a class column");
     let mut out = Vec::new();
     for rec in rdr.records() {
         let rec = rec.map_err(|e| io_err(path, e))?;
-        let v: usize = rec[0].parse().map_err(|_| io_err(path, format!("bad variant number `{}`", &rec[0])))?;
+        let line = rec.position().map_or(0, |p| p.line());
+        let bad = |what: String| io_err(path, format!("line {line}: {what} (not a row of this sweep)"));
+        let v: usize = rec[0].parse().map_err(|_| bad(format!("bad variant number `{}`", &rec[0])))?;
+        if v >= grid.len() {
+            return Err(bad(format!("variant {v}, but the grid has {}", grid.len())));
+        }
+        for (k, (axis, want_v)) in grid.axes.iter().zip(grid.variant(v)).enumerate() {
+            if rec[1 + k] != *tidy(want_v).to_string() {
+                return Err(bad(format!("{} = `{}`, but variant {v} has {}", axis.key, &rec[1 + k], tidy(want_v))));
+            }
+        }
+        if Class::from_name(&rec[class_col]).is_none() {
+            return Err(bad(format!("unknown class `{}`", &rec[class_col])));
+        }
         out.push((v, rec.iter().map(String::from).collect()));
     }
     Ok(out)

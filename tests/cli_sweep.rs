@@ -159,7 +159,9 @@ fn maps_are_drawn_for_the_chosen_axes() {
 
 #[test]
 fn bad_grids_are_clear_errors_before_any_work() {
-    let cases: [(&str, &str); 7] = [
+    let cases: [(&str, &str); 9] = [
+        ("step_length_mm=0:1e20:1", "at most 1000000"),
+        ("step_length_mm=0:1e300:1e-300", "at most 1000000"),
         ("colour_mm=1,2", "unknown key `colour_mm`"),
         ("step_length_mm=50:20:10", "empty range"),
         ("step_length_mm=20:50:0", "STEP must be > 0"),
@@ -207,6 +209,32 @@ fn merging_incomplete_or_foreign_shards_is_an_error() {
     );
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("different sweep"), "{}", String::from_utf8_lossy(&o.stderr));
+    // A row that is not of this sweep (edited by hand, or from another grid) is named.
+    let rows = read(&a.join("rows.csv"));
+    let tampered = dir("tampered");
+    std::fs::create_dir_all(&tampered).unwrap();
+    std::fs::copy(a.join("sweep-spec.json"), tampered.join("sweep-spec.json")).unwrap();
+    // The first data row's fields: variant, step_length_mm, friction, ..., class, error.
+    let edit = |field_from_end: Option<usize>, field: usize, value: &str| -> String {
+        let mut lines: Vec<String> = rows.lines().map(String::from).collect();
+        let mut f: Vec<String> = lines[1].split(',').map(String::from).collect();
+        let k = field_from_end.map_or(field, |e| f.len() - 1 - e);
+        f[k] = value.to_string();
+        lines[1] = f.join(",");
+        lines.join("\n") + "\n"
+    };
+    for (text, want) in [
+        (edit(Some(1), 0, "no_such_class"), "unknown class `no_such_class`"),
+        (edit(None, 0, "99"), "variant 99, but the grid has 6"),
+        (edit(None, 1, "31"), "step_length_mm = `31`"),
+    ] {
+        std::fs::write(tampered.join("rows.csv"), text).unwrap();
+        let o =
+            biped(&["sweep", "merge", tampered.to_str().unwrap(), "--out", dir("tampered_m").to_str().unwrap()], &[]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(want) && err.contains("rows.csv"), "expected `{want}` naming rows.csv in: {err}");
+    }
     // Running another grid into a folder that holds a sweep is refused too.
     let o = sweep(&b, &[], &[]);
     assert_eq!(o.status.code(), Some(2));

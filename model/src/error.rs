@@ -16,13 +16,15 @@ pub enum ModelError {
         message: String,
     },
     /// The error happened while loading the named file.
-    #[error("{path}: {source}")]
+    ///
+    /// The message carries the inner error; it is deliberately not also the
+    /// `source()`, so that error chains (`{:#}`) do not print it twice.
+    #[error("{path}: {error}")]
     InFile {
         /// The file.
         path: String,
         /// What went wrong in it.
-        #[source]
-        source: Box<ModelError>,
+        error: Box<ModelError>,
     },
     /// The text is not a URDF urdf-rs can parse.
     #[error("not a valid URDF: {message}")]

@@ -273,7 +273,7 @@ impl Robot {
         let text = std::fs::read_to_string(path)
             .map_err(|e| ModelError::Io { path: path.display().to_string(), message: e.to_string() })?;
         Robot::from_urdf_str(&text)
-            .map_err(|e| ModelError::InFile { path: path.display().to_string(), source: Box::new(e) })
+            .map_err(|e| ModelError::InFile { path: path.display().to_string(), error: Box::new(e) })
     }
 
     /// Parses and validates URDF text.
