@@ -83,6 +83,17 @@ fn report_has_every_field_the_issue_names_and_runs_are_identical() {
     assert_eq!(without_timing(r), without_timing(report(&b)));
     let (ca, cb) = (std::fs::read(a.join("sim.csv")).unwrap(), std::fs::read(b.join("sim.csv")).unwrap());
     assert!(ca == cb, "sim.csv differs between two identical runs");
+    // At rest at the end of the settle, each sole lies flat: its contact patch is
+    // the whole 127 x 54 mm rectangle of Table 5.4 (in the foot frame).
+    let mut rdr = csv::Reader::from_reader(&ca[..]);
+    let h = rdr.headers().unwrap().clone();
+    let col = |n: &str| h.iter().position(|c| c == n).unwrap_or_else(|| panic!("sim.csv lacks `{n}`"));
+    let settled = rdr.records().map(Result::unwrap).filter(|r| &r[col("phase")] == "settle").last().unwrap();
+    for f in ["l", "r"] {
+        let v = |n: &str| -> f64 { settled[col(&format!("patch_{f}_{n}_mm"))].parse().unwrap() };
+        let (len, width) = (v("x_max") - v("x_min"), v("y_max") - v("y_min"));
+        assert!((len - 127.0).abs() < 1.0 && (width - 54.0).abs() < 1.0, "{f} sole patch {len} x {width} mm at rest");
+    }
     let header = String::from_utf8_lossy(&ca).lines().next().unwrap().to_string();
     for col in
         ["t_s", "contact_l", "fn_l_n", "ft_l_n", "cop_x_mm", "slip_l_mm", "tilt_deg", "margin_mm", "margin_pred_mm"]

@@ -45,6 +45,10 @@ impl SimRun {
                 "cop_{f}_x_mm",
                 "cop_{f}_y_mm",
                 "points_{f}",
+                "patch_{f}_x_min_mm",
+                "patch_{f}_x_max_mm",
+                "patch_{f}_y_min_mm",
+                "patch_{f}_y_max_mm",
                 "slip_{f}_mm",
                 "slip_path_{f}_mm",
             ] {
@@ -114,6 +118,18 @@ impl SimRun {
             r.push(opt(f.cop_in_world.map(|p| p.x), mm));
             r.push(opt(f.cop_in_world.map(|p| p.y), mm));
             r.push(f.contact_points_in_world.len().to_string());
+            // The contact patch: the extent of the contact points in the foot frame
+            // (x forward, y left, origin at the force-sensor point); a patch
+            // shrunk to one edge is the sole tipping about it.
+            let in_foot: Vec<_> =
+                f.contact_points_in_world.iter().map(|p| f.world_from_foot.inverse_transform_point(p)).collect();
+            let extent = |get: fn(&nalgebra::Point3<f64>) -> f64, max: bool| {
+                in_foot.iter().map(get).reduce(if max { f64::max } else { f64::min })
+            };
+            r.push(opt(extent(|p| p.x, false), mm));
+            r.push(opt(extent(|p| p.x, true), mm));
+            r.push(opt(extent(|p| p.y, false), mm));
+            r.push(opt(extent(|p| p.y, true), mm));
             r.push(mm(f.slip_m));
             r.push(mm(f.slip_path_m));
             r.push(mm(f.slip_speed_peak_m_per_s));
