@@ -152,20 +152,8 @@ pub fn plan(args: &GaitArgs, opts: &PlanOptions) -> Result<ExitCode> {
 }
 
 fn print_summary(scenario: &Scenario, plan: &Plan, out: &Path, plots: bool) {
-    let p = &plan.config.params;
     println!("plan `{}` ({})", scenario.name, scenario.source);
-    println!(
-        "  h {} mm, l {} mm, s {} mm, d {} mm, t {} s, {} steps, {} every {} ms, knee {}",
-        p.step_height_m * 1e3,
-        p.step_length_m * 1e3,
-        p.lateral_shift_m * 1e3,
-        p.lowering_m * 1e3,
-        p.step_duration_s,
-        p.steps,
-        plan.config.interp,
-        plan.config.dt_s * 1e3,
-        plan.config.knee
-    );
+    println!("  {} every {} ms, knee {}", plan_out::gait_line(plan), plan.config.dt_s * 1e3, plan.config.knee);
     println!("  {} samples; {}", plan.samples.len(), plan.sampling_note);
     println!(
         "\n  {:<8} {:>8} {:>22} {:>22} {:>24}",

@@ -303,3 +303,18 @@ pub fn write_servo_csv(plan: &Plan, robot: &Robot, ids: &[u8; 12], path: &Path) 
     w.flush()?;
     Ok(())
 }
+
+/// The gait in one line, in the thesis's units: `h 20 mm, l 30 mm, s 50 mm, d 40 mm, t 2 s, 4 steps, cubic`.
+pub fn gait_line(plan: &Plan) -> String {
+    let p = &plan.config.params;
+    format!(
+        "h {} mm, l {} mm, s {} mm, d {} mm, t {} s, {} steps, {}",
+        p.step_height_m * 1e3,
+        p.step_length_m * 1e3,
+        p.lateral_shift_m * 1e3,
+        p.lowering_m * 1e3,
+        p.step_duration_s,
+        p.steps,
+        plan.config.interp
+    )
+}

@@ -130,20 +130,13 @@ pub fn report_json(scenario: &Scenario, run: &SimRun, checks: &[expect::Check]) 
 }
 
 fn print_summary(scenario: &Scenario, plan: &Plan, r: &SimReport, checks: &[expect::Check], out: &Path) {
-    let p = &plan.config.params;
     println!("simulate `{}` ({})", scenario.name, scenario.source);
     if !scenario.description.is_empty() {
         println!("  {}", scenario.description);
     }
     println!(
-        "  gait: h {} mm, l {} mm, s {} mm, d {} mm, t {} s, {} steps, {}; physics: dt {} ms, {} solver iterations",
-        p.step_height_m * 1e3,
-        p.step_length_m * 1e3,
-        p.lateral_shift_m * 1e3,
-        p.lowering_m * 1e3,
-        p.step_duration_s,
-        p.steps,
-        plan.config.interp,
+        "  gait: {}; physics: dt {} ms, {} solver iterations",
+        biped::plan_out::gait_line(plan),
         r.dt_s * 1e3,
         r.solver_iterations
     );
