@@ -175,8 +175,9 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
     };
     let jobs = match args.jobs {
         Some(0) => bail!("--jobs 0: expected at least 1 thread"),
+        Some(n) if n > 1024 => bail!("--jobs {n}: expected at most 1024 threads (this machine has {} cores)", cores()),
         Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        None => cores(),
     };
     for m in &args.plots.map {
         map_axes(&grid, m)?;
@@ -224,6 +225,11 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
     let (spec, rows) = sweep::finalize(std::slice::from_ref(&args.out), &args.out)?;
     report(&spec, &rows, &args.out, &args.plots)?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// The machine's cores (1 if it cannot tell).
+fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
 /// Plans and simulates one variant. Deterministic in its input: no clock, no
