@@ -101,3 +101,36 @@ fn a_heavier_torso_than_planned_is_simulated_not_planned() {
     assert!((r.mass_kg - (nominal + 0.3 * 1.8790305)).abs() < 1e-6, "simulated {} kg", r.mass_kg);
     assert!(!r.numerical_failure);
 }
+
+#[test]
+fn a_heavier_torso_rocks_more_and_then_tips_over_sideways() {
+    // The mechanism behind scenarios/heavy-torso.toml: the cubic spline's weight
+    // shift rocks the robot onto the outer edge of its stance sole; a heavier
+    // upper body (higher whole-body COM, more inertia about that edge, the same
+    // servos) rocks further, and past the edge it tips over sideways (roll, not
+    // pitch), in the first single support (0.5-1.5 s) or soon after.
+    let (robot, p) = thesis();
+    let run = |k: f64| simulate(robot, p, &SimConfig { torso_mass_scale: k, ..SimConfig::default() }).unwrap();
+    let (nominal, heavier, heavy) = (run(1.0), run(1.1), run(1.2));
+    for (k, r) in [(1.0, &nominal), (1.1, &heavier), (1.2, &heavy)] {
+        println!(
+            "torso x{k}: fell {} at {:?}, max tilt {:.2} deg, max torque {:.2} N m",
+            r.report.fell, r.report.fall_time_s, r.report.max_tilt_deg, r.report.max_torque_nm
+        );
+    }
+    assert!(!nominal.report.fell && !heavier.report.fell, "1.0 and 1.1 walk");
+    assert!(
+        heavier.report.max_tilt_deg > nominal.report.max_tilt_deg,
+        "the heavier torso should rock more: {} vs {} deg",
+        heavier.report.max_tilt_deg,
+        nominal.report.max_tilt_deg
+    );
+    assert!(heavy.report.fell && !heavy.report.numerical_failure);
+    let t = heavy.report.fall_time_s.unwrap();
+    assert!((0.5..2.5).contains(&t), "fell at {t} s, expected in or just after the first single support");
+    // Not a servo limit: nothing saturates.
+    assert!(heavy.report.torque_saturation_ratio == 0.0, "saturation {}", heavy.report.torque_saturation_ratio);
+    let last = heavy.samples.last().unwrap();
+    let [roll, pitch, _] = last.torso_rpy_rad;
+    assert!(roll.abs() > 2.0 * pitch.abs(), "a sideways fall: roll {roll} rad, pitch {pitch} rad");
+}
