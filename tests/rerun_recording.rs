@@ -6,8 +6,9 @@
 //! package at the crate's version (0.36.3), so the test checks what a viewer of
 //! that version will load, not what this crate believes it wrote.
 //!
-//! The `rerun` CLI is installed by `bash .ci/install-rerun.sh` (CI runs it). A
-//! test that needs the CLI and cannot find it **fails** with instructions; to
+//! The `rerun` CLI is installed by `bash .ci/install-rerun.sh` (CI runs it; the
+//! tests run it themselves, once, when they find no CLI on PATH or in pip's
+//! script folders). A test that still has no CLI **fails** with instructions; to
 //! run the rest of the suite on a machine without Python, set
 //! `BIPED_SKIP_RERUN_CLI=1`, which turns those checks into a loud skip. Under CI
 //! (`CI` set) the skip is refused: there the CLI must be present.
@@ -23,19 +24,72 @@ use std::process::{Command, Output};
 
 const RERUN_VERSION: &str = "0.36.3";
 
-/// The `rerun` CLI, or `None` when it is missing and skipping was asked for.
-fn rerun_cli() -> Option<&'static str> {
-    let found = Command::new("rerun").arg("--version").output();
-    let problem = match &found {
+/// `rerun` at `exe` if it answers with the crate's version, else what is wrong.
+fn probe(exe: &str) -> Result<String, String> {
+    match Command::new(exe).arg("--version").output() {
         Ok(out) if out.status.success() => {
             let v = String::from_utf8_lossy(&out.stdout).to_string();
             if v.contains(RERUN_VERSION) {
-                return Some("rerun");
+                Ok(exe.to_string())
+            } else {
+                Err(format!("`{exe} --version` says `{}`, expected {RERUN_VERSION}", v.trim()))
             }
-            format!("`rerun --version` says `{}`, expected {RERUN_VERSION}", v.trim())
         }
-        Ok(out) => format!("`rerun --version` failed: {}", String::from_utf8_lossy(&out.stderr).trim()),
-        Err(e) => format!("no `rerun` executable on PATH ({e})"),
+        Ok(out) => Err(format!("`{exe} --version` failed: {}", String::from_utf8_lossy(&out.stderr).trim())),
+        Err(e) => Err(format!("no `{exe}` executable ({e})")),
+    }
+}
+
+/// pip's script folders (site-wide and user), where `rerun` lands when pip's
+/// folder is not on PATH.
+fn pip_script_dirs() -> Vec<PathBuf> {
+    let py = |code: &str| {
+        Command::new("python3")
+            .args(["-c", code])
+            .output()
+            .ok()
+            .map(|o| PathBuf::from(String::from_utf8_lossy(&o.stdout).trim()))
+    };
+    [
+        py("import sysconfig; print(sysconfig.get_path('scripts'))"),
+        py("import site; print(site.getuserbase())").map(|b| b.join("bin")),
+    ]
+    .into_iter()
+    .flatten()
+    .collect()
+}
+
+/// Finds the CLI on PATH or in pip's script folders; if it is missing, installs it
+/// once with `.ci/install-rerun.sh` (pip install rerun-sdk at the crate's version),
+/// so that `cargo test --workspace` alone works on a fresh machine with Python.
+fn find_or_install() -> Result<String, String> {
+    let look = || {
+        probe("rerun")
+            .or_else(|first| pip_script_dirs().iter().find_map(|d| probe(d.join("rerun").to_str()?).ok()).ok_or(first))
+    };
+    look().or_else(|problem| {
+        if std::env::var("BIPED_SKIP_RERUN_CLI").is_ok_and(|v| v == "1") {
+            return Err(problem);
+        }
+        eprintln!("\n*** {problem}: installing the Rerun CLI with `bash .ci/install-rerun.sh` ...");
+        let script = Path::new(env!("CARGO_MANIFEST_DIR")).join(".ci/install-rerun.sh");
+        let out = Command::new("bash")
+            .arg(&script)
+            .output()
+            .map_err(|e| format!("{problem}; cannot run {}: {e}", script.display()))?;
+        if !out.status.success() {
+            return Err(format!("{problem}; `bash .ci/install-rerun.sh` failed:\n{}", text(&out)));
+        }
+        look()
+    })
+}
+
+/// The `rerun` CLI, or `None` when it is missing and skipping was asked for.
+fn rerun_cli() -> Option<&'static str> {
+    static CLI: std::sync::OnceLock<Result<String, String>> = std::sync::OnceLock::new();
+    let problem = match CLI.get_or_init(find_or_install) {
+        Ok(exe) => return Some(exe.as_str()),
+        Err(problem) => problem,
     };
     let skip = std::env::var("BIPED_SKIP_RERUN_CLI").is_ok_and(|v| v == "1");
     let ci = std::env::var_os("CI").is_some();
