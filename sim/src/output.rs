@@ -51,10 +51,6 @@ impl SimRun {
                 "patch_{f}_y_max_mm",
                 "slip_{f}_mm",
                 "slip_path_{f}_mm",
-            ] {
-                h.push(c.replace("{f}", f));
-            }
-            for c in [
                 "slip_speed_{f}_mm_per_s",
                 "tilt_{f}_deg",
                 "foot_{f}_x_mm",
