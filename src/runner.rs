@@ -86,9 +86,13 @@ pub fn outcome(plan: &Plan, report: Option<&SimReport>) -> Outcome {
 
 /// Plans and simulates a scenario.
 pub fn run_scenario(scenario: &Scenario) -> Result<(Plan, SimRun)> {
-    let robot = robot_for(scenario)?;
-    let plan = biped_gait::plan(&robot, &scenario.plan).map_err(|e| anyhow::anyhow!("{}: {e}", scenario.source))?;
+    run_scenario_with(&robot_for(scenario)?, scenario)
+}
+
+/// Plans and simulates a scenario on an already loaded robot (its [`robot_for`]).
+pub fn run_scenario_with(robot: &Robot, scenario: &Scenario) -> Result<(Plan, SimRun)> {
+    let plan = biped_gait::plan(robot, &scenario.plan).map_err(|e| anyhow::anyhow!("{}: {e}", scenario.source))?;
     let cfg = sim_config(&scenario.physics);
-    let run = biped_sim::simulate(&robot, &plan, &cfg).map_err(|e| anyhow::anyhow!("{}: {e}", scenario.source))?;
+    let run = biped_sim::simulate(robot, &plan, &cfg).map_err(|e| anyhow::anyhow!("{}: {e}", scenario.source))?;
     Ok((plan, run))
 }

@@ -3,7 +3,7 @@
 use crate::plan_cmd::GaitArgs;
 use anyhow::{Context, Result};
 use biped::expect;
-use biped::runner::{outcome, run_scenario};
+use biped::runner::{outcome, run_scenario_with};
 use biped::scenario::{PhysicsToml, Scenario};
 use biped_gait::Plan;
 use biped_sim::{SimReport, SimRun};
@@ -90,7 +90,8 @@ pub struct SimOptions {
 pub fn simulate(gait: &GaitArgs, physics: &PhysicsArgs, opts: &SimOptions) -> Result<ExitCode> {
     let scenario = scenario(gait, physics)?;
     let rrd = opts.record.target(&opts.out, "sim.rrd")?;
-    let (plan, run) = run_scenario(&scenario)?;
+    let robot = biped::runner::robot_for(&scenario)?;
+    let (plan, run) = run_scenario_with(&robot, &scenario)?;
     std::fs::create_dir_all(&opts.out).with_context(|| format!("cannot create {}", opts.out.display()))?;
     run.write_csv(opts.out.join("sim.csv")).map_err(|e| anyhow::anyhow!("{e}"))?;
     let checks = expect::check(&scenario.expect, &outcome(&plan, Some(&run.report)));
@@ -104,7 +105,6 @@ pub fn simulate(gait: &GaitArgs, physics: &PhysicsArgs, opts: &SimOptions) -> Re
         print_summary(&scenario, &plan, &run.report, &checks, &opts.out);
     }
     if let Some(path) = rrd {
-        let robot = biped::runner::robot_for(&scenario)?;
         opts.record.finish(biped::record::record_sim(&robot, &plan, &run, &scenario, &path), opts.json)?;
     }
     Ok(if run.report.numerical_failure {
