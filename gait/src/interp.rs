@@ -44,7 +44,8 @@ const GRID_SNAP: f64 = 1e-6;
 // Natural cubic spline
 // ---------------------------------------------------------------------------
 
-/// A natural cubic spline through (t_i, y_i), i = 0..n (eqs. 3.6-3.13).
+/// A natural cubic spline through (t_i, y_i), i = 0..n (eqs. 3.6-3.13), or
+/// with [`clamped`](Self::clamped) end conditions (the end slopes given).
 ///
 /// On [t_i, t_{i+1}], with u = t - t_i,
 /// S_i(t) = a_i + b_i u + c_i u^2 + d_i u^3, and
@@ -150,6 +151,84 @@ impl NaturalCubicSpline {
         Ok(Self { t: t.to_vec(), a, b, c, d })
     }
 
+    /// The *clamped* cubic spline through (t\[i\], y\[i\]) with prescribed end
+    /// slopes S'(t_0) = `v0` and S'(t_n) = `vn` (beyond the thesis, which uses
+    /// natural end conditions only). Same pieces as [`new`](Self::new); the
+    /// end rows of the tridiagonal system (3.6-3.13) become
+    ///
+    /// * 2 h_0 c_0 + h_0 c_1 = 3 (a_1 - a_0)/h_0 - 3 v0,
+    /// * h_{n-1} c_{n-1} + 2 h_{n-1} c_n = 3 vn - 3 (a_n - a_{n-1})/h_{n-1},
+    ///
+    /// (Burden and Faires, *Numerical Analysis*, algorithm 3.5), again
+    /// strictly diagonally dominant and solved by the Thomas algorithm; b_i
+    /// and d_i follow from the c_i as for the natural spline. With
+    /// `v0 = vn = 0` a gait starts and ends at rest.
+    ///
+    /// ```
+    /// use biped_gait::NaturalCubicSpline;
+    /// let s = NaturalCubicSpline::clamped(&[0.0, 1.0], &[0.0, 1.0], 0.0, 0.0)?;
+    /// assert!(s.derivative(0.0).abs() < 1e-15 && s.derivative(1.0).abs() < 1e-15);
+    /// assert!((s.eval(0.5) - 0.5).abs() < 1e-15); // the smoothstep 3u^2 - 2u^3
+    /// # Ok::<(), biped_gait::GaitError>(())
+    /// ```
+    pub fn clamped(t: &[f64], y: &[f64], v0: f64, vn: f64) -> Result<Self, GaitError> {
+        const WHAT: &str = "clamped cubic spline";
+        if t.len() != y.len() {
+            return Err(GaitError::LengthMismatch {
+                what: WHAT,
+                left_name: "t",
+                left_len: t.len(),
+                right_name: "y",
+                right_len: y.len(),
+            });
+        }
+        if t.len() < 2 {
+            return Err(GaitError::TooFewPoints { what: WHAT, got: t.len(), min: 2 });
+        }
+        check_times("spline knots", t)?;
+        check_finite("spline values", y)?;
+        check_finite("spline end slopes", &[v0, vn])?;
+
+        let n = t.len() - 1;
+        let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+        let a = y.to_vec();
+        // Rows 0..=n of the tridiagonal system: sub, diag, sup, rhs.
+        let row = |i: usize| -> (f64, f64, f64, f64) {
+            if i == 0 {
+                (0.0, 2.0 * h[0], h[0], 3.0 * (a[1] - a[0]) / h[0] - 3.0 * v0)
+            } else if i == n {
+                (h[n - 1], 2.0 * h[n - 1], 0.0, 3.0 * vn - 3.0 * (a[n] - a[n - 1]) / h[n - 1])
+            } else {
+                let rhs = 3.0 / h[i] * (a[i + 1] - a[i]) - 3.0 / h[i - 1] * (a[i] - a[i - 1]);
+                (h[i - 1], 2.0 * (h[i - 1] + h[i]), h[i], rhs)
+            }
+        };
+        let mut sup_prime = vec![0.0; n + 1];
+        let mut rhs_prime = vec![0.0; n + 1];
+        for i in 0..=n {
+            let (sub, diag, sup, rhs) = row(i);
+            if i == 0 {
+                sup_prime[i] = sup / diag;
+                rhs_prime[i] = rhs / diag;
+            } else {
+                let denom = diag - sub * sup_prime[i - 1];
+                sup_prime[i] = sup / denom;
+                rhs_prime[i] = (rhs - sub * rhs_prime[i - 1]) / denom;
+            }
+        }
+        let mut c = vec![0.0; n + 1];
+        c[n] = rhs_prime[n];
+        for i in (0..n).rev() {
+            c[i] = rhs_prime[i] - sup_prime[i] * c[i + 1];
+        }
+        let b: Vec<f64> = (0..n).map(|i| (a[i + 1] - a[i]) / h[i] - h[i] * (c[i + 1] + 2.0 * c[i]) / 3.0).collect();
+        let d: Vec<f64> = (0..n).map(|i| (c[i + 1] - c[i]) / (3.0 * h[i])).collect();
+        check_finite("spline coefficients b", &b)?;
+        check_finite("spline coefficients c", &c)?;
+        check_finite("spline coefficients d", &d)?;
+        Ok(Self { t: t.to_vec(), a, b, c, d })
+    }
+
     /// The knots t_0..t_n.
     pub fn knots(&self) -> &[f64] {
         &self.t
@@ -198,8 +277,8 @@ impl NaturalCubicSpline {
         }
     }
 
-    /// S''(t) = 2 c_i + 6 d_i u; 0 outside [t_0, t_n] and at both ends
-    /// (natural end conditions, up to rounding at t_n).
+    /// S''(t) = 2 c_i + 6 d_i u; 0 outside [t_0, t_n], and at both ends for
+    /// natural end conditions (up to rounding at t_n).
     pub fn second_derivative(&self, t: f64) -> f64 {
         match self.piece(t) {
             Some(i) => {
@@ -357,6 +436,37 @@ impl<const D: usize> BSpline<D> {
         out
     }
 
+    /// d^2C/du^2, analytic: sum_i N_{i+2,1}(u) R_i with
+    /// R_i = 2 (Q_{i+1} - Q_i) / (u_{i+4} - u_{i+2}) and Q_i as in
+    /// [`derivative`](Self::derivative) (the derivative of the degree-2
+    /// derivative curve; Piegl and Tiller eq. 3.8). Piecewise linear in u and
+    /// continuous: the interior knots are simple, so the cubic is C2. Zero
+    /// outside [0, 1]; NaN gives NaN.
+    pub fn second_derivative(&self, u: f64) -> [f64; D] {
+        if u.is_nan() {
+            return [f64::NAN; D];
+        }
+        if !(0.0..=1.0).contains(&u) {
+            return [0.0; D];
+        }
+        let p = BSPLINE_DEGREE;
+        let k = &self.knots;
+        let span = self.span(u);
+        let n = self.basis(span, u, p - 2);
+        let q = |i: usize, c: usize| -> f64 {
+            p as f64 * (self.control[i + 1][c] - self.control[i][c]) / (k[i + p + 1] - k[i + 1])
+        };
+        let mut out = [0.0; D];
+        for r in 0..p - 1 {
+            let i = span - p + r;
+            let scale = (p - 1) as f64 / (k[i + p + 1] - k[i + 2]);
+            for (c, o) in out.iter_mut().enumerate() {
+                *o += n[r] * scale * (q(i + 1, c) - q(i, c));
+            }
+        }
+        out
+    }
+
     /// The parameter u at which component `component` of the curve equals
     /// `value`, for a component whose control values strictly increase (then
     /// the component is strictly increasing in u, its derivative being a
@@ -468,7 +578,7 @@ impl BSpline<4> {
 
 /// Interpolation method for [`sample`].
 ///
-/// Serialised, displayed and parsed as `none`, `cubic`, `bspline`.
+/// Serialised, displayed and parsed as `none`, `cubic`, `cubic-clamped`, `bspline`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Interpolation {
@@ -476,6 +586,10 @@ pub enum Interpolation {
     None,
     /// Natural cubic spline per component, time as the parameter (3.6-3.13).
     Cubic,
+    /// Clamped cubic spline per component (zero velocity at the first and the
+    /// last support point; [`NaturalCubicSpline::clamped`]), beyond the thesis.
+    #[serde(rename = "cubic-clamped")]
+    CubicClamped,
     /// Cubic B-spline approximation with time as a component (3.14-3.15),
     /// re-sampled on a uniform time grid.
     BSpline,
@@ -487,6 +601,7 @@ impl Interpolation {
         match self {
             Interpolation::None => "none",
             Interpolation::Cubic => "cubic",
+            Interpolation::CubicClamped => "cubic-clamped",
             Interpolation::BSpline => "bspline",
         }
     }
@@ -501,16 +616,17 @@ impl fmt::Display for Interpolation {
 impl FromStr for Interpolation {
     type Err = GaitError;
 
-    /// Parses `none`, `cubic` or `bspline` (ASCII case-insensitive).
+    /// Parses `none`, `cubic`, `cubic-clamped` or `bspline` (ASCII case-insensitive).
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         match s.to_ascii_lowercase().as_str() {
             "none" => Ok(Interpolation::None),
             "cubic" => Ok(Interpolation::Cubic),
+            "cubic-clamped" => Ok(Interpolation::CubicClamped),
             "bspline" => Ok(Interpolation::BSpline),
             _ => Err(GaitError::UnknownName {
                 what: "interpolation",
                 value: s.to_owned(),
-                expected: "none, cubic, bspline",
+                expected: "none, cubic, cubic-clamped, bspline",
             }),
         }
     }
@@ -521,10 +637,18 @@ pub const NOTE_NONE: &str = "support points at their own times; no interpolation
 /// Note on [`FootSamples`] from [`Interpolation::Cubic`].
 pub const NOTE_CUBIC: &str = "natural cubic spline per component over time (eqs. 3.6-3.13) \
      on a uniform time grid; analytic velocities (3.13)";
+/// Note on [`FootSamples`] from [`Interpolation::CubicClamped`].
+pub const NOTE_CUBIC_CLAMPED: &str = "clamped cubic spline per component over time (eqs. 3.6-3.13 with \
+     zero velocity at the first and the last support point, beyond the thesis) on a uniform time grid; \
+     analytic velocities";
 /// Note on [`FootSamples`] from [`Interpolation::BSpline`].
 pub const NOTE_BSPLINE: &str = "cubic B-spline approximation with time as a fourth component \
      (eqs. 3.14-3.15), re-sampled on a uniform time grid by inverting t(u) (beyond the thesis, \
      which sampled u uniformly); velocities by the chain rule dx/dt = (dx/du)/(dt/du)";
+
+/// Foot accelerations (m/s^2, each foot in its own BBKS) of one sampling, for
+/// the dynamic prediction ([`crate::zmp`]); `None` without interpolation.
+pub type FootAccelerations = Option<[Vec<Vector3<f64>>; 2]>;
 
 /// Foot positions (and velocities) of both feet over time.
 #[derive(Debug, Clone, PartialEq)]
@@ -539,6 +663,10 @@ pub struct FootSamples {
     pub left_vel: Option<Vec<Vector3<f64>>>,
     /// Right foot velocity in the right BBKS, m/s (`None` without interpolation).
     pub right_vel: Option<Vec<Vector3<f64>>>,
+    /// Left and right foot accelerations, analytic (the splines' second
+    /// derivatives; for the B-spline by the chain rule
+    /// d^2x/dt^2 = (x_uu - x_t t_uu) / t_u^2); `None` without interpolation.
+    pub acc: FootAccelerations,
     /// Whether `t_s` is the uniform grid t_0 + k dt_s, ending exactly at the
     /// last support time (the last interval may then be shorter than dt_s).
     /// Grid times within 1e-6 dt_s of a support time are that support time
@@ -601,10 +729,12 @@ pub fn sample(support: &SupportPoints, interp: Interpolation, dt_s: f64) -> Resu
             right: support.right.clone(),
             left_vel: None,
             right_vel: None,
+            acc: None,
             time_uniform: false,
             note: NOTE_NONE,
         }),
-        Interpolation::Cubic => sample_cubic(support, dt_s),
+        Interpolation::Cubic => sample_cubic(support, dt_s, false),
+        Interpolation::CubicClamped => sample_cubic(support, dt_s, true),
         Interpolation::BSpline => sample_bspline(support, dt_s),
     }
 }
@@ -668,36 +798,41 @@ fn uniform_grid(knots: &[f64], dt: f64) -> Result<Vec<f64>, GaitError> {
     Ok(grid)
 }
 
-/// Positions and velocities of one foot.
-type FootTrack = (Vec<Point3<f64>>, Vec<Vector3<f64>>);
+/// Positions, velocities and accelerations of one foot.
+type FootTrack = (Vec<Point3<f64>>, Vec<Vector3<f64>>, Vec<Vector3<f64>>);
 
-fn sample_cubic(support: &SupportPoints, dt_s: f64) -> Result<FootSamples, GaitError> {
+fn sample_cubic(support: &SupportPoints, dt_s: f64, clamped: bool) -> Result<FootSamples, GaitError> {
     let t = &support.t_s;
     let grid = uniform_grid(t, dt_s)?;
     let foot = |points: &[Point3<f64>]| -> Result<FootTrack, GaitError> {
         let mut splines = Vec::with_capacity(3);
         for k in 0..3 {
             let y: Vec<f64> = points.iter().map(|p| p[k]).collect();
-            splines.push(NaturalCubicSpline::new(t, &y)?);
+            splines.push(if clamped {
+                NaturalCubicSpline::clamped(t, &y, 0.0, 0.0)?
+            } else {
+                NaturalCubicSpline::new(t, &y)?
+            });
         }
-        let pos =
-            grid.iter().map(|&ti| Point3::new(splines[0].eval(ti), splines[1].eval(ti), splines[2].eval(ti))).collect();
-        let vel = grid
-            .iter()
-            .map(|&ti| Vector3::new(splines[0].derivative(ti), splines[1].derivative(ti), splines[2].derivative(ti)))
-            .collect();
-        Ok((pos, vel))
+        let at = |f: fn(&NaturalCubicSpline, f64) -> f64, ti: f64| {
+            Vector3::new(f(&splines[0], ti), f(&splines[1], ti), f(&splines[2], ti))
+        };
+        let pos = grid.iter().map(|&ti| Point3::from(at(NaturalCubicSpline::eval, ti))).collect();
+        let vel = grid.iter().map(|&ti| at(NaturalCubicSpline::derivative, ti)).collect();
+        let acc = grid.iter().map(|&ti| at(NaturalCubicSpline::second_derivative, ti)).collect();
+        Ok((pos, vel, acc))
     };
-    let (left, left_vel) = foot(&support.left)?;
-    let (right, right_vel) = foot(&support.right)?;
+    let (left, left_vel, left_acc) = foot(&support.left)?;
+    let (right, right_vel, right_acc) = foot(&support.right)?;
     Ok(FootSamples {
         t_s: grid,
         left,
         right,
         left_vel: Some(left_vel),
         right_vel: Some(right_vel),
+        acc: Some([left_acc, right_acc]),
         time_uniform: true,
-        note: NOTE_CUBIC,
+        note: if clamped { NOTE_CUBIC_CLAMPED } else { NOTE_CUBIC },
     })
 }
 
@@ -717,15 +852,25 @@ fn sample_bspline(support: &SupportPoints, dt_s: f64) -> Result<FootSamples, Gai
     let mut right = Vec::with_capacity(n);
     let mut left_vel = Vec::with_capacity(n);
     let mut right_vel = Vec::with_capacity(n);
+    let mut left_acc = Vec::with_capacity(n);
+    let mut right_acc = Vec::with_capacity(n);
     for &ti in &grid {
         // Same control times and knots: t(u) is the same for both feet.
         let u = left_curve.param_for_time(ti)?;
-        for (curve, pos, vel) in [(&left_curve, &mut left, &mut left_vel), (&right_curve, &mut right, &mut right_vel)] {
+        for (curve, pos, vel, acc) in [
+            (&left_curve, &mut left, &mut left_vel, &mut left_acc),
+            (&right_curve, &mut right, &mut right_vel, &mut right_acc),
+        ] {
             let p = curve.eval(u);
             let dp = curve.derivative(u);
+            let ddp = curve.second_derivative(u);
             let dt_du = dp[BSpline::TIME];
+            let v = Vector3::new(dp[0], dp[1], dp[2]) / dt_du;
+            // d/dt (x_u / t_u) = (x_uu - (x_u / t_u) t_uu) / t_u^2.
+            let a = (Vector3::new(ddp[0], ddp[1], ddp[2]) - v * ddp[BSpline::TIME]) / (dt_du * dt_du);
             pos.push(Point3::new(p[0], p[1], p[2]));
-            vel.push(Vector3::new(dp[0], dp[1], dp[2]) / dt_du);
+            vel.push(v);
+            acc.push(a);
         }
     }
     Ok(FootSamples {
@@ -734,6 +879,7 @@ fn sample_bspline(support: &SupportPoints, dt_s: f64) -> Result<FootSamples, Gai
         right,
         left_vel: Some(left_vel),
         right_vel: Some(right_vel),
+        acc: Some([left_acc, right_acc]),
         time_uniform: true,
         note: NOTE_BSPLINE,
     })
@@ -1110,9 +1256,12 @@ mod tests {
 
     #[test]
     fn interpolation_names_round_trip() {
-        for (m, name) in
-            [(Interpolation::None, "none"), (Interpolation::Cubic, "cubic"), (Interpolation::BSpline, "bspline")]
-        {
+        for (m, name) in [
+            (Interpolation::None, "none"),
+            (Interpolation::Cubic, "cubic"),
+            (Interpolation::CubicClamped, "cubic-clamped"),
+            (Interpolation::BSpline, "bspline"),
+        ] {
             assert_eq!(m.to_string(), name);
             assert_eq!(name.parse::<Interpolation>(), Ok(m));
             assert_eq!(serde_json::to_string(&m).unwrap(), format!("\"{name}\""));
@@ -1242,6 +1391,102 @@ mod tests {
     /// (0, -50 mm / 0.5 s, 0) for both feet at the start and the end; inside
     /// against central differences of the re-sampled curve in time (step
     /// 1e-5 s, tolerance 1e-8 m/s).
+    #[test]
+    fn bspline_second_derivative_matches_central_differences() {
+        let (_, l, r) = thesis_curves();
+        let step = 1e-6;
+        for curve in [&l, &r] {
+            for k in 1..1000 {
+                let u = k as f64 / 1000.0 + 3.7e-5;
+                let (a, b, d2) = (curve.derivative(u - step), curve.derivative(u + step), curve.second_derivative(u));
+                for comp in 0..4 {
+                    let fd = (b[comp] - a[comp]) / (2.0 * step);
+                    // C'' is O(1e2) here; the difference's rounding is ~1e-16 * 1e2 / 1e-6.
+                    assert!(
+                        (d2[comp] - fd).abs() < 1e-5 * (1.0 + fd.abs()),
+                        "component {comp} at u = {u}: {} vs {fd}",
+                        d2[comp]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn bspline_accelerations_follow_the_chain_rule() {
+        // Expectation: the analytic d^2x/dt^2 equals a central difference of
+        // the chain-rule velocity along the uniform time grid's own curve.
+        let (sp, l, r) = thesis_curves();
+        let s = sample(&sp, Interpolation::BSpline, 0.020).unwrap();
+        let [la, ra] = s.acc.clone().unwrap();
+        let vel_at = |curve: &BSpline<4>, t: f64| {
+            let u = curve.param_for_time(t).unwrap();
+            let d = curve.derivative(u);
+            Vector3::new(d[0], d[1], d[2]) / d[BSpline::TIME]
+        };
+        let step = 1e-5;
+        for k in 1..400 {
+            let t = s.t_s[k];
+            for (curve, a) in [(&l, la[k]), (&r, ra[k])] {
+                let fd = (vel_at(curve, t + step) - vel_at(curve, t - step)) / (2.0 * step);
+                // At the knots x''' jumps, so the central difference is only
+                // first order there: error ~ step * |jump| / 4 = O(1e-6).
+                assert!((fd - a).norm() < 1e-5, "t = {t}: {a:?} vs {fd:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn clamped_spline_starts_and_ends_at_rest_and_passes_through_the_points() {
+        let sp = thesis_support();
+        for (name, y) in components(&sp) {
+            let s = NaturalCubicSpline::clamped(&sp.t_s, &y, 0.0, 0.0).unwrap();
+            assert!(s.derivative(sp.t_s[0]).abs() < 1e-12, "{name}: S'(t_0) = {}", s.derivative(sp.t_s[0]));
+            let te = sp.t_s[sp.t_s.len() - 1];
+            // At t_n the last piece's S' (b + 2cu + 3du^2) must vanish too.
+            assert!(s.derivative(te).abs() < 1e-12, "{name}: S'(t_n) = {}", s.derivative(te));
+            for (t, v) in sp.t_s.iter().zip(&y) {
+                assert!((s.eval(*t) - v).abs() < 1e-12, "{name} at t = {t}");
+            }
+            // C2 at interior knots.
+            for &t in &sp.t_s[1..sp.t_s.len() - 1] {
+                let e = 1e-9;
+                assert!((s.derivative(t - e) - s.derivative(t + e)).abs() < 1e-6, "{name}: S' jumps at {t}");
+                assert!((s.second_derivative(t - e) - s.second_derivative(t + e)).abs() < 1e-6, "{name}: S'' at {t}");
+            }
+        }
+    }
+
+    #[test]
+    fn clamped_spline_with_the_line_slope_is_the_line() {
+        // Independent reference: a straight line satisfies every row of the
+        // clamped system when the end slopes are its slope.
+        let t = [0.0, 0.3, 1.0, 1.1, 2.0];
+        let y: Vec<f64> = t.iter().map(|x| 2.0 - 0.5 * x).collect();
+        let s = NaturalCubicSpline::clamped(&t, &y, -0.5, -0.5).unwrap();
+        for k in 0..=40 {
+            let x = k as f64 * 0.05;
+            assert!((s.eval(x) - (2.0 - 0.5 * x)).abs() < 1e-12, "at {x}");
+            assert!(s.second_derivative(x).abs() < 1e-10, "S'' at {x}");
+        }
+    }
+
+    #[test]
+    fn clamped_sampling_starts_the_feet_at_rest() {
+        // The natural spline starts the left foot at 0.13 m/s sideways (crate
+        // docs); the clamped one must start and end every foot at rest.
+        let sp = thesis_support();
+        let s = sample(&sp, Interpolation::CubicClamped, 0.020).unwrap();
+        assert_eq!(s.note, NOTE_CUBIC_CLAMPED);
+        let (lv, rv) = (s.left_vel.unwrap(), s.right_vel.unwrap());
+        let n = lv.len() - 1;
+        for v in [lv[0], lv[n], rv[0], rv[n]] {
+            assert!(v.norm() < 1e-12, "end velocity {v:?}");
+        }
+        let natural = sample(&sp, Interpolation::Cubic, 0.020).unwrap();
+        assert!(natural.left_vel.unwrap()[0].norm() > 0.1);
+    }
+
     #[test]
     fn bspline_velocities_follow_the_chain_rule() {
         let (sp, l, r) = thesis_curves();

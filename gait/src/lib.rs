@@ -30,6 +30,13 @@
 //! B-spline approximation with time as a fourth component (eqs. 3.14-3.15,
 //! [`BSpline`]), re-sampled here on a uniform time grid.
 //!
+//! The dynamic prediction beside it ([`zmp`], beyond the thesis): the
+//! planned multi-body zero-moment point of every sample ([`planned_zmp`])
+//! from the URDF's masses and inertias and the interpolation's analytic
+//! accelerations, with the cart-table estimate and the static-to-dynamic gap.
+//! A fourth interpolation, the clamped cubic spline
+//! ([`Interpolation::CubicClamped`]), starts and ends the feet at rest.
+//!
 //! Static stability (5.2.3): the centre of gravity projected onto the
 //! ground must lie in the support polygon, the convex hull of the contact
 //! corners of the feet on the ground ([`support_polygon`], [`convex_hull`]);
@@ -91,11 +98,12 @@ pub mod params;
 pub mod plan;
 pub mod polygon;
 pub mod support;
+pub mod zmp;
 
 pub use error::GaitError;
 pub use interp::{
-    BSPLINE_DEGREE, BSpline, FootSamples, Interpolation, MAX_SAMPLES, NOTE_BSPLINE, NOTE_CUBIC, NOTE_NONE,
-    NaturalCubicSpline, sample,
+    BSPLINE_DEGREE, BSpline, FootAccelerations, FootSamples, Interpolation, MAX_SAMPLES, NOTE_BSPLINE, NOTE_CUBIC,
+    NOTE_CUBIC_CLAMPED, NOTE_NONE, NaturalCubicSpline, sample,
 };
 pub use params::{GaitParams, MAX_STEPS, Support};
 pub use plan::{LegSample, PhaseStats, Plan, PlanConfig, Sample, Violation, ViolationKind, plan};
@@ -104,3 +112,4 @@ pub use polygon::{
     support_polygon,
 };
 pub use support::{LEG_LENGTH, SupportPoints, ZERO_POSE_FOOT_LEFT, ZERO_POSE_FOOT_RIGHT, support_at, support_points};
+pub use zmp::{ZmpSample, planned_ukks_origins, planned_zmp, zmp_stable};

@@ -1,0 +1,637 @@
+//! The dynamic prediction beside the static one (beyond the thesis, which
+//! discusses the ZMP in its chapter 2 but plans statically): the planned
+//! **zero-moment point** of the whole planned motion on flat ground, and the
+//! cart-table estimate beside it.
+//!
+//! # What is computed, per plan sample
+//!
+//! * **Multi-body ZMP** on the ground plane, from every link's mass, centre of
+//!   mass and inertia (the URDF's), each link's COM acceleration a_i and the
+//!   rate of its angular momentum about its COM, Ldot_i (Kajita et al.,
+//!   *Introduction to Humanoid Robotics*, eq. 3.68 with the angular term):
+//!
+//!   ```text
+//!   x_zmp = (sum m_i (zdd_i + g) x_i - sum m_i xdd_i z_i - sum Ldot_iy) / sum m_i (zdd_i + g)
+//!   y_zmp = (sum m_i (zdd_i + g) y_i - sum m_i ydd_i z_i + sum Ldot_ix) / sum m_i (zdd_i + g)
+//!   ```
+//!
+//!   with z_i the height of link i's COM above the ground, Ldot_i =
+//!   I_i alpha_i + omega_i x (I_i omega_i) (I_i the inertia about the COM in
+//!   world axes). It is the point of the ground about which gravity and the
+//!   inertial forces have no horizontal moment: where the feet must put the
+//!   centre of pressure for the planned motion to happen. With no motion it
+//!   is the COG of eq. 5.2, exactly.
+//! * **Cart-table estimate** `c - (c_z / g) c''` (one point mass at the
+//!   height of the COM; Kajita's cart-table model), from the COM
+//!   acceleration of the same motion.
+//! * The ZMP's signed distance to the planned support polygon (the one the
+//!   static test uses, 5.2; > 0 inside) and the static-to-dynamic gap
+//!   `|zmp - cog|`.
+//!
+//! # The torso in the world
+//!
+//! The plan gives the feet in BBKS; the world motion of the torso follows
+//! from the feet the plan has planted ([`planned_ukks_origins`], which the
+//! simulation's prediction uses too): a planted foot does not move in the
+//! world, so UKKS moves by minus that foot's BBKS motion, and its
+//! acceleration is minus the foot's BBKS acceleration (the mean over the
+//! planted feet, as for the position). The torso stays upright (the plan's
+//! assumption, 5.2): no torso rotation.
+//!
+//! # Accelerations, analytically
+//!
+//! From the interpolation's analytic first and second derivatives of the
+//! foot targets (v, a, in BBKS; feet flat, so no foot rotation), per leg:
+//!
+//! * qdot = J^-1 (v, 0) (3.30-3.32; the plan's own joint velocities),
+//! * qddot = J^-1 ((a, 0) - Jdot qdot), where Jdot qdot is the foot's
+//!   spatial acceleration at qddot = 0: one forward recursion with qddot = 0
+//!   (below) gives it without differentiating J,
+//! * then a forward recursion over the chain (the velocity and acceleration
+//!   pass of the recursive Newton-Euler algorithm), for joint k with axis
+//!   z_k through p_k, parent k-1 (the torso for k = 1, at rest relative to UKKS):
+//!
+//!   ```text
+//!   omega_k = omega_{k-1} + z_k qd_k
+//!   alpha_k = alpha_{k-1} + z_k qdd_k + omega_{k-1} x z_k qd_k
+//!   a(p_k)  = a(p_{k-1}) + alpha_{k-1} x (p_k - p_{k-1}) + omega_{k-1} x (omega_{k-1} x (p_k - p_{k-1}))
+//!   a(c_k)  = a(p_k) + alpha_k x (c_k - p_k) + omega_k x (omega_k x (c_k - p_k))
+//!   ```
+//!
+//!   plus the torso's world acceleration for every point.
+//!
+//! Nothing is differenced; the tests check the result against a fine
+//! central difference of the plan's own positions.
+//!
+//! # Frames and units
+//!
+//! SI. Positions of the result are in the **UKKS ground plane** (x, y of the
+//! UKKS at that sample, as the plan's COG and polygon), accelerations in the
+//! world (whose axes are UKKS's: the torso does not rotate), heights above the
+//! ground (the planted soles' bottom face).
+
+use biped_model::{Leg, LegFrames, LegJoints, Robot, Side};
+use nalgebra::{Matrix3, Point2, Point3, Vector3, Vector6};
+
+use crate::{GaitError, Plan, static_stability};
+
+/// Gravity used for the ZMP, m/s^2 (the simulation's too: `(0, 0, -9.81)`).
+pub const GRAVITY_M_PER_S2: f64 = 9.81;
+
+/// The planned dynamics at one plan sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ZmpSample {
+    /// The multi-body ZMP, UKKS ground plane, m. NaN when the vertical force
+    /// sum m (g + zdd) is not positive (the plan would leave the ground).
+    pub zmp_in_ukks: Point2<f64>,
+    /// The cart-table estimate c - (c_z / g) c'', UKKS ground plane, m.
+    pub cart_table_in_ukks: Point2<f64>,
+    /// Signed distance of the ZMP to the planned support polygon, m (> 0 inside).
+    pub margin_m: f64,
+    /// Signed distance of the cart-table estimate to the polygon, m.
+    pub cart_table_margin_m: f64,
+    /// The static-to-dynamic gap |zmp - cog|, m.
+    pub gap_m: f64,
+    /// Whole-robot COM acceleration in the world, m/s^2.
+    pub com_acc_in_world: Vector3<f64>,
+    /// Torso (UKKS origin) acceleration in the world, m/s^2.
+    pub torso_acc_in_world: Vector3<f64>,
+    /// Height of the COM above the ground, m.
+    pub com_height_m: f64,
+}
+
+/// One rigid body's contribution to the ZMP: its mass, the position of its
+/// COM (x, y in the ground plane, z = height above the ground), the COM's
+/// acceleration and the rate of its angular momentum about the COM.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyMotion {
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// COM position, m (z above the ground).
+    pub com: Point3<f64>,
+    /// COM acceleration, m/s^2.
+    pub com_acc: Vector3<f64>,
+    /// dL/dt about the COM, N m.
+    pub angular_momentum_rate: Vector3<f64>,
+}
+
+/// The multi-body ZMP on the ground plane z = 0 (module docs), or `None`
+/// when sum m (g + zdd) <= 0 (no contact force can hold the motion).
+pub fn multibody_zmp(bodies: &[BodyMotion], g: f64) -> Option<Point2<f64>> {
+    let (mut den, mut nx, mut ny) = (0.0, 0.0, 0.0);
+    for b in bodies {
+        let w = b.mass_kg * (b.com_acc.z + g);
+        den += w;
+        nx += w * b.com.x - b.mass_kg * b.com_acc.x * b.com.z - b.angular_momentum_rate.y;
+        ny += w * b.com.y - b.mass_kg * b.com_acc.y * b.com.z + b.angular_momentum_rate.x;
+    }
+    (den > 0.0).then(|| Point2::new(nx / den, ny / den))
+}
+
+/// The cart-table estimate c - (c_z / g) c'' for a COM at `com` (z above the
+/// ground) accelerating at `com_acc`.
+pub fn cart_table_zmp(com: &Point3<f64>, com_acc: &Vector3<f64>, g: f64) -> Point2<f64> {
+    Point2::new(com.x - com.z / g * com_acc.x, com.y - com.z / g * com_acc.y)
+}
+
+/// Rate of angular momentum about the COM of a body with inertia `inertia_world`
+/// (about its COM, world axes), angular velocity `omega` and acceleration `alpha`.
+pub fn angular_momentum_rate(inertia_world: &Matrix3<f64>, omega: &Vector3<f64>, alpha: &Vector3<f64>) -> Vector3<f64> {
+    inertia_world * alpha + omega.cross(&(inertia_world * omega))
+}
+
+/// Which feet are planted at plan sample `i`: down now and at the sample
+/// before (the first sample: down now); if none is, those down now.
+pub fn planted_feet(plan: &Plan, i: usize) -> [bool; 2] {
+    let down = |i: usize| {
+        let sup = plan.samples[i].support;
+        [sup.left_down(), sup.right_down()]
+    };
+    let now = down(i);
+    let before = if i == 0 { now } else { down(i - 1) };
+    let both = [now[0] && before[0], now[1] && before[1]];
+    if both.iter().any(|&b| b) { both } else { now }
+}
+
+/// The world pose of UKKS the plan implies, if planted feet never slip: per
+/// plan sample, the UKKS origin in the world (m), starting from `start`.
+///
+/// A foot the plan has down at this sample and the previous one is planted
+/// ([`planted_feet`]): UKKS sits where that foot's plan position (UKKS) meets
+/// its world position (the mean over planted feet). Feet not planted follow
+/// UKKS. The first sample plants the feet it has down.
+pub fn planned_ukks_origins(robot: &Robot, plan: &Plan, start: Point3<f64>) -> Vec<Point3<f64>> {
+    let feet_in_ukks = |i: usize| -> [Point3<f64>; 2] {
+        Side::BOTH.map(|side| {
+            let leg = robot.leg(side);
+            let s = plan.samples[i].leg(side);
+            leg.ukks_from_bbks * leg.foot_in_bbks(&s.q) * Point3::origin()
+        })
+    };
+    if plan.samples.is_empty() {
+        return Vec::new();
+    }
+    let f0 = feet_in_ukks(0);
+    let mut feet_in_world = [start + f0[0].coords, start + f0[1].coords];
+    let mut origins = Vec::with_capacity(plan.samples.len());
+    let mut origin = start;
+    for i in 0..plan.samples.len() {
+        let f = feet_in_ukks(i);
+        let planted = planted_feet(plan, i);
+        let count = planted.iter().filter(|&&p| p).count();
+        if count > 0 {
+            let sum: Vector3<f64> = (0..2).filter(|&s| planted[s]).map(|s| feet_in_world[s] - f[s]).sum();
+            origin = Point3::from(sum / count as f64);
+        }
+        for s in 0..2 {
+            if !planted[s] {
+                feet_in_world[s] = origin + f[s].coords;
+            }
+        }
+        origins.push(origin);
+    }
+    origins
+}
+
+/// One link's motion relative to the torso (BBKS axes = UKKS axes).
+#[derive(Debug, Clone, Copy)]
+struct LinkKinematics {
+    /// COM in BBKS, m.
+    com: Point3<f64>,
+    /// COM acceleration relative to the torso, m/s^2.
+    acc: Vector3<f64>,
+    /// Angular velocity, rad/s.
+    omega: Vector3<f64>,
+    /// Angular acceleration, rad/s^2.
+    alpha: Vector3<f64>,
+}
+
+/// Link motion of one leg relative to the torso.
+struct LegMotion {
+    /// Per link: the 6 joint links, then the sole.
+    links: [LinkKinematics; 7],
+    /// The foot frame origin's linear and the foot's angular acceleration.
+    foot_acc: Vector6<f64>,
+}
+
+/// The forward velocity/acceleration recursion of one leg (module docs).
+fn leg_motion(leg: &Leg, f: &LegFrames, qd: &LegJoints, qdd: &LegJoints) -> LegMotion {
+    let mut omega = Vector3::zeros();
+    let mut alpha = Vector3::zeros();
+    let mut p_prev = f.bbks_from_joint[0].translation.vector;
+    let mut a_prev = Vector3::zeros();
+    let mut links = [LinkKinematics {
+        com: Point3::origin(),
+        acc: Vector3::zeros(),
+        omega: Vector3::zeros(),
+        alpha: Vector3::zeros(),
+    }; 7];
+    let point_acc = |a_origin: Vector3<f64>, alpha: &Vector3<f64>, omega: &Vector3<f64>, r: Vector3<f64>| {
+        a_origin + alpha.cross(&r) + omega.cross(&omega.cross(&r))
+    };
+    for k in 0..6 {
+        let p = f.bbks_from_joint[k].translation.vector;
+        // p_k is fixed on link k-1 (the torso for k = 0, at rest relative to UKKS).
+        let a_p = point_acc(a_prev, &alpha, &omega, p - p_prev);
+        let z = f.axis_in_bbks(leg, k);
+        alpha += z * qdd[k] + omega.cross(&(z * qd[k]));
+        omega += z * qd[k];
+        let c = f.bbks_from_joint[k] * leg.links[k].com;
+        links[k] = LinkKinematics { com: c, acc: point_acc(a_p, &alpha, &omega, c.coords - p), omega, alpha };
+        p_prev = p;
+        a_prev = a_p;
+    }
+    let c = f.bbks_from_foot * leg.sole.com;
+    links[6] = LinkKinematics { com: c, acc: point_acc(a_prev, &alpha, &omega, c.coords - p_prev), omega, alpha };
+    let a_foot = point_acc(a_prev, &alpha, &omega, f.bbks_from_foot.translation.vector - p_prev);
+    LegMotion { links, foot_acc: Vector6::new(a_foot.x, a_foot.y, a_foot.z, alpha.x, alpha.y, alpha.z) }
+}
+
+/// Joint accelerations for a flat foot target accelerating at `acc` (BBKS):
+/// qddot = J^-1 ((acc, 0) - Jdot qdot), `None` at a singular pose.
+pub fn joint_accelerations(leg: &Leg, q: &LegJoints, qd: &LegJoints, acc: &Vector3<f64>) -> Option<LegJoints> {
+    let f = leg.frames(q);
+    joint_accelerations_from_frames(leg, &f, qd, acc)
+}
+
+fn joint_accelerations_from_frames(leg: &Leg, f: &LegFrames, qd: &LegJoints, acc: &Vector3<f64>) -> Option<LegJoints> {
+    let bias = leg_motion(leg, f, qd, &LegJoints::zeros()).foot_acc;
+    let target = Vector6::new(acc.x, acc.y, acc.z, 0.0, 0.0, 0.0) - bias;
+    leg.jacobian_from_frames(f).lu().solve(&target)
+}
+
+/// The state of the whole robot at one instant of a plan: joint angles,
+/// velocities and accelerations per leg (left first), the torso's world
+/// acceleration, and the ground height in UKKS.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RobotMotion {
+    /// Joint angles, rad.
+    pub q: [LegJoints; 2],
+    /// Joint velocities, rad/s.
+    pub qd: [LegJoints; 2],
+    /// Joint accelerations, rad/s^2.
+    pub qdd: [LegJoints; 2],
+    /// Torso (UKKS) acceleration in the world, m/s^2; the torso does not rotate.
+    pub torso_acc_in_world: Vector3<f64>,
+    /// Height of the ground in UKKS, m (negative: below the hips).
+    pub ground_z_in_ukks: f64,
+}
+
+/// Every body's motion (torso first, then the left and the right leg's links
+/// and soles) for [`multibody_zmp`], positions in UKKS with z measured from
+/// the ground.
+pub fn body_motions(robot: &Robot, m: &RobotMotion) -> Vec<BodyMotion> {
+    let lift = |p: Point3<f64>| Point3::new(p.x, p.y, p.z - m.ground_z_in_ukks);
+    let mut out = Vec::with_capacity(15);
+    out.push(BodyMotion {
+        mass_kg: robot.torso.mass,
+        com: lift(robot.torso.com),
+        com_acc: m.torso_acc_in_world,
+        angular_momentum_rate: Vector3::zeros(),
+    });
+    for side in Side::BOTH {
+        let s = match side {
+            Side::Left => 0,
+            Side::Right => 1,
+        };
+        let leg = robot.leg(side);
+        let f = leg.frames(&m.q[s]);
+        let motion = leg_motion(leg, &f, &m.qd[s], &m.qdd[s]);
+        for (k, l) in motion.links.iter().enumerate() {
+            let (link, rot) = if k < 6 {
+                (&leg.links[k], f.bbks_from_joint[k].rotation)
+            } else {
+                (&leg.sole, f.bbks_from_foot.rotation)
+            };
+            if link.mass <= 0.0 {
+                continue;
+            }
+            let r = rot.to_rotation_matrix();
+            let inertia_world = r.matrix() * link.inertia * r.matrix().transpose();
+            out.push(BodyMotion {
+                mass_kg: link.mass,
+                com: lift(leg.ukks_from_bbks * l.com),
+                com_acc: l.acc + m.torso_acc_in_world,
+                angular_momentum_rate: angular_momentum_rate(&inertia_world, &l.omega, &l.alpha),
+            });
+        }
+    }
+    out
+}
+
+/// The planned ZMP of every sample of `plan` (module docs), or `None` when
+/// the plan has no velocities ([`crate::Interpolation::None`]: no motion is
+/// invented, so no dynamics either).
+///
+/// Samples where IK failed, or where the Jacobian is singular, use the held
+/// joint angles; their joint accelerations are taken as 0 (the plan marks
+/// them as violations anyway).
+///
+/// Errors: re-sampling the plan's support points fails (only for a plan not
+/// made by [`crate::plan`]), or gives another number of samples.
+pub fn planned_zmp(robot: &Robot, plan: &Plan) -> Result<Option<Vec<ZmpSample>>, GaitError> {
+    if !plan.has_velocities() {
+        return Ok(None);
+    }
+    let feet = crate::sample(&plan.support_points, plan.config.interp, plan.config.dt_s)?;
+    let Some(acc) = &feet.acc else { return Ok(None) };
+    if feet.len() != plan.samples.len() {
+        return Err(GaitError::LengthMismatch {
+            what: "planned ZMP",
+            left_name: "plan samples",
+            left_len: plan.samples.len(),
+            right_name: "re-sampled feet",
+            right_len: feet.len(),
+        });
+    }
+    let g = GRAVITY_M_PER_S2;
+    let mut out = Vec::with_capacity(plan.samples.len());
+    for (i, s) in plan.samples.iter().enumerate() {
+        let planted = planted_feet(plan, i);
+        let mut torso_acc = Vector3::zeros();
+        let mut ground = 0.0;
+        let count = planted.iter().filter(|&&p| p).count().max(1) as f64;
+        let mut q = [LegJoints::zeros(); 2];
+        let mut qd = [LegJoints::zeros(); 2];
+        let mut qdd = [LegJoints::zeros(); 2];
+        for side in Side::BOTH {
+            let k = match side {
+                Side::Left => 0,
+                Side::Right => 1,
+            };
+            let leg = robot.leg(side);
+            let ls = s.leg(side);
+            let f = leg.frames(&ls.q);
+            q[k] = ls.q;
+            qd[k] = ls.qd.unwrap_or_else(LegJoints::zeros);
+            qdd[k] = joint_accelerations_from_frames(leg, &f, &qd[k], &acc[k][i]).unwrap_or_else(LegJoints::zeros);
+            if planted[k] {
+                // A planted foot is still in the world: UKKS moves by minus its motion.
+                torso_acc -= acc[k][i] / count;
+                ground += (leg.ukks_from_bbks * f.bbks_from_foot * Point3::new(0.0, 0.0, leg.sole_z)).z / count;
+            }
+        }
+        if planted.iter().all(|&p| !p) {
+            // Never for a plan (some foot is always down); the lower sole then.
+            ground = Side::BOTH
+                .iter()
+                .map(|&side| robot.sole_corners_in_ukks(side, &s.leg(side).q)[0].z)
+                .fold(f64::INFINITY, f64::min);
+        }
+        let motion = RobotMotion { q, qd, qdd, torso_acc_in_world: torso_acc, ground_z_in_ukks: ground };
+        out.push(zmp_sample(robot, &motion, &s.polygon_in_ukks, s.cog_in_ukks(), g));
+    }
+    Ok(Some(out))
+}
+
+/// The ZMP, cart-table estimate, margins and gap of one robot state over a
+/// support polygon (UKKS ground plane).
+pub fn zmp_sample(
+    robot: &Robot,
+    motion: &RobotMotion,
+    polygon_in_ukks: &[Point2<f64>],
+    cog_in_ukks: Point2<f64>,
+    g: f64,
+) -> ZmpSample {
+    let bodies = body_motions(robot, motion);
+    let mass: f64 = bodies.iter().map(|b| b.mass_kg).sum();
+    let com = Point3::from(bodies.iter().map(|b| b.com.coords * b.mass_kg).sum::<Vector3<f64>>() / mass);
+    let com_acc = bodies.iter().map(|b| b.com_acc * b.mass_kg).sum::<Vector3<f64>>() / mass;
+    let zmp = multibody_zmp(&bodies, g).unwrap_or(Point2::new(f64::NAN, f64::NAN));
+    let cart = cart_table_zmp(&com, &com_acc, g);
+    ZmpSample {
+        zmp_in_ukks: zmp,
+        cart_table_in_ukks: cart,
+        margin_m: static_stability(polygon_in_ukks, zmp).margin_m,
+        cart_table_margin_m: static_stability(polygon_in_ukks, cart).margin_m,
+        gap_m: (zmp - cog_in_ukks).norm(),
+        com_acc_in_world: com_acc,
+        torso_acc_in_world: motion.torso_acc_in_world,
+        com_height_m: com.z,
+    }
+}
+
+/// Smallest ZMP margin over `zmp`, m (NaN samples count as -infinity).
+pub fn min_zmp_margin_m(zmp: &[ZmpSample]) -> f64 {
+    zmp.iter().map(|z| if z.margin_m.is_nan() { f64::NEG_INFINITY } else { z.margin_m }).fold(f64::INFINITY, f64::min)
+}
+
+/// The planned ZMP stays inside (or on, within
+/// [`crate::BOUNDARY_TOLERANCE_M`]) the planned support polygon at every sample.
+pub fn zmp_stable(zmp: &[ZmpSample]) -> bool {
+    min_zmp_margin_m(zmp) >= -crate::BOUNDARY_TOLERANCE_M
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{GaitParams, Interpolation, PlanConfig, plan};
+    use approx::assert_abs_diff_eq;
+
+    fn thesis_plan(interp: Interpolation) -> Plan {
+        let cfg = PlanConfig { interp, ..PlanConfig::thesis() };
+        plan(&Robot::thesis(), &cfg).unwrap()
+    }
+
+    fn motion_at(p: &Plan, i: usize) -> RobotMotion {
+        let robot = Robot::thesis();
+        let s = &p.samples[i];
+        let sole_z = robot.sole_corners_in_ukks(Side::Left, &s.legs[0].q)[0].z;
+        RobotMotion {
+            q: [s.legs[0].q, s.legs[1].q],
+            qd: [LegJoints::zeros(); 2],
+            qdd: [LegJoints::zeros(); 2],
+            torso_acc_in_world: Vector3::zeros(),
+            ground_z_in_ukks: sole_z,
+        }
+    }
+
+    #[test]
+    fn a_motionless_robot_has_its_zmp_at_the_cog() {
+        // Expectation (exact): with every acceleration and rate zero the ZMP
+        // formula reduces to sum m x / sum m, the COG of eq. 5.2.
+        let robot = Robot::thesis();
+        let p = thesis_plan(Interpolation::Cubic);
+        for i in [0, 37, 100, 250, 400] {
+            let s = &p.samples[i];
+            let z = zmp_sample(&robot, &motion_at(&p, i), &s.polygon_in_ukks, s.cog_in_ukks(), GRAVITY_M_PER_S2);
+            assert_abs_diff_eq!(z.zmp_in_ukks.x, s.com_in_ukks.x, epsilon = 1e-9); // 1e-6 mm
+            assert_abs_diff_eq!(z.zmp_in_ukks.y, s.com_in_ukks.y, epsilon = 1e-9);
+            assert_abs_diff_eq!(z.cart_table_in_ukks, z.zmp_in_ukks, epsilon = 1e-9);
+            assert!(z.gap_m < 1e-9);
+            assert_abs_diff_eq!(z.margin_m, s.stability.margin_m, epsilon = 1e-9);
+        }
+    }
+
+    #[test]
+    fn a_motionless_plan_has_its_zmp_at_the_cog() {
+        // With l = s = h = 0 every support point is the first (eqs. 5.3-5.5:
+        // the lowering d is already in it): the whole plan stands still, so
+        // its ZMP must be its COG (1e-6 mm).
+        let robot = Robot::thesis();
+        let cfg = PlanConfig {
+            params: GaitParams { step_height_m: 0.0, step_length_m: 0.0, lateral_shift_m: 0.0, ..GaitParams::thesis() },
+            ..PlanConfig::thesis()
+        };
+        let p = plan(&robot, &cfg).unwrap();
+        let zmp = planned_zmp(&robot, &p).unwrap().unwrap();
+        for (s, z) in p.samples.iter().zip(&zmp) {
+            assert!((z.zmp_in_ukks - s.cog_in_ukks()).norm() < 1e-9, "t = {}: gap {} m", s.t_s, z.gap_m);
+        }
+    }
+
+    #[test]
+    fn constant_acceleration_of_the_whole_robot_is_the_cart_table() {
+        // Every link accelerates by the same horizontal a and nothing rotates:
+        // multi-body ZMP = c - (c_z / g) a exactly (< 0.1 mm asked).
+        let robot = Robot::thesis();
+        let p = thesis_plan(Interpolation::Cubic);
+        for (i, a) in [(0, Vector3::new(1.0, 0.0, 0.0)), (120, Vector3::new(-0.4, 2.5, 0.0))] {
+            let s = &p.samples[i];
+            let mut m = motion_at(&p, i);
+            m.torso_acc_in_world = a;
+            let z = zmp_sample(&robot, &m, &s.polygon_in_ukks, s.cog_in_ukks(), GRAVITY_M_PER_S2);
+            let c_z = s.com_in_ukks.z - m.ground_z_in_ukks;
+            let expect = s.cog_in_ukks() - a.xy() * (c_z / GRAVITY_M_PER_S2);
+            assert!((z.zmp_in_ukks - expect).norm() < 1e-4, "multi-body {:?} vs {expect:?}", z.zmp_in_ukks);
+            assert!((z.cart_table_in_ukks - expect).norm() < 1e-12);
+            assert_abs_diff_eq!(z.com_acc_in_world, a, epsilon = 1e-12);
+            // 1 m/s^2 at a COM height of ~0.2 m moves the ZMP ~20 mm.
+            assert!((z.gap_m - a.norm() * c_z / GRAVITY_M_PER_S2).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn a_symmetric_body_spun_about_its_com_moves_the_zmp_by_the_angular_term_alone() {
+        // A solid sphere (I = 2/5 m r^2 on every axis) at rest at (0.1, 0.2, 0.3):
+        // spun up about y at alpha, the COM does not move, so the ZMP moves by
+        // -I alpha / (m g) in x and nothing in y; about x, by +I alpha / (m g) in y.
+        let (m, r, alpha) = (2.0, 0.05, 30.0);
+        let inertia = Matrix3::identity() * (0.4 * m * r * r);
+        let com = Point3::new(0.1, 0.2, 0.3);
+        let body = |omega: Vector3<f64>, alpha: Vector3<f64>| BodyMotion {
+            mass_kg: m,
+            com,
+            com_acc: Vector3::zeros(),
+            angular_momentum_rate: angular_momentum_rate(&inertia, &omega, &alpha),
+        };
+        let g = GRAVITY_M_PER_S2;
+        let shift = 0.4 * m * r * r * alpha / (m * g);
+        let zy = multibody_zmp(&[body(Vector3::zeros(), Vector3::new(0.0, alpha, 0.0))], g).unwrap();
+        assert_abs_diff_eq!(zy, Point2::new(0.1 - shift, 0.2), epsilon = 1e-15);
+        let zx = multibody_zmp(&[body(Vector3::zeros(), Vector3::new(alpha, 0.0, 0.0))], g).unwrap();
+        assert_abs_diff_eq!(zx, Point2::new(0.1, 0.2 + shift), epsilon = 1e-15);
+        // Steady spin of a symmetric body: omega x I omega = 0, the ZMP stays at the COG.
+        let spin = multibody_zmp(&[body(Vector3::new(3.0, -7.0, 2.0), Vector3::zeros())], g).unwrap();
+        assert_abs_diff_eq!(spin, Point2::new(0.1, 0.2), epsilon = 1e-15);
+        // The cart-table model has no angular term: it stays at the COG.
+        assert_abs_diff_eq!(cart_table_zmp(&com, &Vector3::zeros(), g), Point2::new(0.1, 0.2));
+    }
+
+    #[test]
+    fn a_robot_falling_freely_has_no_zmp() {
+        let body = BodyMotion {
+            mass_kg: 1.0,
+            com: Point3::new(0.0, 0.0, 0.2),
+            com_acc: Vector3::new(0.0, 0.0, -GRAVITY_M_PER_S2),
+            angular_momentum_rate: Vector3::zeros(),
+        };
+        assert_eq!(multibody_zmp(&[body], GRAVITY_M_PER_S2), None);
+    }
+
+    /// World positions of every body's COM at every sample of a plan, the
+    /// torso carried by [`planned_ukks_origins`] (the only thing the test of
+    /// the analytic accelerations differences).
+    fn com_world_positions(robot: &Robot, p: &Plan) -> Vec<Vec<Point3<f64>>> {
+        let origins = planned_ukks_origins(robot, p, Point3::origin());
+        p.samples
+            .iter()
+            .zip(&origins)
+            .map(|(s, o)| {
+                let m = RobotMotion {
+                    q: [s.legs[0].q, s.legs[1].q],
+                    qd: [LegJoints::zeros(); 2],
+                    qdd: [LegJoints::zeros(); 2],
+                    torso_acc_in_world: Vector3::zeros(),
+                    ground_z_in_ukks: 0.0,
+                };
+                body_motions(robot, &m).iter().map(|b| b.com + o.coords).collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn analytic_accelerations_match_a_fine_central_difference() {
+        // The plan at 1 ms; every link COM's world position differenced twice
+        // (step 1 ms: truncation ~ h^2 x''''/12, rounding ~ 4 eps x / h^2 =
+        // 1e-10 m/s^2) against the analytic a_i at the same samples. Away from
+        // the phase boundaries (where the planted feet change and the
+        // origins' rule switches) and the IK's own noise (tolerance-level
+        // residuals, differenced twice, would dominate: so the IK tolerance
+        // is tightened).
+        let robot = Robot::thesis();
+        let mut cfg = PlanConfig { dt_s: 0.001, ..PlanConfig::thesis() };
+        cfg.params.steps = 2;
+        cfg.params.step_duration_s = 1.0;
+        cfg.ik.position_tolerance_m = 1e-12;
+        cfg.ik.orientation_tolerance_rad = 1e-12;
+        cfg.ik.max_iterations = 50;
+        let p = plan(&robot, &cfg).unwrap();
+        assert!(p.ik_ok());
+        let pos = com_world_positions(&robot, &p);
+        let h = cfg.dt_s;
+        let feet = crate::sample(&p.support_points, cfg.interp, cfg.dt_s).unwrap();
+        let acc = feet.acc.unwrap();
+        let knots = &p.support_points.t_s;
+        let mut worst: f64 = 0.0;
+        let mut checked = 0;
+        for i in 1..p.samples.len() - 1 {
+            let t = p.samples[i].t_s;
+            if knots.iter().any(|k| (k - t).abs() < 2.5 * h) {
+                continue;
+            }
+            let s = &p.samples[i];
+            let planted = planted_feet(&p, i);
+            let count = planted.iter().filter(|&&b| b).count() as f64;
+            let mut torso_acc = Vector3::zeros();
+            let mut q = [LegJoints::zeros(); 2];
+            let mut qd = [LegJoints::zeros(); 2];
+            let mut qdd = [LegJoints::zeros(); 2];
+            for (k, side) in Side::BOTH.into_iter().enumerate() {
+                if planted[k] {
+                    torso_acc -= acc[k][i] / count;
+                }
+                q[k] = s.legs[k].q;
+                qd[k] = s.legs[k].qd.unwrap();
+                qdd[k] = joint_accelerations(robot.leg(side), &q[k], &qd[k], &acc[k][i]).unwrap();
+            }
+            let m = RobotMotion { q, qd, qdd, torso_acc_in_world: torso_acc, ground_z_in_ukks: 0.0 };
+            for (b, body) in body_motions(&robot, &m).iter().enumerate() {
+                let fd = (pos[i + 1][b].coords - 2.0 * pos[i][b].coords + pos[i - 1][b].coords) / (h * h);
+                let err = (fd - body.com_acc).norm();
+                worst = worst.max(err / (1.0 + body.com_acc.norm()));
+                assert!(err < 2e-3 * (1.0 + body.com_acc.norm()), "t = {t}, body {b}: {:?} vs fd {fd:?}", body.com_acc);
+            }
+            // Joint accelerations too: qdd against the difference of the plan's qd.
+            for k in 0..2 {
+                let (before, after) = (p.samples[i - 1].legs[k].qd.unwrap(), p.samples[i + 1].legs[k].qd.unwrap());
+                let fd = (after - before) / (2.0 * h);
+                assert!((fd - qdd[k]).norm() < 1e-3 * (1.0 + fd.norm()), "t = {t}, leg {k}: {:?} vs {fd:?}", qdd[k]);
+            }
+            checked += 1;
+        }
+        assert!(checked > 1500, "checked {checked} samples");
+        assert!(worst < 2e-3, "worst relative error {worst}");
+    }
+
+    #[test]
+    fn planned_zmp_of_the_thesis_walk_has_a_sample_per_plan_sample() {
+        let robot = Robot::thesis();
+        let p = thesis_plan(Interpolation::Cubic);
+        let zmp = planned_zmp(&robot, &p).unwrap().unwrap();
+        assert_eq!(zmp.len(), p.samples.len());
+        assert!(zmp.iter().all(|z| z.zmp_in_ukks.x.is_finite() && z.margin_m.is_finite()));
+        // No velocities, no dynamics.
+        assert!(planned_zmp(&robot, &thesis_plan(Interpolation::None)).unwrap().is_none());
+    }
+}
