@@ -141,6 +141,35 @@ pub enum ModelError {
         /// What was expected.
         expected: &'static str,
     },
+    /// An inertia tensor no rigid body can have: not positive semi-definite, or its
+    /// principal moments break the triangle inequality (each at most the sum of the
+    /// other two).
+    #[error(
+        "link `{link}`: inertia has principal moments [{}, {}, {}] kg m^2: {problem}",
+        moments[0], moments[1], moments[2]
+    )]
+    ImpossibleInertia {
+        /// The link.
+        link: String,
+        /// The principal moments (eigenvalues of the tensor), ascending, kg m^2.
+        moments: [f64; 3],
+        /// Which condition fails, in words.
+        problem: &'static str,
+    },
+    /// A geometry the model cannot use where it matters: a mesh or capsule as a
+    /// collision element (the physics would lose that contact, and a link its fall
+    /// detection).
+    #[error(
+        "{element}: collision {name}is a {kind}: expected a box, cylinder or sphere (meshes and capsules are only drawn)"
+    )]
+    UnsupportedCollision {
+        /// The element (`link `l_shin``).
+        element: String,
+        /// The collision element's name and a space, or nothing.
+        name: String,
+        /// `mesh` or `capsule`.
+        kind: &'static str,
+    },
     /// The sole link has no box collision to take the contact rectangle from.
     #[error("link `{link}` has no <collision> box: the sole rectangle is taken from it")]
     NoSoleBox {

@@ -187,6 +187,7 @@ fn geom(
     name: &Option<String>,
     origin: &urdf_rs::Pose,
     g: &urdf_rs::Geometry,
+    collision: bool,
 ) -> Result<Option<Geom>, ModelError> {
     let label = name.clone().unwrap_or_default();
     let field = |f: &str| if label.is_empty() { f.to_string() } else { format!("{label} {f}") };
@@ -205,11 +206,45 @@ fn geom(
         urdf_rs::Geometry::Sphere { radius } => {
             Shape::Sphere { radius: positive(element, &field("sphere radius"), *radius)? }
         }
-        // Meshes and capsules are not used by the thesis robot; they are skipped
-        // (visual only) rather than rejected.
+        // Meshes and capsules are not used by the thesis robot: as visuals they are
+        // skipped (not drawn); as collisions they are rejected, since dropping one
+        // would silently take a contact (and a link's fall detection) out of the physics.
+        other if collision => {
+            let kind = if matches!(other, urdf_rs::Geometry::Capsule { .. }) { "capsule" } else { "mesh" };
+            return Err(ModelError::UnsupportedCollision {
+                element: element.to_string(),
+                name: if label.is_empty() { String::new() } else { format!("`{label}` ") },
+                kind,
+            });
+        }
         _ => return Ok(None),
     };
     Ok(Some(Geom { name: label, link_from_shape, shape, rgba: None }))
+}
+
+/// Checks that an inertia tensor (about the centre of mass) is one a rigid body can
+/// have: its principal moments (eigenvalues) are >= 0 and each is at most the sum
+/// of the other two (the triangle inequality, from I_xx = integral of y^2 + z^2 dm
+/// and its kin). Both up to a rounding tolerance of 1e-9 of the trace (and 1e-15
+/// kg m^2), so a thin rod's or a point mass's tensor passes.
+fn physical_inertia(link: &str, inertia: &Matrix3<f64>) -> Result<(), ModelError> {
+    let mut m: Vec<f64> = inertia.symmetric_eigenvalues().iter().copied().collect();
+    m.sort_by(f64::total_cmp);
+    let moments = [m[0], m[1], m[2]];
+    let tol = 1e-9 * inertia.trace().abs() + 1e-15;
+    let problem = if moments.iter().any(|v| !v.is_finite()) {
+        Some("expected finite moments")
+    } else if moments[0] < -tol {
+        Some("a negative principal moment: the tensor must be positive semi-definite")
+    } else if moments[2] > moments[0] + moments[1] + tol {
+        Some("the largest exceeds the sum of the other two (triangle inequality)")
+    } else {
+        None
+    };
+    match problem {
+        Some(problem) => Err(ModelError::ImpossibleInertia { link: link.to_string(), moments, problem }),
+        None => Ok(()),
+    }
 }
 
 fn link_inertial(link: &urdf_rs::Link, materials: &HashMap<String, [f64; 4]>) -> Result<LinkInertial, ModelError> {
@@ -232,11 +267,12 @@ fn link_inertial(link: &urdf_rs::Link, materials: &HashMap<String, [f64; 4]>) ->
         }
     }
     let local = Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
+    physical_inertia(&link.name, &local)?;
     let r = com_pose.rotation.to_rotation_matrix();
     let inertia = r.matrix() * local * r.matrix().transpose();
     let mut visuals = Vec::new();
     for v in &link.visual {
-        if let Some(mut g) = geom(&element, &v.name, &v.origin, &v.geometry)? {
+        if let Some(mut g) = geom(&element, &v.name, &v.origin, &v.geometry, false)? {
             g.rgba = v
                 .material
                 .as_ref()
@@ -246,7 +282,7 @@ fn link_inertial(link: &urdf_rs::Link, materials: &HashMap<String, [f64; 4]>) ->
     }
     let mut collisions = Vec::new();
     for c in &link.collision {
-        if let Some(g) = geom(&element, &c.name, &c.origin, &c.geometry)? {
+        if let Some(g) = geom(&element, &c.name, &c.origin, &c.geometry, true)? {
             collisions.push(g);
         }
     }
@@ -549,6 +585,68 @@ impl Robot {
 mod tests {
     use super::*;
     use crate::JOINT_NAMES;
+
+    /// The thesis URDF with the `l_shin` inertia replaced (the first of the two
+    /// shins' identical lines; the left leg comes first in the file).
+    fn shin_inertia(attrs: &str) -> String {
+        let from = r#"<inertia ixx="0.00003189530472385417" ixy="0" ixz="0" iyy="0.0000060967443541666675" iyz="-0.000000000000000000005728431144921831" izz="0.00003189530472385417"/>"#;
+        assert!(THESIS_URDF.find(from) > THESIS_URDF.find(r#"<link name="l_shin">"#));
+        THESIS_URDF.replacen(from, &format!("<inertia {attrs}/>"), 1)
+    }
+
+    #[test]
+    fn an_inertia_no_body_can_have_is_rejected_with_its_link_and_moments() {
+        // Triangle inequality: a body's principal moments satisfy I3 <= I1 + I2
+        // (I_zz = int x^2 + y^2 dm <= int y^2 + z^2 dm + int x^2 + z^2 dm). 1, 1, 3 breaks it.
+        let e = Robot::from_urdf_str(&shin_inertia(r#"ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="3e-5""#))
+            .unwrap_err();
+        let msg = e.to_string();
+        assert!(matches!(e, ModelError::ImpossibleInertia { ref link, .. } if link == "l_shin"), "{msg}");
+        assert!(msg.contains("triangle") && msg.contains("0.00003"), "{msg}");
+        // Diagonal entries >= 0, but not positive semi-definite: the eigenvalues of
+        // [[1, 2, 0], [2, 1, 0], [0, 0, 1]] are -1, 1, 3.
+        let e = Robot::from_urdf_str(&shin_inertia(r#"ixx="1e-5" ixy="2e-5" ixz="0" iyy="1e-5" iyz="0" izz="1e-5""#))
+            .unwrap_err();
+        assert!(e.to_string().contains("negative principal moment"), "{e}");
+        // The limit cases pass: a thin rod along z (0, I, I) and a point mass (0, 0, 0).
+        Robot::from_urdf_str(&shin_inertia(r#"ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="0""#)).unwrap();
+        Robot::from_urdf_str(&shin_inertia(r#"ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0""#)).unwrap();
+        // Every link of the generated URDF is physical (checked at load; stated here).
+        let r = Robot::thesis();
+        for l in std::iter::once(&r.torso).chain(r.legs().iter().flat_map(|g| g.links.iter())) {
+            physical_inertia(&l.name, &l.inertia).unwrap();
+        }
+    }
+
+    #[test]
+    fn a_mesh_or_capsule_collision_is_rejected_not_dropped() {
+        let box_geom = r#"<geometry><box size="0.024 0.024 0.10766731165957474"/></geometry>
+    </collision>"#;
+        let at = THESIS_URDF.find(r#"<collision name="l_shin_bone">"#).unwrap();
+        let end = at + THESIS_URDF[at..].find(box_geom).unwrap();
+        let with =
+            |g: &str| format!("{}{g}\n    </collision>{}", &THESIS_URDF[..end], &THESIS_URDF[end + box_geom.len()..]);
+        let e = Robot::from_urdf_str(&with(r#"<geometry><mesh filename="shin.stl"/></geometry>"#)).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "link `l_shin`: collision `l_shin_bone` is a mesh: expected a box, cylinder or sphere (meshes and capsules are only drawn)"
+        );
+        let e =
+            Robot::from_urdf_str(&with(r#"<geometry><capsule radius="0.01" length="0.1"/></geometry>"#)).unwrap_err();
+        assert!(e.to_string().contains("is a capsule"), "{e}");
+        // As a visual, a mesh is skipped (not drawn), and the robot loads.
+        let vis = r#"<visual name="l_shin_bone">
+      <origin xyz="0 0.05383365582978737 0" rpy="-1.5707963267948963 0 0"/>
+      <geometry><box size="0.024 0.024 0.10766731165957474"/></geometry>"#;
+        let text = THESIS_URDF.replacen(
+            vis,
+            &vis.replace(r#"<box size="0.024 0.024 0.10766731165957474"/>"#, r#"<mesh filename="shin.stl"/>"#),
+            1,
+        );
+        assert_ne!(text, THESIS_URDF);
+        let r = Robot::from_urdf_str(&text).unwrap();
+        assert_eq!(r.leg(Side::Left).links[3].collisions.len(), 1);
+    }
 
     #[test]
     fn every_leg_joint_name_is_found() {
