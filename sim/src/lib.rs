@@ -242,6 +242,7 @@
 //! * Joint limits act as rapier's multibody limit constraints (stiff, not the
 //!   servo's mechanical stops).
 
+pub mod balance;
 pub mod config;
 pub mod contact;
 pub mod convert;

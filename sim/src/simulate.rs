@@ -110,6 +110,10 @@ pub struct SimSample {
     pub torso_tilt_rad: f64,
     /// Ground projection of the whole robot's centre of mass, from the bodies (world x, y, m).
     pub cog_in_world: Point2<f64>,
+    /// Whole-robot COM, m (world; z above the flat ground).
+    pub com_in_world: Point3<f64>,
+    /// COM velocity, m/s: the COM's change over the last physics step.
+    pub com_vel_in_world: Vector3<f64>,
     /// Support polygon of the feet actually in contact (their sole corners projected), CCW.
     pub polygon_in_world: Vec<Point2<f64>>,
     /// The static test of `cog_in_world` over `polygon_in_world`.
@@ -238,6 +242,8 @@ pub struct SimReport {
     pub torque_saturation_ratio: f64,
     /// The settle.
     pub settle: SettleReport,
+    /// Capture point, CoP against the planned ZMP, when balance was lost ([`crate::balance`]).
+    pub balance: crate::balance::BalanceReport,
     /// Physics step (s).
     pub dt_s: f64,
     /// Solver iterations (substeps) per step.
@@ -266,49 +272,9 @@ pub struct SimRun {
     pub joint_names: Vec<String>,
 }
 
-/// The world pose of UKKS the plan implies, if planted feet never slip: per
-/// plan sample, the UKKS origin in the world (m), starting from `start`.
-///
-/// A foot the plan has down at this sample and the previous one is planted:
-/// UKKS sits where that foot's plan position (UKKS) meets its world position.
-/// Feet not planted follow UKKS. The first sample plants the feet it has down.
-pub fn planned_ukks_origins(robot: &Robot, plan: &Plan, start: Point3<f64>) -> Vec<Point3<f64>> {
-    let feet_in_ukks = |i: usize| -> [Point3<f64>; 2] {
-        Side::BOTH.map(|side| {
-            let leg = robot.leg(side);
-            let s = plan.samples[i].leg(side);
-            leg.ukks_from_bbks * leg.foot_in_bbks(&s.q) * Point3::origin()
-        })
-    };
-    let down = |i: usize| {
-        let sup = plan.samples[i].support;
-        [sup.left_down(), sup.right_down()]
-    };
-    let f0 = feet_in_ukks(0);
-    let mut feet_in_world = [start + f0[0].coords, start + f0[1].coords];
-    let mut origins = Vec::with_capacity(plan.samples.len());
-    let mut origin = start;
-    for i in 0..plan.samples.len() {
-        let f = feet_in_ukks(i);
-        let now = down(i);
-        let before = if i == 0 { now } else { down(i - 1) };
-        let mut planted: Vec<usize> = (0..2).filter(|&s| now[s] && before[s]).collect();
-        if planted.is_empty() {
-            planted = (0..2).filter(|&s| now[s]).collect();
-        }
-        if !planted.is_empty() {
-            let sum: Vector3<f64> = planted.iter().map(|&s| feet_in_world[s] - f[s]).sum();
-            origin = Point3::from(sum / planted.len() as f64);
-        }
-        for s in 0..2 {
-            if !planted.contains(&s) {
-                feet_in_world[s] = origin + f[s].coords;
-            }
-        }
-        origins.push(origin);
-    }
-    origins
-}
+/// The world pose of UKKS the plan implies, if planted feet never slip (moved
+/// to the gait crate, where the planned ZMP needs it too).
+pub use biped_gait::planned_ukks_origins;
 
 /// Everything measured after one step.
 struct Snapshot {
@@ -317,6 +283,7 @@ struct Snapshot {
     torso: Isometry3<f64>,
     torso_tilt_rad: f64,
     com_in_world: Point3<f64>,
+    com_vel_in_world: Vector3<f64>,
     q: Joints12,
     qd: Joints12,
     touching: Option<String>,
@@ -386,6 +353,8 @@ impl Meter<'_> {
             torso,
             torso_tilt_rad: (torso.rotation * up).angle(&up),
             com_in_world: Point3::from(weighted / self.sim.total_mass_kg),
+            // Set by the step loop, which has the COM before the step.
+            com_vel_in_world: Vector3::zeros(),
             q,
             qd,
             touching,
@@ -741,6 +710,7 @@ pub fn simulate(robot: &Robot, plan: &Plan, cfg: &SimConfig) -> Result<SimRun, S
             break;
         }
         let mut snap = meter.measure(&world)?;
+        snap.com_vel_in_world = (snap.com_in_world - last_snapshot.com_in_world) / dt;
         let in_walk = t_next > t0 + 0.5 * dt;
 
         // Servo tracking and torque.
@@ -906,6 +876,14 @@ pub fn simulate(robot: &Robot, plan: &Plan, cfg: &SimConfig) -> Result<SimRun, S
         max_torque_nm: stats.max_torque,
         torque_saturation_ratio: if stats.n_err > 0 { stats.saturated as f64 / stats.n_err as f64 } else { 0.0 },
         settle,
+        balance: crate::balance::analyse_run(
+            robot,
+            plan,
+            &samples,
+            fall.as_ref().filter(|_| fell).map(|f| f.0),
+            &crate::balance::BalanceConfig::default(),
+        )
+        .0,
         dt_s: dt,
         solver_iterations: cfg.solver_iterations,
         steps: steps_taken,
@@ -963,6 +941,8 @@ fn make_sample(
         torso_rpy_rad: [roll, pitch, yaw],
         torso_tilt_rad: snap.torso_tilt_rad,
         cog_in_world,
+        com_in_world: snap.com_in_world,
+        com_vel_in_world: snap.com_vel_in_world,
         polygon_in_world,
         predicted_cog_in_world,
         predicted_stability,
