@@ -175,6 +175,21 @@ pub struct Plan {
     pub time_uniform: bool,
 }
 
+/// Joint velocities qd = J^-1 v (3.30-3.32), solved by LU, with the IK's singularity
+/// criterion (3.24-3.29, [`IkConfig::singular_pivot_ratio`]): `Err(smallest pivot /
+/// largest)` when that ratio is below `ratio` (or not a number), or the solution is
+/// not finite. Without the check a nearly singular J gives huge, meaningless speeds.
+fn joint_velocities(jac: &biped_model::Jacobian, twist: &nalgebra::Vector6<f64>, ratio: f64) -> Result<LegJoints, f64> {
+    let lu = jac.lu();
+    let pivots = lu.u().diagonal().abs();
+    let (lo, hi) = (pivots.min(), pivots.max());
+    let pivot_ratio = if hi > 0.0 { lo / hi } else { 0.0 };
+    if pivot_ratio.is_nan() || pivot_ratio <= ratio {
+        return Err(pivot_ratio);
+    }
+    lu.solve(twist).filter(|qd| qd.iter().all(|v| v.is_finite())).ok_or(pivot_ratio)
+}
+
 fn side_index(side: Side) -> usize {
     match side {
         Side::Left => 0,
@@ -324,11 +339,32 @@ pub fn plan(robot: &Robot, cfg: &PlanConfig) -> Result<Plan, GaitError> {
                 }
             }
             let f = leg.frames(&q);
+            let mut ik_ok = ik_ok;
             let qd = target_vel.and_then(|v| {
                 // Feet stay parallel to the ground: no angular velocity (section 6).
                 let jac = leg.jacobian_from_frames(&f);
                 let twist = nalgebra::Vector6::new(v.x, v.y, v.z, 0.0, 0.0, 0.0);
-                jac.lu().solve(&twist)
+                match joint_velocities(&jac, &twist, ik.singular_pivot_ratio) {
+                    Ok(qd) => Some(qd),
+                    Err(pivot_ratio) => {
+                        // As for the IK (3.24-3.29): a singular Jacobian has no solution here.
+                        if ik_ok {
+                            violations.push(Violation {
+                                t_s,
+                                leg: Some(side),
+                                kind: ViolationKind::Ik {
+                                    reason: format!(
+                                        "joint velocities (3.30-3.32): the Jacobian is singular at this pose \
+                                         (smallest LU pivot {pivot_ratio:.1e} of the largest, limit {:.1e})",
+                                        ik.singular_pivot_ratio
+                                    ),
+                                },
+                            });
+                        }
+                        ik_ok = false;
+                        None
+                    }
+                }
             });
             q_prev[s] = Some(q);
             frames[s] = Some(f);
@@ -366,4 +402,30 @@ pub fn plan(robot: &Robot, cfg: &PlanConfig) -> Result<Plan, GaitError> {
         sampling_note: feet.note,
         time_uniform: feet.time_uniform,
     })
+}
+
+#[cfg(test)]
+mod joint_velocity_tests {
+    use super::*;
+
+    /// Near a singular pose plain LU still "solves" J qd = v and returns enormous
+    /// speeds; the check refuses with the IK's criterion (3.24-3.29) instead.
+    #[test]
+    fn a_nearly_singular_jacobian_gives_no_joint_velocities() {
+        let robot = Robot::thesis();
+        let leg = robot.leg(Side::Left);
+        let q = leg.knee_seed(Knee::Forward);
+        let mut jac = leg.jacobian(&q);
+        let twist = nalgebra::Vector6::new(0.01, 0.0, 0.01, 0.0, 0.0, 0.0);
+        // The regular pose: solved, and J qd reproduces the twist.
+        let qd = joint_velocities(&jac, &twist, IkConfig::default().singular_pivot_ratio).unwrap();
+        assert!((jac * qd - twist).norm() < 1e-12);
+        // Column 4 (ankle pitch) made a hair away from column 3 (knee): rank 5 up to 1e-13.
+        let knee = jac.column(3).into_owned();
+        jac.set_column(4, &(knee + nalgebra::Vector6::repeat(1e-13)));
+        let plain = jac.lu().solve(&twist);
+        assert!(plain.is_some_and(|v| v.amax() > 1e6), "plain LU gave {plain:?}");
+        let ratio = joint_velocities(&jac, &twist, IkConfig::default().singular_pivot_ratio).unwrap_err();
+        assert!(ratio < 1e-10, "pivot ratio {ratio:e}");
+    }
 }
