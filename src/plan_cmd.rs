@@ -111,8 +111,9 @@ pub fn run(args: &GaitArgs, opts: &PlanOptions) -> Result<(Scenario, Robot, Plan
     let robot = biped::runner::robot_for(&scenario)?;
     let plan = biped_gait::plan(&robot, &scenario.plan).map_err(|e| anyhow::anyhow!("{}: {e}", scenario.source))?;
     std::fs::create_dir_all(opts.out).with_context(|| format!("cannot create output folder {}", opts.out.display()))?;
-    plan_out::write_csv(&plan, &opts.out.join("plan.csv"))?;
-    let summary = plan_out::summary_json(&plan, &scenario);
+    let zmp = biped_gait::planned_zmp(&robot, &plan).map_err(|e| anyhow::anyhow!("{}: {e}", scenario.source))?;
+    plan_out::write_csv(&plan, zmp.as_deref(), &opts.out.join("plan.csv"))?;
+    let summary = plan_out::summary_json(&plan, zmp.as_deref(), &scenario);
     std::fs::write(opts.out.join("plan.json"), serde_json::to_string_pretty(&summary)? + "\n")
         .with_context(|| format!("cannot write {}", opts.out.join("plan.json").display()))?;
     if opts.plots {
@@ -140,10 +141,12 @@ pub fn run(args: &GaitArgs, opts: &PlanOptions) -> Result<(Scenario, Robot, Plan
 pub fn plan(args: &GaitArgs, opts: &PlanOptions) -> Result<ExitCode> {
     let rrd = opts.record.target(opts.out, "plan.rrd")?;
     let (scenario, robot, plan) = run(args, opts)?;
+    // The plan carries it; this only collects it.
+    let zmp = biped_gait::planned_zmp(&robot, &plan).map_err(|e| anyhow::anyhow!("{}: {e}", scenario.source))?;
     if opts.json {
-        println!("{}", serde_json::to_string_pretty(&plan_out::summary_json(&plan, &scenario))?);
+        println!("{}", serde_json::to_string_pretty(&plan_out::summary_json(&plan, zmp.as_deref(), &scenario))?);
     } else {
-        print_summary(&scenario, &plan, opts.out, opts.plots);
+        print_summary(&scenario, &plan, zmp.as_deref(), opts.out, opts.plots);
     }
     if let Some(path) = rrd {
         opts.record.finish(biped::record::record_plan(&robot, &plan, &scenario, &path), opts.json)?;
@@ -151,7 +154,7 @@ pub fn plan(args: &GaitArgs, opts: &PlanOptions) -> Result<ExitCode> {
     Ok(if plan.violations.is_empty() { ExitCode::SUCCESS } else { ExitCode::from(EXIT_INFEASIBLE) })
 }
 
-fn print_summary(scenario: &Scenario, plan: &Plan, out: &Path, plots: bool) {
+fn print_summary(scenario: &Scenario, plan: &Plan, zmp: Option<&[biped_gait::ZmpSample]>, out: &Path, plots: bool) {
     println!("plan `{}` ({})", scenario.name, scenario.source);
     println!("  {} every {} ms, knee {}", plan_out::gait_line(plan), plan.config.dt_s * 1e3, plan.config.knee);
     println!("  {} samples; {}", plan.samples.len(), plan.sampling_note);
@@ -180,6 +183,15 @@ fn print_summary(scenario: &Scenario, plan: &Plan, out: &Path, plots: bool) {
         yes(plan.statically_stable()),
         plan.min_margin_m() * 1e3
     );
+    match zmp {
+        Some(z) => println!(
+            "  planned ZMP in the polygon: {} (min margin {:.2} mm, |zmp - cog| up to {:.2} mm)",
+            yes(biped_gait::zmp_stable(z)),
+            biped_gait::zmp::min_zmp_margin_m(z) * 1e3,
+            z.iter().map(|z| z.gap_m).fold(0.0, f64::max) * 1e3
+        ),
+        None => println!("  planned ZMP:               - (no interpolation, no accelerations)"),
+    }
     let intervals = plan_out::violation_intervals(plan);
     if !intervals.is_empty() {
         println!("\n  violations ({} samples, {} intervals):", plan.violations.len(), intervals.len());

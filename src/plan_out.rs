@@ -3,7 +3,7 @@
 
 use crate::scenario::Scenario;
 use anyhow::{Context, Result, bail};
-use biped_gait::{Plan, Support, Violation, ViolationKind};
+use biped_gait::{Plan, Support, Violation, ViolationKind, ZmpSample, static_stability, zmp_stable};
 use biped_model::{Robot, Side, thesis};
 use serde_json::{Value, json};
 use std::path::Path;
@@ -50,6 +50,13 @@ pub fn csv_header() -> Vec<String> {
         "com_z_mm",
         "ik_iter_l",
         "ik_iter_r",
+        "zmp_x_mm",
+        "zmp_y_mm",
+        "zmp_margin_mm",
+        "cart_table_x_mm",
+        "cart_table_y_mm",
+        "cart_table_margin_mm",
+        "zmp_cog_gap_mm",
     ] {
         h.push(c.into());
     }
@@ -57,12 +64,14 @@ pub fn csv_header() -> Vec<String> {
 }
 
 /// Writes `plan.csv`: one row per sample. Foot targets are each in their own BBKS,
-/// the COG in UKKS; empty cells where a value does not exist (stable_x when the
-/// axis line misses the polygon, velocities without interpolation).
-pub fn write_csv(plan: &Plan, path: &Path) -> Result<()> {
+/// the COG, the planned ZMP and its cart-table estimate in UKKS; empty cells where
+/// a value does not exist (stable_x when the axis line misses the polygon,
+/// velocities and the ZMP without interpolation).
+pub fn write_csv(plan: &Plan, zmp: Option<&[ZmpSample]>, path: &Path) -> Result<()> {
     let mut w = csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
     w.write_record(csv_header())?;
-    for s in &plan.samples {
+    let mm = |v: f64| if v.is_finite() { (v * MM).to_string() } else { String::new() };
+    for (i, s) in plan.samples.iter().enumerate() {
         let mut r: Vec<String> = vec![s.t_s.to_string(), s.support.to_string()];
         for l in &s.legs {
             r.extend(l.target_in_bbks.iter().map(|v| (v * MM).to_string()));
@@ -90,6 +99,22 @@ pub fn write_csv(plan: &Plan, path: &Path) -> Result<()> {
         r.push((s.com_in_ukks.z * MM).to_string());
         r.push(s.legs[0].ik_iterations.to_string());
         r.push(s.legs[1].ik_iterations.to_string());
+        match zmp.and_then(|z| z.get(i)) {
+            Some(z) => {
+                for v in [
+                    z.zmp_in_ukks.x,
+                    z.zmp_in_ukks.y,
+                    z.margin_m,
+                    z.cart_table_in_ukks.x,
+                    z.cart_table_in_ukks.y,
+                    static_stability(&s.polygon_in_ukks, z.cart_table_in_ukks).margin_m,
+                    z.gap_m,
+                ] {
+                    r.push(mm(v));
+                }
+            }
+            None => r.extend(std::iter::repeat_n(String::new(), 7)),
+        }
         w.write_record(&r)?;
     }
     w.flush()?;
@@ -177,8 +202,32 @@ pub fn violation_intervals(plan: &Plan) -> Vec<ViolationInterval> {
     out
 }
 
-/// The content of `plan.json`.
-pub fn summary_json(plan: &Plan, scenario: &Scenario) -> Value {
+/// The cart-table estimate's signed distance to the planned polygon, m.
+fn cart_table_margin_m(s: &biped_gait::Sample, z: &ZmpSample) -> f64 {
+    static_stability(&s.polygon_in_ukks, z.cart_table_in_ukks).margin_m
+}
+
+/// Min and max of `f` over the ZMP samples of one support kind, in mm; NaN
+/// (no ZMP: the plan would leave the ground) counts as minus infinity, which
+/// JSON cannot hold, so such a phase reports `null` and the verdict is false.
+fn zmp_range(
+    plan: &Plan,
+    zmp: &[ZmpSample],
+    support: Support,
+    f: impl Fn(&biped_gait::Sample, &ZmpSample) -> f64,
+) -> Option<Value> {
+    let vals: Vec<f64> =
+        plan.samples.iter().zip(zmp).filter(|(s, _)| s.support == support).map(|(s, z)| f(s, z)).collect();
+    if vals.is_empty() || vals.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let min = vals.iter().copied().fold(f64::INFINITY, f64::min);
+    let max = vals.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    Some(json!({"min": min * MM, "max": max * MM}))
+}
+
+/// The content of `plan.json`; `zmp` is [`biped_gait::planned_zmp`]'s result.
+pub fn summary_json(plan: &Plan, zmp: Option<&[ZmpSample]>, scenario: &Scenario) -> Value {
     let p = &plan.config.params;
     let phases: Vec<Value> = plan
         .phase_stats()
@@ -191,9 +240,26 @@ pub fn summary_json(plan: &Plan, scenario: &Scenario) -> Value {
                 "stable_x": pair(st.stable_x, 1.0),
                 "stable_y": pair(st.stable_y, 1.0),
                 "margin_mm": pair(st.margin_m, MM),
+                "zmp_margin_mm": zmp.and_then(|z| zmp_range(plan, z, st.support, |_, z| z.margin_m)),
+                "cart_table_margin_mm": zmp.and_then(|z| zmp_range(plan, z, st.support, cart_table_margin_m)),
+                "zmp_cog_gap_mm": zmp.and_then(|z| zmp_range(plan, z, st.support, |_, z| z.gap_m)),
             })
         })
         .collect();
+    let finite_or_null = |v: f64| if v.is_finite() { json!(v * MM) } else { Value::Null };
+    let dynamics = zmp.map(|z| {
+        let min_margin = biped_gait::zmp::min_zmp_margin_m(z);
+        let min_cart = plan.samples.iter().zip(z).map(|(s, z)| cart_table_margin_m(s, z)).fold(f64::INFINITY, f64::min);
+        let max_gap = z.iter().map(|z| z.gap_m).fold(0.0, f64::max);
+        json!({
+            "note": "planned multi-body ZMP on flat ground (URDF masses and inertias, analytic accelerations, \
+                     torso carried by the planted feet; beyond the thesis) and the cart-table estimate \
+                     c - (c_z / g) c''; margins > 0 inside the planned support polygon",
+            "min_zmp_margin_mm": finite_or_null(min_margin),
+            "min_cart_table_margin_mm": finite_or_null(min_cart),
+            "max_zmp_cog_gap_mm": finite_or_null(max_gap),
+        })
+    });
     let intervals: Vec<Value> = violation_intervals(plan)
         .iter()
         .map(|iv| {
@@ -243,6 +309,8 @@ pub fn summary_json(plan: &Plan, scenario: &Scenario) -> Value {
         "limits_ok": plan.limits_ok(),
         "feasible": plan.feasible(),
         "min_margin_mm": plan.min_margin_m() * MM,
+        "zmp_stable": zmp.map(zmp_stable),
+        "dynamics": dynamics,
         "violations": intervals,
     })
 }

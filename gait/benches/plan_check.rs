@@ -4,13 +4,12 @@
 //!
 //! `cargo bench -p biped-gait --bench plan_check`
 //!
-//! The `_with_zmp` cases add the planned ZMP ([`biped_gait::planned_zmp`]:
-//! re-sampling the accelerations, joint accelerations and the multi-body
-//! ZMP per sample) to the same check, so the pair shows what the dynamic
-//! prediction costs.
+//! Since the planned ZMP ([`biped_gait::zmp`]) is part of every sample, these
+//! figures include it: joint accelerations and the multi-body ZMP per sample
+//! (the README gives the figures before and after).
 #![allow(missing_docs, reason = "criterion's macros generate undocumented items")]
 
-use biped_gait::{PlanConfig, plan, planned_zmp};
+use biped_gait::{PlanConfig, plan};
 use biped_model::Robot;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -32,17 +31,6 @@ fn bench(c: &mut Criterion) {
     });
     c.bench_function("plan_check/2_steps_101_samples", |b| {
         b.iter(|| black_box(plan(&robot, black_box(&two_steps)).unwrap()))
-    });
-    let with_zmp = |cfg: &PlanConfig| {
-        let p = plan(&robot, cfg).unwrap();
-        let z = planned_zmp(&robot, &p).unwrap();
-        (p, z)
-    };
-    c.bench_function("plan_check/thesis_4_steps_401_samples_with_zmp", |b| {
-        b.iter(|| black_box(with_zmp(black_box(&thesis))))
-    });
-    c.bench_function("plan_check/2_steps_101_samples_with_zmp", |b| {
-        b.iter(|| black_box(with_zmp(black_box(&two_steps))))
     });
 }
 

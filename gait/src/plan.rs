@@ -92,6 +92,9 @@ pub struct Sample {
     pub polygon_in_ukks: Vec<Point2<f64>>,
     /// The static stability test of the COG (the COM's UKKS x, y) over the polygon.
     pub stability: Stability,
+    /// The planned ZMP and the cart-table estimate ([`crate::zmp`]); `None`
+    /// without interpolation (no accelerations).
+    pub zmp: Option<crate::ZmpSample>,
 }
 
 impl Sample {
@@ -392,7 +395,12 @@ pub fn plan(robot: &Robot, cfg: &PlanConfig) -> Result<Plan, GaitError> {
                 kind: ViolationKind::StaticallyUnstable { margin_m: stability.margin_m },
             });
         }
-        samples.push(Sample { t_s, support, legs: [ll, lr], com_in_ukks, polygon_in_ukks, stability });
+        let zmp = feet.acc.as_ref().map(|a| {
+            let planted = crate::zmp::planted_of(support, samples.last().map(|p: &Sample| p.support));
+            let cog = Point2::new(com_in_ukks.x, com_in_ukks.y);
+            crate::zmp::zmp_at(robot, &[fl, fr], [&ll, &lr], [a[0][i], a[1][i]], planted, &polygon_in_ukks, cog)
+        });
+        samples.push(Sample { t_s, support, legs: [ll, lr], com_in_ukks, polygon_in_ukks, stability, zmp });
     }
     Ok(Plan {
         config: cfg.clone(),

@@ -73,7 +73,7 @@
 use biped_model::{Leg, LegFrames, LegJoints, Robot, Side};
 use nalgebra::{Matrix3, Point2, Point3, Vector3, Vector6};
 
-use crate::{GaitError, Plan, static_stability};
+use crate::{GaitError, LegSample, Plan, Support, static_stability};
 
 /// Gravity used for the ZMP, m/s^2 (the simulation's too: `(0, 0, -9.81)`).
 pub const GRAVITY_M_PER_S2: f64 = 9.81;
@@ -88,8 +88,6 @@ pub struct ZmpSample {
     pub cart_table_in_ukks: Point2<f64>,
     /// Signed distance of the ZMP to the planned support polygon, m (> 0 inside).
     pub margin_m: f64,
-    /// Signed distance of the cart-table estimate to the polygon, m.
-    pub cart_table_margin_m: f64,
     /// The static-to-dynamic gap |zmp - cog|, m.
     pub gap_m: f64,
     /// Whole-robot COM acceleration in the world, m/s^2.
@@ -143,12 +141,14 @@ pub fn angular_momentum_rate(inertia_world: &Matrix3<f64>, omega: &Vector3<f64>,
 /// Which feet are planted at plan sample `i`: down now and at the sample
 /// before (the first sample: down now); if none is, those down now.
 pub fn planted_feet(plan: &Plan, i: usize) -> [bool; 2] {
-    let down = |i: usize| {
-        let sup = plan.samples[i].support;
-        [sup.left_down(), sup.right_down()]
-    };
-    let now = down(i);
-    let before = if i == 0 { now } else { down(i - 1) };
+    planted_of(plan.samples[i].support, i.checked_sub(1).map(|j| plan.samples[j].support))
+}
+
+/// [`planted_feet`] from the support now and at the sample before (`None`: the first sample).
+pub fn planted_of(now: Support, before: Option<Support>) -> [bool; 2] {
+    let down = |sup: Support| [sup.left_down(), sup.right_down()];
+    let now = down(now);
+    let before = before.map_or(now, down);
     let both = [now[0] && before[0], now[1] && before[1]];
     if both.iter().any(|&b| b) { both } else { now }
 }
@@ -281,6 +281,12 @@ pub struct RobotMotion {
 /// and soles) for [`multibody_zmp`], positions in UKKS with z measured from
 /// the ground.
 pub fn body_motions(robot: &Robot, m: &RobotMotion) -> Vec<BodyMotion> {
+    let frames = [robot.leg(Side::Left).frames(&m.q[0]), robot.leg(Side::Right).frames(&m.q[1])];
+    body_motions_from_frames(robot, m, &frames)
+}
+
+/// [`body_motions`] with the legs' frames at `m.q` already computed.
+fn body_motions_from_frames(robot: &Robot, m: &RobotMotion, frames: &[LegFrames; 2]) -> Vec<BodyMotion> {
     let lift = |p: Point3<f64>| Point3::new(p.x, p.y, p.z - m.ground_z_in_ukks);
     let mut out = Vec::with_capacity(15);
     out.push(BodyMotion {
@@ -295,8 +301,8 @@ pub fn body_motions(robot: &Robot, m: &RobotMotion) -> Vec<BodyMotion> {
             Side::Right => 1,
         };
         let leg = robot.leg(side);
-        let f = leg.frames(&m.q[s]);
-        let motion = leg_motion(leg, &f, &m.qd[s], &m.qdd[s]);
+        let f = &frames[s];
+        let motion = leg_motion(leg, f, &m.qd[s], &m.qdd[s]);
         for (k, l) in motion.links.iter().enumerate() {
             let (link, rot) = if k < 6 {
                 (&leg.links[k], f.bbks_from_joint[k].rotation)
@@ -306,13 +312,13 @@ pub fn body_motions(robot: &Robot, m: &RobotMotion) -> Vec<BodyMotion> {
             if link.mass <= 0.0 {
                 continue;
             }
-            let r = rot.to_rotation_matrix();
-            let inertia_world = r.matrix() * link.inertia * r.matrix().transpose();
+            // In the link's axes: Ldot = R (I alpha_l + omega_l x I omega_l).
+            let (omega_l, alpha_l) = (rot.inverse_transform_vector(&l.omega), rot.inverse_transform_vector(&l.alpha));
             out.push(BodyMotion {
                 mass_kg: link.mass,
                 com: lift(leg.ukks_from_bbks * l.com),
                 com_acc: l.acc + m.torso_acc_in_world,
-                angular_momentum_rate: angular_momentum_rate(&inertia_world, &l.omega, &l.alpha),
+                angular_momentum_rate: rot * angular_momentum_rate(&link.inertia, &omega_l, &alpha_l),
             });
         }
     }
@@ -333,6 +339,10 @@ pub fn planned_zmp(robot: &Robot, plan: &Plan) -> Result<Option<Vec<ZmpSample>>,
     if !plan.has_velocities() {
         return Ok(None);
     }
+    // [`crate::plan`] computes it with the samples; a hand-made plan may lack it.
+    if let Some(z) = plan.samples.iter().map(|s| s.zmp).collect::<Option<Vec<_>>>() {
+        return Ok(Some(z));
+    }
     let feet = crate::sample(&plan.support_points, plan.config.interp, plan.config.dt_s)?;
     let Some(acc) = &feet.acc else { return Ok(None) };
     if feet.len() != plan.samples.len() {
@@ -344,44 +354,72 @@ pub fn planned_zmp(robot: &Robot, plan: &Plan) -> Result<Option<Vec<ZmpSample>>,
             right_len: feet.len(),
         });
     }
-    let g = GRAVITY_M_PER_S2;
-    let mut out = Vec::with_capacity(plan.samples.len());
-    for (i, s) in plan.samples.iter().enumerate() {
-        let planted = planted_feet(plan, i);
-        let mut torso_acc = Vector3::zeros();
-        let mut ground = 0.0;
-        let count = planted.iter().filter(|&&p| p).count().max(1) as f64;
-        let mut q = [LegJoints::zeros(); 2];
-        let mut qd = [LegJoints::zeros(); 2];
-        let mut qdd = [LegJoints::zeros(); 2];
-        for side in Side::BOTH {
-            let k = match side {
-                Side::Left => 0,
-                Side::Right => 1,
-            };
-            let leg = robot.leg(side);
-            let ls = s.leg(side);
-            let f = leg.frames(&ls.q);
-            q[k] = ls.q;
-            qd[k] = ls.qd.unwrap_or_else(LegJoints::zeros);
-            qdd[k] = joint_accelerations_from_frames(leg, &f, &qd[k], &acc[k][i]).unwrap_or_else(LegJoints::zeros);
-            if planted[k] {
-                // A planted foot is still in the world: UKKS moves by minus its motion.
-                torso_acc -= acc[k][i] / count;
-                ground += (leg.ukks_from_bbks * f.bbks_from_foot * Point3::new(0.0, 0.0, leg.sole_z)).z / count;
-            }
-        }
-        if planted.iter().all(|&p| !p) {
-            // Never for a plan (some foot is always down); the lower sole then.
-            ground = Side::BOTH
-                .iter()
-                .map(|&side| robot.sole_corners_in_ukks(side, &s.leg(side).q)[0].z)
-                .fold(f64::INFINITY, f64::min);
-        }
-        let motion = RobotMotion { q, qd, qdd, torso_acc_in_world: torso_acc, ground_z_in_ukks: ground };
-        out.push(zmp_sample(robot, &motion, &s.polygon_in_ukks, s.cog_in_ukks(), g));
-    }
+    let out = plan
+        .samples
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let frames = [robot.leg(Side::Left).frames(&s.legs[0].q), robot.leg(Side::Right).frames(&s.legs[1].q)];
+            zmp_at(
+                robot,
+                &frames,
+                [&s.legs[0], &s.legs[1]],
+                [acc[0][i], acc[1][i]],
+                planted_feet(plan, i),
+                &s.polygon_in_ukks,
+                s.cog_in_ukks(),
+            )
+        })
+        .collect();
     Ok(Some(out))
+}
+
+/// The planned ZMP of one sample: the legs' frames and samples (joint angles
+/// and velocities), the foot targets' accelerations (BBKS), which feet are
+/// planted, the planned polygon and COG (UKKS ground plane). The plan calls
+/// this for every sample; a leg without velocities (singular Jacobian) or
+/// whose acceleration cannot be solved gets zero joint velocities or accelerations.
+pub fn zmp_at(
+    robot: &Robot,
+    frames: &[LegFrames; 2],
+    legs: [&LegSample; 2],
+    foot_acc_in_bbks: [Vector3<f64>; 2],
+    planted: [bool; 2],
+    polygon_in_ukks: &[Point2<f64>],
+    cog_in_ukks: Point2<f64>,
+) -> ZmpSample {
+    let count = planted.iter().filter(|&&p| p).count().max(1) as f64;
+    let mut torso_acc = Vector3::zeros();
+    let mut ground = 0.0;
+    let mut q = [LegJoints::zeros(); 2];
+    let mut qd = [LegJoints::zeros(); 2];
+    let mut qdd = [LegJoints::zeros(); 2];
+    for (k, side) in Side::BOTH.into_iter().enumerate() {
+        let leg = robot.leg(side);
+        let f = &frames[k];
+        q[k] = legs[k].q;
+        qd[k] = legs[k].qd.unwrap_or_else(LegJoints::zeros);
+        qdd[k] = joint_accelerations_from_frames(leg, f, &qd[k], &foot_acc_in_bbks[k]).unwrap_or_else(LegJoints::zeros);
+        if planted[k] {
+            // A planted foot is still in the world: UKKS moves by minus its motion.
+            torso_acc -= foot_acc_in_bbks[k] / count;
+            ground +=
+                (leg.ukks_from_bbks.translation.vector.z + f.bbks_from_foot.translation.vector.z + leg.sole_z) / count;
+        }
+    }
+    if planted.iter().all(|&p| !p) {
+        // Never for a plan (some foot is always down); the lower sole then.
+        ground = Side::BOTH
+            .iter()
+            .enumerate()
+            .map(|(k, &side)| {
+                let leg = robot.leg(side);
+                leg.ukks_from_bbks.translation.vector.z + frames[k].bbks_from_foot.translation.vector.z + leg.sole_z
+            })
+            .fold(f64::INFINITY, f64::min);
+    }
+    let motion = RobotMotion { q, qd, qdd, torso_acc_in_world: torso_acc, ground_z_in_ukks: ground };
+    zmp_sample_from_frames(robot, &motion, frames, polygon_in_ukks, cog_in_ukks, GRAVITY_M_PER_S2)
 }
 
 /// The ZMP, cart-table estimate, margins and gap of one robot state over a
@@ -393,7 +431,19 @@ pub fn zmp_sample(
     cog_in_ukks: Point2<f64>,
     g: f64,
 ) -> ZmpSample {
-    let bodies = body_motions(robot, motion);
+    let frames = [robot.leg(Side::Left).frames(&motion.q[0]), robot.leg(Side::Right).frames(&motion.q[1])];
+    zmp_sample_from_frames(robot, motion, &frames, polygon_in_ukks, cog_in_ukks, g)
+}
+
+fn zmp_sample_from_frames(
+    robot: &Robot,
+    motion: &RobotMotion,
+    frames: &[LegFrames; 2],
+    polygon_in_ukks: &[Point2<f64>],
+    cog_in_ukks: Point2<f64>,
+    g: f64,
+) -> ZmpSample {
+    let bodies = body_motions_from_frames(robot, motion, frames);
     let mass: f64 = bodies.iter().map(|b| b.mass_kg).sum();
     let com = Point3::from(bodies.iter().map(|b| b.com.coords * b.mass_kg).sum::<Vector3<f64>>() / mass);
     let com_acc = bodies.iter().map(|b| b.com_acc * b.mass_kg).sum::<Vector3<f64>>() / mass;
@@ -403,7 +453,6 @@ pub fn zmp_sample(
         zmp_in_ukks: zmp,
         cart_table_in_ukks: cart,
         margin_m: static_stability(polygon_in_ukks, zmp).margin_m,
-        cart_table_margin_m: static_stability(polygon_in_ukks, cart).margin_m,
         gap_m: (zmp - cog_in_ukks).norm(),
         com_acc_in_world: com_acc,
         torso_acc_in_world: motion.torso_acc_in_world,
@@ -622,6 +671,21 @@ mod tests {
         }
         assert!(checked > 1500, "checked {checked} samples");
         assert!(worst < 2e-3, "worst relative error {worst}");
+    }
+
+    #[test]
+    fn the_plans_own_zmp_equals_the_one_recomputed_from_re_sampled_accelerations() {
+        // Two paths to the same numbers: `plan` (accelerations of its own
+        // sampling) and `planned_zmp` on a plan stripped of them.
+        let robot = Robot::thesis();
+        for interp in [Interpolation::Cubic, Interpolation::CubicClamped, Interpolation::BSpline] {
+            let p = thesis_plan(interp);
+            let own = planned_zmp(&robot, &p).unwrap().unwrap();
+            let mut stripped = p.clone();
+            stripped.samples.iter_mut().for_each(|s| s.zmp = None);
+            let again = planned_zmp(&robot, &stripped).unwrap().unwrap();
+            assert_eq!(own, again, "{interp}");
+        }
     }
 
     #[test]

@@ -156,8 +156,8 @@ pub fn balance_rows(samples: &[BalanceSample], cfg: &BalanceConfig) -> Vec<Balan
             let xi = capture_point(&s.com_in_world, &s.com_vel_in_world, GRAVITY_M_PER_S2);
             let capture_margin_m = static_stability(&s.polygon_in_world, xi).margin_m;
             let cop_margin_m = s.cop_in_world.map(|c| static_stability(&s.polygon_in_world, c).margin_m);
-            let capture_out = !(capture_margin_m >= -cfg.capture_tolerance_m);
-            let cop_at_edge = cop_margin_m.is_none_or(|m| !(m > cfg.cop_edge_m));
+            let capture_out = capture_margin_m.is_nan() || capture_margin_m < -cfg.capture_tolerance_m;
+            let cop_at_edge = cop_margin_m.is_none_or(|m| m.is_nan() || m <= cfg.cop_edge_m);
             BalanceRow {
                 t_s: s.t_s,
                 capture_point_in_world: xi,
