@@ -3,7 +3,11 @@
 //! Exit codes: 0 done; 2 bad input (arguments, files, parameters); 3 the
 //! computation ran but the answer is "no" (no IK solution, a plan with
 //! violations); 4 a scenario's `[expect]` failed; 5 numerical failure in the
-//! simulation. See `biped --help`.
+//! simulation; 6 an I/O or environment failure (a file or folder the system
+//! refuses to write or read, a full disk, an output folder locked by another
+//! run); 130 a sweep interrupted by Ctrl-C; 141 stdout or stderr closed by its
+//! reader (a broken pipe, `biped urdf | head -1`: quiet, as a Unix tool). See
+//! `biped --help`. [`exit_code`] decides between 2 and 6 from the error's chain.
 
 mod model_cmd;
 mod plan_cmd;
@@ -12,6 +16,7 @@ mod sim_cmd;
 mod sweep_cmd;
 
 use clap::{Parser, Subcommand};
+use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -19,15 +24,34 @@ use std::process::ExitCode;
 pub const EXIT_BAD_INPUT: u8 = 2;
 /// Exit code: computed, but infeasible (no IK solution; a plan with violations).
 pub const EXIT_INFEASIBLE: u8 = 3;
+/// Exit code: an I/O or environment failure (permission, disk full, read-only
+/// folder, an output folder locked by another run), not the input's fault.
+pub const EXIT_ENVIRONMENT: u8 = 6;
+/// Exit code: a sweep stopped by Ctrl-C between rows (128 + SIGINT, as shells report it).
+pub const EXIT_INTERRUPTED: u8 = 130;
+/// Exit code: stdout or stderr was closed by its reader (128 + SIGPIPE, as a Unix
+/// tool killed by the signal reports it); the program stops quietly.
+pub const EXIT_BROKEN_PIPE: u8 = 141;
+
+/// The text of `biped --help`'s exit-code list (and the README's table).
+const EXIT_CODES_HELP: &str = "Exit codes:\n  \
+      0    done\n  \
+      2    bad input: arguments, files, parameters, grids (the message names the file, field and value)\n  \
+      3    computed but infeasible: no IK solution (ik), a plan with violations (plan)\n  \
+      4    simulate: an [expect] of the scenario did not hold\n  \
+      5    simulate: the simulation blew up (numerical failure)\n  \
+      6    I/O or environment: a file or folder the system refuses (permission, disk full, read-only),\n       \
+           an output folder locked by another sweep\n  \
+      130  sweep: interrupted by Ctrl-C between rows (run the same command again to resume)\n  \
+      141  stdout or stderr closed by its reader (broken pipe, e.g. `biped urdf | head -1`)\n\n\
+      Without a command, `biped` simulates the thesis walk (scenarios/thesis-walk.toml) and prints the summary.";
 
 #[derive(Parser, Debug)]
 #[command(
     name = "biped",
     version,
     about = "Statically planned biped gaits (2007 Mannheim thesis robot), checked in kinematics and physics",
-    after_help = "Exit codes: 0 done, 2 bad input, 3 computed but infeasible (no IK solution, a plan with violations),\n\
-                  4 a scenario's [expect] failed (simulate), 5 the simulation blew up (numerical failure).\n\
-                  Without a command, `biped` simulates the thesis walk (scenarios/thesis-walk.toml) and prints the summary."
+    after_help = EXIT_CODES_HELP
 )]
 struct Cli {
     #[command(subcommand)]
@@ -129,8 +153,79 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    quiet_on_broken_pipe();
     let cli = Cli::parse();
-    let result = match cli.command {
+    match std::panic::catch_unwind(move || run(cli)) {
+        Ok(Ok(code)) => code,
+        Ok(Err(e)) => {
+            let code = exit_code(&e);
+            // stderr may be the closed pipe itself: nothing more to say then.
+            let _ = writeln!(std::io::stderr(), "error: {e:#}");
+            ExitCode::from(code)
+        }
+        Err(payload) if is_broken_pipe(payload.as_ref()) => ExitCode::from(EXIT_BROKEN_PIPE),
+        // A bug: the default hook has printed it; keep Rust's exit code for panics.
+        Err(payload) => std::panic::resume_unwind(payload),
+    }
+}
+
+/// Exit code of an error: 130 for an interrupted sweep; 6 when the system refused a
+/// file (an I/O error other than "not found", "not valid data", "a folder where a
+/// file was expected", which are the input's fault; a sweep folder locked or
+/// unwritable; a recording or sim.csv that cannot be written); else 2, bad input.
+fn exit_code(e: &anyhow::Error) -> u8 {
+    use biped::record::RecordError;
+    use biped::sweep::SweepError;
+    use std::io::ErrorKind;
+    for cause in e.chain() {
+        if let Some(s) = cause.downcast_ref::<SweepError>() {
+            if matches!(s, SweepError::Interrupted { .. }) {
+                return EXIT_INTERRUPTED;
+            }
+            if s.is_environment() {
+                return EXIT_ENVIRONMENT;
+            }
+        }
+        if let Some(io) = cause.downcast_ref::<std::io::Error>()
+            && !matches!(
+                io.kind(),
+                ErrorKind::NotFound | ErrorKind::InvalidData | ErrorKind::InvalidInput | ErrorKind::IsADirectory
+            )
+        {
+            return EXIT_ENVIRONMENT;
+        }
+        if cause.downcast_ref::<csv::Error>().is_some_and(csv::Error::is_io_error)
+            || matches!(
+                cause.downcast_ref::<RecordError>(),
+                Some(RecordError::Create { .. } | RecordError::Finish { .. })
+            )
+            || matches!(cause.downcast_ref::<biped_sim::SimError>(), Some(biped_sim::SimError::Io { .. }))
+        {
+            return EXIT_ENVIRONMENT;
+        }
+    }
+    EXIT_BAD_INPUT
+}
+
+/// Whether a panic is std's "failed printing to stdout/stderr: Broken pipe".
+fn is_broken_pipe(payload: &(dyn std::any::Any + Send)) -> bool {
+    let text = payload.downcast_ref::<String>().map(String::as_str).or_else(|| payload.downcast_ref::<&str>().copied());
+    text.is_some_and(|t| t.starts_with("failed printing to std") && t.contains("Broken pipe"))
+}
+
+/// `println!` panics when its reader has gone (`biped urdf | head -1`); such a panic
+/// is not a bug: silence the hook for it, and [`main`] exits with [`EXIT_BROKEN_PIPE`].
+fn quiet_on_broken_pipe() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        if !is_broken_pipe(info.payload()) {
+            default(info);
+        }
+    }));
+}
+
+fn run(cli: Cli) -> anyhow::Result<ExitCode> {
+    match cli.command {
         None => sim_cmd::simulate(
             &plan_cmd::GaitArgs::default(),
             &sim_cmd::PhysicsArgs::default(),
@@ -159,13 +254,6 @@ fn main() -> ExitCode {
         Some(Command::Urdf) => {
             print!("{}", biped_model::urdf_gen::thesis_urdf());
             Ok(ExitCode::SUCCESS)
-        }
-    };
-    match result {
-        Ok(code) => code,
-        Err(e) => {
-            eprintln!("error: {e:#}");
-            ExitCode::from(EXIT_BAD_INPUT)
         }
     }
 }

@@ -1,6 +1,6 @@
 //! `--rrd FILE` / `--spawn` of `biped plan` and `biped simulate`: the Rerun recording.
 
-use anyhow::{Result, bail};
+use anyhow::{Context, Result, bail};
 use biped::record::{self, RecordError, RecordingSummary};
 use std::path::{Path, PathBuf};
 
@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct RecordArgs {
     /// Also write a Rerun recording (.rrd) of the run to FILE (headless: no viewer needed).
-    /// Its folder must exist.
+    /// Its folder is created if missing.
     #[arg(long, value_name = "FILE")]
     pub rrd: Option<PathBuf>,
     /// Open the recording in the Rerun viewer (`rerun`, from `pip install rerun-sdk==0.36.3`) when done;
@@ -19,16 +19,15 @@ pub struct RecordArgs {
 
 impl RecordArgs {
     /// Where to record, if anywhere: `--rrd FILE`, or `out/default_name` with
-    /// `--spawn` alone. Checked before the run: an `--rrd` whose folder does not
-    /// exist is an error (bad input) naming the file and the folder.
+    /// `--spawn` alone. Done before the run: the file's folder is created (as
+    /// `--out` is), and one that cannot be is an error naming the file and the folder.
     pub fn target(&self, out: &Path, default_name: &str) -> Result<Option<PathBuf>> {
         let Some(path) = &self.rrd else {
             return Ok(self.spawn.then(|| out.join(default_name)));
         };
         let folder = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-        if !folder.is_dir() {
-            bail!("--rrd {}: the folder `{}` does not exist (create it first)", path.display(), folder.display());
-        }
+        std::fs::create_dir_all(folder)
+            .with_context(|| format!("--rrd {}: cannot create the folder `{}`", path.display(), folder.display()))?;
         if path.is_dir() {
             bail!(
                 "--rrd {}: is a folder, expected a file name such as {}",

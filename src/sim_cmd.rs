@@ -89,11 +89,13 @@ pub struct SimOptions {
 /// `biped simulate`.
 pub fn simulate(gait: &GaitArgs, physics: &PhysicsArgs, opts: &SimOptions) -> Result<ExitCode> {
     let scenario = scenario(gait, physics)?;
+    // The output folders exist before the run, so a folder that cannot be made
+    // fails in a moment, not after the whole walk.
+    std::fs::create_dir_all(&opts.out).with_context(|| format!("cannot create {}", opts.out.display()))?;
     let rrd = opts.record.target(&opts.out, "sim.rrd")?;
     let robot = biped::runner::robot_for(&scenario)?;
     let (plan, run) = run_scenario_with(&robot, &scenario)?;
-    std::fs::create_dir_all(&opts.out).with_context(|| format!("cannot create {}", opts.out.display()))?;
-    run.write_csv(opts.out.join("sim.csv")).map_err(|e| anyhow::anyhow!("{e}"))?;
+    run.write_csv(opts.out.join("sim.csv"))?;
     let checks = expect::check(&scenario.expect, &outcome(&plan, Some(&run.report)));
     let report = report_json(&scenario, &run, &checks);
     let path = opts.out.join("report.json");

@@ -7,6 +7,13 @@
 //! resumes where it stopped); `sweep.csv` (sorted by variant) and `sweep.json` are
 //! written at the end by [`finalize`], which `biped sweep merge` uses too, so a
 //! merged set of shards gives the same bytes as a single run.
+//!
+//! Crash safety: every row is appended with one write, flushed and fsynced
+//! ([`RowWriter`]); a file that is written whole (the spec, a new `rows.csv`'s
+//! header, a repaired `rows.csv`, `sweep.csv`, `sweep.json`) goes to a temporary
+//! file beside it, is fsynced and renamed over the old one ([`write_atomic`]), so a
+//! kill at any moment leaves the old file or the new one, never a mix. A lock on the
+//! output folder ([`lock_folder`]) keeps a second process out.
 
 use crate::scenario::{GaitToml, PhysicsToml, ScenarioToml};
 use serde::{Deserialize, Serialize};
@@ -36,21 +43,65 @@ pub enum SweepError {
         /// What is wrong with it.
         problem: String,
     },
-    /// Reading or writing a sweep folder failed.
+    /// The operating system refused to read or write a sweep file (permission,
+    /// disk full, read-only folder): an environment failure, not bad input.
     #[error("{path}: {message}")]
     Io {
         /// The file.
         path: String,
-        /// What went wrong.
+        /// The operating system's reason.
         message: String,
+    },
+    /// A sweep file whose content is not what this program writes (a foreign or
+    /// damaged `rows.csv`, a spec file that is not JSON): names the file and line.
+    #[error("{path}: {message}")]
+    Data {
+        /// The file.
+        path: String,
+        /// What is wrong, with the line where there is one.
+        message: String,
+    },
+    /// Another process holds the output folder's lock.
+    #[error(
+        "{folder} is in use by another sweep ({holder}, lock file {lock}): wait for it to finish, or use another --out"
+    )]
+    Locked {
+        /// The folder.
+        folder: String,
+        /// The lock file.
+        lock: String,
+        /// Who holds it, as far as the lock file says (`pid 1234`).
+        holder: String,
+    },
+    /// Ctrl-C: the run stopped between rows; every finished row is in `rows.csv`.
+    #[error("interrupted: {done} of {owned} variants are in {rows}; run the same command again (same --out) to resume")]
+    Interrupted {
+        /// Variants done (before and during this run).
+        done: usize,
+        /// Variants this shard owns.
+        owned: usize,
+        /// The rows file.
+        rows: String,
     },
     /// Folders that do not belong to the same sweep, or an incomplete set.
     #[error("{0}")]
     Mismatch(String),
 }
 
+impl SweepError {
+    /// Whether the error is the environment's (the operating system refused a file,
+    /// another run holds the folder) rather than the input's.
+    pub fn is_environment(&self) -> bool {
+        matches!(self, SweepError::Io { .. } | SweepError::Locked { .. })
+    }
+}
+
 fn io_err(path: &Path, e: impl std::fmt::Display) -> SweepError {
     SweepError::Io { path: path.display().to_string(), message: e.to_string() }
+}
+
+fn data_err(path: &Path, e: impl std::fmt::Display) -> SweepError {
+    SweepError::Data { path: path.display().to_string(), message: e.to_string() }
 }
 
 /// The keys a grid may vary: the scenario's parameters named as the plan's and
@@ -221,6 +272,42 @@ impl Grid {
     }
 }
 
+/// A sweep file: a base scenario, grid axes and maps, so that a sweep that answers a
+/// question is kept in the repository (`scenarios/sweeps/`) and rerun with one command.
+#[derive(Debug, Default, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepFile {
+    /// What the sweep asks.
+    pub name: Option<String>,
+    /// In words.
+    pub description: Option<String>,
+    /// The base scenario, relative to the sweep file [default: the thesis walk].
+    pub base: Option<PathBuf>,
+    /// Grid axes, as `--grid` takes them.
+    pub grid: Vec<String>,
+    /// Maps, as `--map` takes them.
+    #[serde(default)]
+    pub maps: Vec<String>,
+}
+
+impl SweepFile {
+    /// Parses a sweep file's text; `origin` (the file's name) starts every message.
+    /// The grid axes are checked as `--grid` strings ([`Grid::parse`]).
+    pub fn parse(text: &str, origin: &str) -> Result<SweepFile, SweepError> {
+        let file: SweepFile =
+            toml::from_str(text).map_err(|e| SweepError::Data { path: origin.to_string(), message: e.to_string() })?;
+        if file.grid.is_empty() {
+            return Err(SweepError::Data {
+                path: origin.to_string(),
+                message: "`grid` is empty: expected at least one axis like \"step_length_mm=10:100:10\"".into(),
+            });
+        }
+        Grid::parse(&file.grid)
+            .map_err(|e| SweepError::Data { path: origin.to_string(), message: format!("grid: {e}") })?;
+        Ok(file)
+    }
+}
+
 /// Which part of a sweep this process runs: variants `i` with `i % count == index`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Shard {
@@ -308,17 +395,20 @@ pub enum Class {
     InfeasiblePlan,
     /// The simulation blew up: no verdict.
     NumericalFailure,
+    /// The simulation could not run this plan (it returned an error): no verdict.
+    SimulationError,
 }
 
 impl Class {
     /// All classes, in report order.
-    pub const ALL: [Class; 6] = [
+    pub const ALL: [Class; 7] = [
         Class::PredictedStableUpright,
         Class::PredictedStableFell,
         Class::PredictedUnstableUpright,
         Class::PredictedUnstableFell,
         Class::InfeasiblePlan,
         Class::NumericalFailure,
+        Class::SimulationError,
     ];
 
     /// The snake_case name used in the CSV.
@@ -330,6 +420,7 @@ impl Class {
             Class::PredictedUnstableFell => "predicted_unstable_fell",
             Class::InfeasiblePlan => "infeasible_plan",
             Class::NumericalFailure => "numerical_failure",
+            Class::SimulationError => "simulation_error",
         }
     }
 
@@ -347,6 +438,7 @@ impl Class {
             Class::PredictedUnstableFell => (120, 60, 160),
             Class::InfeasiblePlan => (150, 150, 150),
             Class::NumericalFailure => (20, 20, 20),
+            Class::SimulationError => (230, 0, 230),
         }
     }
 }
@@ -368,8 +460,26 @@ pub struct VariantResult {
     pub range_violations: usize,
     /// The physics' outcome; `None` when the plan was infeasible.
     pub sim: Option<SimFields>,
-    /// Why the variant could not be run at all (bad parameters), if so.
-    pub error: Option<String>,
+    /// Why the variant has no full result, if so.
+    pub error: Option<VariantError>,
+}
+
+/// Why a variant has no full result: which stage failed, with its message.
+#[derive(Debug, Clone, PartialEq)]
+pub enum VariantError {
+    /// No plan could be made (the scenario or the planner refused it).
+    Plan(String),
+    /// The plan was made and is feasible, but the simulation returned an error.
+    Simulation(String),
+}
+
+impl VariantError {
+    /// The message.
+    pub fn message(&self) -> &str {
+        match self {
+            VariantError::Plan(m) | VariantError::Simulation(m) => m,
+        }
+    }
 }
 
 /// The physics columns of a row.
@@ -396,6 +506,9 @@ pub struct SimFields {
 impl VariantResult {
     /// The class of the row.
     pub fn class(&self) -> Class {
+        if let Some(VariantError::Simulation(_)) = self.error {
+            return Class::SimulationError;
+        }
         let feasible = self.error.is_none() && self.ik_violations == 0 && self.range_violations == 0;
         match &self.sim {
             _ if !feasible => Class::InfeasiblePlan,
@@ -470,7 +583,7 @@ pub fn row(grid: &Grid, variant: usize, r: &VariantResult) -> Vec<String> {
         None => out.extend(std::iter::repeat_n(String::new(), 8)),
     }
     out.push(r.class().name().to_string());
-    out.push(r.error.clone().unwrap_or_default());
+    out.push(r.error.as_ref().map(|e| e.message().to_string()).unwrap_or_default());
     out
 }
 
@@ -496,6 +609,107 @@ pub mod files {
     pub const CSV: &str = "sweep.csv";
     /// Summary.
     pub const JSON: &str = "sweep.json";
+    /// The folder's lock (holds the pid of the process writing into the folder).
+    pub const LOCK: &str = "sweep.lock";
+}
+
+/// Writes `bytes` to `path` whole or not at all: into `path` + `.tmp` beside it,
+/// flushed and fsynced, then renamed over `path`, and the folder fsynced (Unix), so
+/// a kill or a crash at any moment leaves the old file or the new one.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SweepError> {
+    use std::io::Write as _;
+    let mut tmp_name = path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
+    tmp_name.push(".tmp");
+    let tmp = path.with_file_name(tmp_name);
+    let mut f = std::fs::File::create(&tmp).map_err(|e| io_err(&tmp, e))?;
+    f.write_all(bytes).and_then(|_| f.sync_all()).map_err(|e| io_err(&tmp, e))?;
+    drop(f);
+    std::fs::rename(&tmp, path).map_err(|e| io_err(path, e))?;
+    sync_folder(path.parent().unwrap_or(Path::new(".")));
+    Ok(())
+}
+
+/// Makes a rename or a new file in `dir` durable (Unix; a no-op elsewhere). Best
+/// effort: the file's own data is already fsynced, and a folder that cannot be
+/// opened for this is no reason to fail a sweep.
+fn sync_folder(dir: &Path) {
+    #[cfg(unix)]
+    {
+        let dir = if dir.as_os_str().is_empty() { Path::new(".") } else { dir };
+        if let Ok(d) = std::fs::File::open(dir) {
+            let _ = d.sync_all();
+        }
+    }
+    #[cfg(not(unix))]
+    let _ = dir;
+}
+
+/// The lock on an output folder, held while this value lives (released by the
+/// operating system when the process ends, however it ends).
+#[derive(Debug)]
+pub struct FolderLock {
+    _file: std::fs::File,
+    folder: PathBuf,
+}
+
+impl FolderLock {
+    /// The locked folder.
+    pub fn folder(&self) -> &Path {
+        &self.folder
+    }
+}
+
+/// Takes the lock on `folder` (created if missing): `folder/sweep.lock`, locked
+/// exclusively (flock on Unix), holding this process's pid. A folder another
+/// process holds is [`SweepError::Locked`], naming that process's pid.
+pub fn lock_folder(folder: &Path) -> Result<FolderLock, SweepError> {
+    use fs4::fs_std::FileExt;
+    use std::io::{Read as _, Seek as _, Write as _};
+    std::fs::create_dir_all(folder).map_err(|e| io_err(folder, e))?;
+    let path = folder.join(files::LOCK);
+    let mut file = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(false)
+        .open(&path)
+        .map_err(|e| io_err(&path, e))?;
+    if !FileExt::try_lock_exclusive(&file).map_err(|e| io_err(&path, e))? {
+        let mut text = String::new();
+        let _ = file.read_to_string(&mut text);
+        return Err(locked(folder, &path, &text));
+    }
+    file.set_len(0)
+        .and_then(|_| file.rewind())
+        .and_then(|_| writeln!(file, "pid {}", std::process::id()))
+        .and_then(|_| file.flush())
+        .map_err(|e| io_err(&path, e))?;
+    Ok(FolderLock { _file: file, folder: folder.to_path_buf() })
+}
+
+fn locked(folder: &Path, lock: &Path, text: &str) -> SweepError {
+    let holder = text.trim();
+    SweepError::Locked {
+        folder: folder.display().to_string(),
+        lock: lock.display().to_string(),
+        holder: if holder.starts_with("pid ") { holder.to_string() } else { "pid unknown".to_string() },
+    }
+}
+
+/// Checks that no process is writing into `folder` (a shard still running), without
+/// creating anything there (it may be read-only): a folder without a lock file has
+/// no running sweep.
+pub fn check_not_locked(folder: &Path) -> Result<(), SweepError> {
+    use fs4::fs_std::FileExt;
+    use std::io::Read as _;
+    let path = folder.join(files::LOCK);
+    let Ok(mut file) = std::fs::File::open(&path) else { return Ok(()) };
+    if !FileExt::try_lock_shared(&file).map_err(|e| io_err(&path, e))? {
+        let mut text = String::new();
+        let _ = file.read_to_string(&mut text);
+        return Err(locked(folder, &path, &text));
+    }
+    Ok(())
 }
 
 /// Prepares an output folder: writes the spec, or checks that the one already there is
@@ -503,10 +717,15 @@ pub mod files {
 pub fn prepare(out: &Path, spec: &SweepSpec) -> Result<std::collections::BTreeSet<usize>, SweepError> {
     std::fs::create_dir_all(out).map_err(|e| io_err(out, e))?;
     let spec_path = out.join(files::SPEC);
-    let text = serde_json::to_string_pretty(spec).map_err(|e| io_err(&spec_path, e))? + "\n";
+    let text = serde_json::to_string_pretty(spec).map_err(|e| data_err(&spec_path, e))? + "\n";
     if spec_path.exists() {
-        let old = std::fs::read_to_string(&spec_path).map_err(|e| io_err(&spec_path, e))?;
-        let old: SweepSpec = serde_json::from_str(&old).map_err(|e| io_err(&spec_path, e))?;
+        let old = std::fs::read(&spec_path).map_err(|e| io_err(&spec_path, e))?;
+        let old: SweepSpec = serde_json::from_slice(&old).map_err(|e| {
+            data_err(
+                &spec_path,
+                format!("{e} (not a sweep spec this program wrote; delete the folder or use another --out)"),
+            )
+        })?;
         if &old != spec {
             return Err(SweepError::Mismatch(format!(
                 "{} holds a different sweep (other base scenario or grid); use another --out or delete it",
@@ -514,7 +733,7 @@ pub fn prepare(out: &Path, spec: &SweepSpec) -> Result<std::collections::BTreeSe
             )));
         }
     } else {
-        std::fs::write(&spec_path, text).map_err(|e| io_err(&spec_path, e))?;
+        write_atomic(&spec_path, text.as_bytes())?;
     }
     let rows_path = out.join(files::ROWS);
     let mut done = std::collections::BTreeSet::new();
@@ -526,14 +745,30 @@ pub fn prepare(out: &Path, spec: &SweepSpec) -> Result<std::collections::BTreeSe
     Ok(done)
 }
 
-/// Reads `rows.csv`: (variant, the row's fields). Checks the header; a truncated
-/// last line (an interrupted write) is dropped.
+/// The complete lines of a rows file: up to and including its last newline. What
+/// follows it is a line torn by an interrupted write, and is dropped.
+fn complete_lines(bytes: &[u8]) -> &[u8] {
+    &bytes[..bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1)]
+}
+
+/// Reads `rows.csv`: (variant, the row's fields). Checks the header and every row
+/// (variant number, its axis values, its class) and names the line of a bad one. A
+/// truncated last line (an interrupted write) is dropped; a file with no complete
+/// line (killed while its header was written) has no rows.
 pub fn read_rows(path: &Path, grid: &Grid) -> Result<Vec<(usize, Vec<String>)>, SweepError> {
-    let text = std::fs::read_to_string(path).map_err(|e| io_err(path, e))?;
-    let complete = if text.ends_with('\n') { &text[..] } else { &text[..text.rfind('\n').map_or(0, |i| i + 1)] };
-    let mut rdr = csv::ReaderBuilder::new().has_headers(true).from_reader(complete.as_bytes());
+    let bytes = std::fs::read(path).map_err(|e| io_err(path, e))?;
+    let complete = complete_lines(&bytes);
+    if complete.is_empty() {
+        return Ok(Vec::new());
+    }
+    if let Err(e) = std::str::from_utf8(complete) {
+        let line = 1 + complete[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count();
+        return Err(data_err(path, format!("line {line}: not UTF-8 text (not a row of this sweep)")));
+    }
+    let mut rdr = csv::ReaderBuilder::new().has_headers(true).from_reader(complete);
     let want = header(grid);
-    let got: Vec<String> = rdr.headers().map_err(|e| io_err(path, e))?.iter().map(String::from).collect();
+    let got: Vec<String> =
+        rdr.headers().map_err(|e| data_err(path, format!("line 1: {e}")))?.iter().map(String::from).collect();
     if got != want {
         return Err(SweepError::Mismatch(format!(
             "{}: columns {:?} do not match the sweep's {:?}",
@@ -545,9 +780,9 @@ pub fn read_rows(path: &Path, grid: &Grid) -> Result<Vec<(usize, Vec<String>)>, 
     let class_col = want.iter().position(|h| h == "class").expect("the header has a class column");
     let mut out = Vec::new();
     for rec in rdr.records() {
-        let rec = rec.map_err(|e| io_err(path, e))?;
+        let rec = rec.map_err(|e| data_err(path, e))?;
         let line = rec.position().map_or(0, |p| p.line());
-        let bad = |what: String| io_err(path, format!("line {line}: {what} (not a row of this sweep)"));
+        let bad = |what: String| data_err(path, format!("line {line}: {what} (not a row of this sweep)"));
         let v: usize = rec[0].parse().map_err(|_| bad(format!("bad variant number `{}`", &rec[0])))?;
         if v >= grid.len() {
             return Err(bad(format!("variant {v}, but the grid has {}", grid.len())));
@@ -565,36 +800,63 @@ pub fn read_rows(path: &Path, grid: &Grid) -> Result<Vec<(usize, Vec<String>)>, 
     Ok(out)
 }
 
-/// Opens `rows.csv` for appending (writing the header if new).
-pub fn open_rows(out: &Path, grid: &Grid) -> Result<csv::Writer<std::fs::File>, SweepError> {
-    let path = out.join(files::ROWS);
-    // Drop a truncated last line left by an interrupted run before appending.
-    if path.exists() {
-        let text = std::fs::read_to_string(&path).map_err(|e| io_err(&path, e))?;
-        if !text.is_empty() && !text.ends_with('\n') {
-            let keep = text.rfind('\n').map_or(0, |i| i + 1);
-            std::fs::write(&path, &text[..keep]).map_err(|e| io_err(&path, e))?;
+/// `rows.csv` open for appending: one row per [`RowWriter::append`], written with
+/// one write, flushed and (unless turned off) fsynced before it returns.
+pub struct RowWriter {
+    w: csv::Writer<std::fs::File>,
+    path: PathBuf,
+    fsync: bool,
+}
+
+impl RowWriter {
+    /// Appends one row and makes it durable.
+    pub fn append(&mut self, record: &[String]) -> Result<(), SweepError> {
+        self.w.write_record(record).map_err(|e| io_err(&self.path, e))?;
+        self.w.flush().map_err(|e| io_err(&self.path, e))?;
+        if self.fsync {
+            self.w.get_ref().sync_data().map_err(|e| io_err(&self.path, e))?;
         }
+        Ok(())
     }
-    let fresh = !path.exists() || std::fs::metadata(&path).map(|m| m.len() == 0).unwrap_or(true);
-    let file = std::fs::OpenOptions::new().create(true).append(true).open(&path).map_err(|e| io_err(&path, e))?;
-    let mut w = csv::WriterBuilder::new().has_headers(false).from_writer(file);
-    if fresh {
-        w.write_record(header(grid)).map_err(|e| io_err(&path, e))?;
-        w.flush().map_err(|e| io_err(&path, e))?;
+}
+
+/// Opens `rows.csv` for appending. A new file (or one killed before its header was
+/// complete) is created whole with its header; a torn last line is dropped by writing
+/// the complete lines to a new file and renaming it over the old one ([`write_atomic`]),
+/// so a kill during the repair loses nothing. `fsync`: fsync every row (the default;
+/// `BIPED_SWEEP_FSYNC=0` turns it off, see the README's *Reliability*).
+pub fn open_rows(out: &Path, grid: &Grid, fsync: bool) -> Result<RowWriter, SweepError> {
+    let path = out.join(files::ROWS);
+    let bytes = match std::fs::read(&path) {
+        Ok(b) => Some(b),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+        Err(e) => return Err(io_err(&path, e)),
+    };
+    match bytes.as_deref().map(complete_lines) {
+        None | Some([]) => {
+            let mut head = csv::WriterBuilder::new().has_headers(false).from_writer(Vec::new());
+            head.write_record(header(grid)).map_err(|e| io_err(&path, e))?;
+            let head = head.into_inner().map_err(|e| io_err(&path, e.error()))?;
+            write_atomic(&path, &head)?;
+        }
+        Some(complete) if complete.len() < bytes.as_ref().map_or(0, Vec::len) => write_atomic(&path, complete)?,
+        Some(_) => {}
     }
-    Ok(w)
+    let file = std::fs::OpenOptions::new().append(true).open(&path).map_err(|e| io_err(&path, e))?;
+    let w = csv::WriterBuilder::new().has_headers(false).from_writer(file);
+    Ok(RowWriter { w, path, fsync })
 }
 
 /// Joins the rows of one or more folders of the same sweep and writes `sweep.csv`,
-/// `sweep.json` (and returns the parsed rows for the pictures) into `out`.
+/// `sweep.json` (and returns the parsed rows for the pictures) into `out`, each
+/// whole or not at all ([`write_atomic`]).
 pub fn finalize(dirs: &[PathBuf], out: &Path) -> Result<(SweepSpec, Vec<Vec<String>>), SweepError> {
     let mut spec: Option<SweepSpec> = None;
     let mut rows: BTreeMap<usize, Vec<String>> = BTreeMap::new();
     for d in dirs {
         let p = d.join(files::SPEC);
-        let s: SweepSpec = serde_json::from_str(&std::fs::read_to_string(&p).map_err(|e| io_err(&p, e))?)
-            .map_err(|e| io_err(&p, e))?;
+        let s: SweepSpec = serde_json::from_slice(&std::fs::read(&p).map_err(|e| io_err(&p, e))?)
+            .map_err(|e| data_err(&p, format!("{e} (not a sweep spec this program wrote)")))?;
         match &spec {
             None => spec = Some(s),
             Some(first) if *first != s => {
@@ -607,7 +869,11 @@ pub fn finalize(dirs: &[PathBuf], out: &Path) -> Result<(SweepSpec, Vec<Vec<Stri
             _ => {}
         }
         let grid = &spec.as_ref().expect("set above").grid;
-        for (v, r) in read_rows(&d.join(files::ROWS), grid)? {
+        let rows_path = d.join(files::ROWS);
+        if !rows_path.exists() {
+            continue;
+        }
+        for (v, r) in read_rows(&rows_path, grid)? {
             if let Some(old) = rows.insert(v, r.clone())
                 && old != r
             {
@@ -627,17 +893,18 @@ pub fn finalize(dirs: &[PathBuf], out: &Path) -> Result<(SweepSpec, Vec<Vec<Stri
     }
     std::fs::create_dir_all(out).map_err(|e| io_err(out, e))?;
     let csv_path = out.join(files::CSV);
-    let mut w = csv::Writer::from_path(&csv_path).map_err(|e| io_err(&csv_path, e))?;
+    let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(header(&spec.grid)).map_err(|e| io_err(&csv_path, e))?;
     for r in rows.values() {
         w.write_record(r).map_err(|e| io_err(&csv_path, e))?;
     }
-    w.flush().map_err(|e| io_err(&csv_path, e))?;
+    let bytes = w.into_inner().map_err(|e| io_err(&csv_path, e.error()))?;
+    write_atomic(&csv_path, &bytes)?;
     let rows: Vec<Vec<String>> = rows.into_values().collect();
     let summary = summary_json(&spec, &rows);
     let json_path = out.join(files::JSON);
-    std::fs::write(&json_path, serde_json::to_string_pretty(&summary).map_err(|e| io_err(&json_path, e))? + "\n")
-        .map_err(|e| io_err(&json_path, e))?;
+    let text = serde_json::to_string_pretty(&summary).map_err(|e| data_err(&json_path, e))? + "\n";
+    write_atomic(&json_path, text.as_bytes())?;
     Ok((spec, rows))
 }
 
@@ -661,6 +928,7 @@ pub fn summary_json(spec: &SweepSpec, rows: &[Vec<String>]) -> Value {
         "predicted_unstable": {"upright": c(Class::PredictedUnstableUpright), "fell": c(Class::PredictedUnstableFell)},
         "infeasible_plan": c(Class::InfeasiblePlan),
         "numerical_failure": c(Class::NumericalFailure),
+        "simulation_error": c(Class::SimulationError),
     });
     // Boundaries: along each axis, with the other axes fixed, where the class changes.
     let mut boundaries = Vec::new();
@@ -790,5 +1058,38 @@ mod tests {
         assert_eq!(r.class(), Class::NumericalFailure);
         r.ik_violations = 1;
         assert_eq!(r.class(), Class::InfeasiblePlan);
+    }
+
+    #[test]
+    fn a_variant_whose_simulation_errors_is_not_an_infeasible_plan() {
+        // A feasible plan the physics refused (SimError): no verdict, and not the
+        // planner's fault; it used to be counted as infeasible_plan.
+        let r = VariantResult {
+            predicted_statically_stable: true,
+            error: Some(VariantError::Simulation("invalid simulation setting".into())),
+            ..Default::default()
+        };
+        assert_eq!(r.class(), Class::SimulationError);
+        let g = Grid::parse(&["friction=0.5".into()]).unwrap();
+        let row = row(&g, 0, &r);
+        assert_eq!(row[column(&g, "class")], "simulation_error");
+        assert_eq!(row[column(&g, "error")], "invalid simulation setting");
+        // A planning error stays infeasible_plan.
+        let p = VariantResult { error: Some(VariantError::Plan("no plan".into())), ..Default::default() };
+        assert_eq!(p.class(), Class::InfeasiblePlan);
+    }
+
+    #[test]
+    fn a_locked_folder_names_the_holder_and_is_free_again_when_dropped() {
+        let d = std::env::temp_dir().join(format!("biped-lock-test-{}", std::process::id()));
+        let first = lock_folder(&d).unwrap();
+        let e = lock_folder(&d).unwrap_err();
+        assert!(e.is_environment());
+        assert!(e.to_string().contains(&format!("pid {}", std::process::id())), "{e}");
+        assert!(check_not_locked(&d).is_err());
+        drop(first);
+        check_not_locked(&d).unwrap();
+        drop(lock_folder(&d).unwrap());
+        let _ = std::fs::remove_dir_all(&d);
     }
 }

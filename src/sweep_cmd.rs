@@ -3,14 +3,15 @@
 
 use crate::sim_cmd::THESIS_WALK_TOML;
 use anyhow::{Context, Result, bail};
-use biped::runner::{robot_for, sim_config};
+use biped::runner::robot_for;
 use biped::scenario::{Scenario, ScenarioToml};
-use biped::sweep::{self, Class, Grid, Shard, SimFields, SweepSpec, VariantResult};
+use biped::sweep::{self, Class, Grid, Shard, SimFields, SweepFile, SweepSpec, VariantError, VariantResult};
 use biped::{sweep_plots, sweep_run};
 use biped_gait::ViolationKind;
 use biped_model::Robot;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 /// The text after `biped sweep --help`.
@@ -29,7 +30,14 @@ Shards: `--shard K/N` runs variants i with i % N == K (K from 0) and writes only
 Without --shard, SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT (Slurm job array) or
 JOB_COMPLETION_INDEX with --shard-count (Kubernetes indexed Job) choose the shard.
 
-Exit codes: 0 done; 2 bad input (grid, scenario, shard, a folder of another sweep).";
+Crash safety: every row is flushed and fsynced as it is written (BIPED_SWEEP_FSYNC=0 turns the
+fsync off); a kill loses at most the variants running; the folder is locked (sweep.lock holds the
+pid), so a second sweep on the same --out exits with code 6. Ctrl-C stops between rows (code 130);
+run the same command again to resume.
+
+Exit codes: 0 done; 2 bad input (grid, scenario, shard, a folder of another sweep, a damaged
+rows.csv: the message names the line); 6 I/O or environment (a file the system refuses to write,
+disk full, the folder locked by another sweep); 130 interrupted by Ctrl-C (resume with the same command).";
 
 /// `biped sweep [run flags] | biped sweep merge …`.
 #[derive(clap::Args, Debug)]
@@ -99,6 +107,11 @@ struct SweepArgs {
 pub fn sweep(cmd: &SweepCmd) -> Result<ExitCode> {
     match &cmd.action {
         Some(SweepAction::Merge { dirs, out, plots }) => {
+            // No shard may still be writing, and no other merge into the same folder.
+            for d in dirs {
+                sweep::check_not_locked(d)?;
+            }
+            let _lock = sweep::lock_folder(out)?;
             let (spec, rows) = sweep::finalize(dirs, out)?;
             report(&spec, &rows, out, plots)?;
             Ok(ExitCode::SUCCESS)
@@ -107,32 +120,11 @@ pub fn sweep(cmd: &SweepCmd) -> Result<ExitCode> {
     }
 }
 
-/// A sweep file: a base scenario, grid axes and maps, so that a sweep that answers a
-/// question is kept in the repository (scenarios/sweeps/) and rerun with one command.
-#[derive(Debug, Default, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SweepFile {
-    /// What the sweep asks.
-    name: Option<String>,
-    /// In words.
-    description: Option<String>,
-    /// The base scenario, relative to the sweep file [default: the thesis walk].
-    base: Option<PathBuf>,
-    /// Grid axes, as `--grid` takes them.
-    grid: Vec<String>,
-    /// Maps, as `--map` takes them.
-    #[serde(default)]
-    maps: Vec<String>,
-}
-
 /// The run's flags with a sweep file's contents merged in (flags add to the file).
 fn with_sweep_file(args: &SweepArgs) -> Result<SweepArgs> {
     let Some(path) = &args.sweep else { return Ok(args.clone()) };
     let text = std::fs::read_to_string(path).with_context(|| format!("cannot read sweep file {}", path.display()))?;
-    let file: SweepFile = toml::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-    if file.grid.is_empty() {
-        bail!("{}: `grid` is empty: expected at least one axis like \"step_length_mm=10:100:10\"", path.display());
-    }
+    let file = SweepFile::parse(&text, &path.display().to_string())?;
     eprintln!(
         "sweep `{}` ({}): {}",
         file.name.as_deref().unwrap_or("unnamed"),
@@ -201,7 +193,9 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
         args.out.display()
     );
     let start = Instant::now();
-    let stats = sweep_run::run(&spec, &toml, shard, jobs, &args.out, |variant, i| {
+    let opts = sweep_run::RunOptions { jobs, fsync: fsync_from_env()?, stop: Some(stop_on_ctrl_c()) };
+    let lock = sweep::lock_folder(&args.out)?;
+    let stats = sweep_run::run(&spec, &toml, shard, opts, &lock, |variant, i| {
         run_variant(&robot, variant, &format!("{source} variant {i}"), dir.as_deref())
     })?;
     let wall = start.elapsed().as_secs_f64();
@@ -227,6 +221,34 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// `BIPED_SWEEP_FSYNC`: unset or `1` fsyncs every row (the default), `0` does not.
+fn fsync_from_env() -> Result<bool> {
+    match std::env::var("BIPED_SWEEP_FSYNC").as_deref() {
+        Err(_) | Ok("1") => Ok(true),
+        Ok("0") => Ok(false),
+        Ok(other) => bail!("BIPED_SWEEP_FSYNC={other}: expected 0 (no fsync per row) or 1 (the default)"),
+    }
+}
+
+/// A flag that the first Ctrl-C sets (the sweep then stops between rows); a second
+/// Ctrl-C ends the process at once (exit 130): rows written so far are whole, the
+/// variants running are lost and rerun on resume.
+fn stop_on_ctrl_c() -> &'static AtomicBool {
+    static STOP: AtomicBool = AtomicBool::new(false);
+    let installed = ctrlc::set_handler(|| {
+        if STOP.swap(true, Ordering::SeqCst) {
+            eprintln!("\nsweep: second Ctrl-C, stopping now; the rows written so far are kept");
+            std::process::exit(130);
+        }
+        eprintln!("\nsweep: Ctrl-C, finishing the variants running (Ctrl-C again to stop now)");
+    });
+    if let Err(e) = installed {
+        // Without a handler Ctrl-C ends the process as before: the rows are still whole.
+        eprintln!("sweep: cannot install a Ctrl-C handler ({e}); Ctrl-C will stop at once");
+    }
+    &STOP
+}
+
 /// The machine's cores (1 if it cannot tell).
 fn cores() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
@@ -235,7 +257,7 @@ fn cores() -> usize {
 /// Plans and simulates one variant. Deterministic in its input: no clock, no
 /// thread identity reaches the result.
 fn run_variant(robot: &Robot, toml: &ScenarioToml, origin: &str, dir: Option<&Path>) -> VariantResult {
-    let failed = |e: String| VariantResult { error: Some(e), ..Default::default() };
+    let failed = |e: String| VariantResult { error: Some(VariantError::Plan(e)), ..Default::default() };
     let scenario = match Scenario::resolve(toml.clone(), origin, dir) {
         Ok(s) => s,
         Err(e) => return failed(e.to_string()),
@@ -261,7 +283,7 @@ fn run_variant(robot: &Robot, toml: &ScenarioToml, origin: &str, dir: Option<&Pa
         // IK failures or joint ranges: the robot cannot follow this plan; no physics.
         return r;
     }
-    match biped_sim::simulate(robot, &plan, &sim_config(&scenario.physics)) {
+    match biped::runner::simulate_physics(robot, &plan, &scenario.physics, None) {
         Ok(run) => {
             let s = &run.report;
             r.sim = Some(SimFields {
@@ -275,7 +297,7 @@ fn run_variant(robot: &Robot, toml: &ScenarioToml, origin: &str, dir: Option<&Pa
                 prediction_held: s.prediction_held,
             })
         }
-        Err(e) => r.error = Some(format!("{origin}: {e}")),
+        Err(e) => r.error = Some(VariantError::Simulation(format!("{origin}: {e}"))),
     }
     r
 }

@@ -1,14 +1,17 @@
 //! Running a sweep: variants in parallel (rayon), rows streamed as they finish,
 //! progress on a terminal (indicatif) or as plain lines otherwise.
+//!
+//! The output folder is locked for the run ([`sweep::lock_folder`]); each row is
+//! appended, flushed and fsynced as its variant finishes ([`sweep::RowWriter`]);
+//! a stop flag (set by Ctrl-C in the program) ends the run between rows.
 
 use crate::scenario::ScenarioToml;
 use crate::sweep::{self, Grid, Shard, SweepError, SweepSpec, VariantResult};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::io::IsTerminal;
-use std::path::Path;
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Instant;
 
 /// How a run went.
@@ -22,55 +25,78 @@ pub struct RunStats {
     pub ran: usize,
 }
 
-/// Runs the variants of `shard` not yet in `out/rows.csv` on `jobs` threads; each
-/// finished row is appended and flushed at once. `runner` plans and simulates one
-/// variant; it must be deterministic in its input.
+/// How to run.
+#[derive(Debug, Clone, Copy)]
+pub struct RunOptions<'a> {
+    /// Threads.
+    pub jobs: usize,
+    /// fsync every row (off only for measuring its cost, or on a file system where
+    /// fsync is very slow: rows then survive a kill of the process, not of the machine).
+    pub fsync: bool,
+    /// Set (by a Ctrl-C handler) to stop between rows: variants running finish and
+    /// are written, no new one starts, and the run returns [`SweepError::Interrupted`].
+    pub stop: Option<&'a AtomicBool>,
+}
+
+/// Runs the variants of `shard` not yet in `rows.csv` of the locked output folder
+/// (the lock, from [`sweep::lock_folder`], is held by the caller for as long as it
+/// writes there, so a second process on the folder gets [`SweepError::Locked`]);
+/// each finished row is appended, flushed and fsynced at once. `runner` plans and
+/// simulates one variant; it must be deterministic in its input.
 pub fn run<F>(
     spec: &SweepSpec,
     base: &ScenarioToml,
     shard: Shard,
-    jobs: usize,
-    out: &Path,
+    opts: RunOptions<'_>,
+    out: &sweep::FolderLock,
     runner: F,
 ) -> Result<RunStats, SweepError>
 where
     F: Fn(&ScenarioToml, usize) -> VariantResult + Sync,
 {
+    let out = out.folder();
     let grid: &Grid = &spec.grid;
     let done = sweep::prepare(out, spec)?;
     let todo: Vec<usize> = (0..grid.len()).filter(|i| shard.owns(*i) && !done.contains(i)).collect();
     let owned = (0..grid.len()).filter(|i| shard.owns(*i)).count();
     let stats = RunStats { owned, skipped: owned - todo.len(), ran: todo.len() };
-    let writer = Mutex::new(sweep::open_rows(out, grid)?);
-    let rows_path = out.join(sweep::files::ROWS);
+    let writer = Mutex::new(sweep::open_rows(out, grid, opts.fsync)?);
     let progress = Progress::new(todo.len(), stats.skipped);
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
+        .num_threads(opts.jobs.max(1))
         .build()
-        .map_err(|e| SweepError::Mismatch(format!("cannot start {jobs} threads: {e}")))?;
+        .map_err(|e| SweepError::Mismatch(format!("cannot start {} threads: {e}", opts.jobs)))?;
     let failure: Mutex<Option<SweepError>> = Mutex::new(None);
+    let written = AtomicUsize::new(0);
+    let stopped = || opts.stop.is_some_and(|s| s.load(Ordering::SeqCst));
     pool.install(|| {
         todo.par_iter().for_each(|&i| {
-            if failure.lock().expect("no panics while holding").is_some() {
+            if stopped() || failure.lock().expect("no panics while holding").is_some() {
                 return;
             }
             let scenario = grid.apply(base, i);
             let result = runner(&scenario, i);
             let record = sweep::row(grid, i, &result);
-            let mut w = writer.lock().expect("no panics while holding");
-            let written = w.write_record(&record).and_then(|_| w.flush().map_err(csv::Error::from));
-            drop(w);
-            if let Err(e) = written {
-                *failure.lock().expect("no panics while holding") =
-                    Some(SweepError::Io { path: rows_path.display().to_string(), message: e.to_string() });
+            let appended = writer.lock().expect("no panics while holding").append(&record);
+            if let Err(e) = appended {
+                failure.lock().expect("no panics while holding").get_or_insert(e);
                 return;
             }
+            written.fetch_add(1, Ordering::SeqCst);
             progress.tick(i, &result);
         });
     });
     progress.finish();
     if let Some(e) = failure.into_inner().expect("no panics while holding") {
         return Err(e);
+    }
+    let written = written.into_inner();
+    if written < todo.len() {
+        return Err(SweepError::Interrupted {
+            done: stats.skipped + written,
+            owned,
+            rows: out.join(sweep::files::ROWS).display().to_string(),
+        });
     }
     Ok(stats)
 }
@@ -96,7 +122,7 @@ impl Progress {
             b
         });
         if skipped > 0 {
-            eprintln!("sweep: resuming, {skipped} variants already done");
+            note(format_args!("sweep: resuming, {skipped} variants already done"));
         }
         Progress { bar, total, done: AtomicUsize::new(0), start: Instant::now(), last_line: Mutex::new(Instant::now()) }
     }
@@ -114,7 +140,10 @@ impl Progress {
                     *last = Instant::now();
                     let el = self.start.elapsed().as_secs_f64();
                     let eta = el / n as f64 * (self.total - n) as f64;
-                    eprintln!("sweep: {n}/{} variants done, {:.0} s elapsed, ETA {:.0} s", self.total, el, eta);
+                    note(format_args!(
+                        "sweep: {n}/{} variants done, {:.0} s elapsed, ETA {:.0} s",
+                        self.total, el, eta
+                    ));
                 }
             }
         }
@@ -125,4 +154,11 @@ impl Progress {
             b.finish();
         }
     }
+}
+
+/// A progress line on stderr; a closed stderr (`2>&1 | head`) must not stop a sweep,
+/// so a failed write is ignored (`eprintln!` would panic).
+fn note(line: std::fmt::Arguments<'_>) {
+    use std::io::Write as _;
+    let _ = writeln!(std::io::stderr(), "{line}");
 }
