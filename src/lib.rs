@@ -9,6 +9,7 @@ pub mod plots;
 pub mod record;
 pub mod runner;
 pub mod scenario;
+pub mod servo_toml;
 pub mod sweep;
 pub mod sweep_plots;
 pub mod sweep_run;

@@ -5,7 +5,7 @@ use crate::scenario::{DisturbanceSpec, PhysicsSpec, Scenario};
 use anyhow::Result;
 use biped_gait::Plan;
 use biped_model::Robot;
-use biped_sim::{Disturbance, GroundRegion, SimConfig, SimReport, SimRun};
+use biped_sim::{Disturbance, GroundRegion, ServoStream, SimConfig, SimReport, SimRun};
 use nalgebra::Vector3;
 
 /// Loads the scenario's robot: its URDF, or the built-in one.
@@ -35,11 +35,14 @@ pub fn sim_config(p: &PhysicsSpec) -> SimConfig {
     if let Some(s) = p.after_s {
         c.hold_s = s;
     }
-    if let Some(kp) = p.kp_nm_per_rad {
-        c.gains.kp_nm_per_rad = kp;
-    }
-    if let Some(kd) = p.kd_nm_s_per_rad {
-        c.gains.kd_nm_s_per_rad = kd;
+    c.servo = p.servo.model.clone();
+    if let biped_sim::ServoModel::Ideal(gains) = &mut c.servo {
+        if let Some(kp) = p.kp_nm_per_rad {
+            gains.kp_nm_per_rad = kp;
+        }
+        if let Some(kd) = p.kd_nm_s_per_rad {
+            gains.kd_nm_s_per_rad = kd;
+        }
     }
     if let Some(t) = p.fall_tilt_rad {
         c.fall_tilt_rad = t;
@@ -92,7 +95,42 @@ pub fn run_scenario(scenario: &Scenario) -> Result<(Plan, SimRun)> {
 /// Plans and simulates a scenario on an already loaded robot (its [`robot_for`]).
 pub fn run_scenario_with(robot: &Robot, scenario: &Scenario) -> Result<(Plan, SimRun)> {
     let plan = biped_gait::plan(robot, &scenario.plan).map_err(|e| anyhow::anyhow!("{}: {e}", scenario.source))?;
-    let cfg = sim_config(&scenario.physics);
-    let run = biped_sim::simulate(robot, &plan, &cfg).map_err(|e| anyhow::anyhow!("{}: {e}", scenario.source))?;
+    let run = simulate_physics(robot, &plan, &scenario.physics, None)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", scenario.source))?;
     Ok((plan, run))
+}
+
+/// The DX-117 command stream of a run: `replay` (a `--servo-stream` file) or
+/// the plan's own ([`ServoStream::from_plan`]), with the `[servo]`
+/// `moving_speed` replacing the stream's speeds when set. `None` for the ideal servo.
+pub fn servo_stream(
+    plan: &Plan,
+    physics: &PhysicsSpec,
+    replay: Option<&ServoStream>,
+) -> Result<Option<ServoStream>, biped_sim::SimError> {
+    let biped_sim::ServoModel::Dx117 { command_period_s, .. } = &physics.servo.model else {
+        return Ok(None);
+    };
+    let mut stream = match replay {
+        Some(s) => s.clone(),
+        None => ServoStream::from_plan(plan, *command_period_s)?,
+    };
+    if let Some(v) = physics.servo.moving_speed {
+        for c in &mut stream.commands {
+            c.moving_speed = [v; 12];
+        }
+    }
+    Ok(Some(stream))
+}
+
+/// Simulates `plan` with a scenario's physics and servos (commanded by
+/// `replay`, or by the plan's own stream).
+pub fn simulate_physics(
+    robot: &Robot,
+    plan: &Plan,
+    physics: &PhysicsSpec,
+    replay: Option<&ServoStream>,
+) -> Result<SimRun, biped_sim::SimError> {
+    let stream = servo_stream(plan, physics, replay)?;
+    biped_sim::simulate::simulate_with_stream(robot, plan, &sim_config(physics), stream.as_ref())
 }

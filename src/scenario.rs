@@ -256,6 +256,9 @@ pub struct ScenarioToml {
     /// Physics settings.
     #[serde(default)]
     pub physics: PhysicsToml,
+    /// The joint actuators.
+    #[serde(default)]
+    pub servo: crate::servo_toml::ServoToml,
     /// Pushes on the torso.
     #[serde(default)]
     pub disturbance: Vec<DisturbanceToml>,
@@ -312,6 +315,8 @@ pub struct PhysicsSpec {
     pub friction_regions: Vec<(f64, f64, f64)>,
     /// Pushes on the torso.
     pub disturbances: Vec<DisturbanceSpec>,
+    /// The joint actuators (`[servo]`).
+    pub servo: crate::servo_toml::ServoSpec,
 }
 
 impl PhysicsToml {
@@ -413,6 +418,7 @@ impl PhysicsToml {
             .unwrap_or(1.0),
             friction_regions,
             disturbances: out,
+            servo: crate::servo_toml::ServoSpec::default(),
         })
     }
 }
@@ -438,6 +444,8 @@ pub struct Scenario {
     pub gait_toml: GaitToml,
     /// The physics table as given (for reports: the user's units).
     pub physics_toml: PhysicsToml,
+    /// The servo table as given.
+    pub servo_toml: crate::servo_toml::ServoToml,
 }
 
 impl ScenarioToml {
@@ -590,7 +598,18 @@ impl Scenario {
         let name = file.name.clone().unwrap_or_else(|| {
             Path::new(origin).file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| origin.into())
         });
-        let physics = file.physics.resolve(origin, &file.disturbance)?;
+        let mut physics = file.physics.resolve(origin, &file.disturbance)?;
+        physics.servo = file.servo.resolve(origin)?;
+        if matches!(physics.servo.model, biped_sim::ServoModel::Dx117 { .. })
+            && (physics.kp_nm_per_rad.is_some() || physics.kd_nm_s_per_rad.is_some())
+        {
+            return Err(ScenarioError::Invalid {
+                path: origin.to_string(),
+                field: "physics.kp_nm_per_rad".into(),
+                value: format!("{:?} / kd {:?}", physics.kp_nm_per_rad, physics.kd_nm_s_per_rad),
+                expected: "PD gains only with the ideal servo: add [servo] model = \"ideal\" (the DX-117's stiffness is its compliance slope)".into(),
+            });
+        }
         let urdf = file.urdf.as_ref().map(|u| base_dir.map(|b| b.join(u)).unwrap_or_else(|| u.clone()));
         Ok(Scenario {
             name,
@@ -602,6 +621,7 @@ impl Scenario {
             expect: file.expect.clone(),
             gait_toml: file.gait.clone(),
             physics_toml: file.physics.clone(),
+            servo_toml: file.servo.clone(),
         })
     }
 }

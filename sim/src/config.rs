@@ -17,7 +17,7 @@ pub const DEFAULT_KP_NM_PER_RAD: f64 = 352.0;
 pub const DEFAULT_KD_NM_S_PER_RAD: f64 = 0.34;
 
 /// Gains of the joint servos (the same for all twelve).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct MotorGains {
     /// Stiffness (N m/rad).
     pub kp_nm_per_rad: f64,
@@ -89,7 +89,7 @@ impl Disturbance {
 /// | `pgs_iterations` | 4 | converged: 20 change the walk by < 0.5 mm |
 /// | `length_unit_m` | 0.1 m | the size of a foot: 0.5 mm allowed error, 2 mm contact prediction |
 /// | `friction` | 0.8 | rubber-like sole on a hard floor |
-/// | `gains` | 352 N m/rad, 0.34 N m s/rad, URDF effort | the DX-117's compliance: full torque at 0.586 deg error (see the crate docs) |
+/// | `servo` | twelve DX-117s at their defaults ([`crate::servo`]) | the robot's actual actuator, commanded as the robot is |
 /// | `settle_s` | 1 s | the contact springs and the servos come to rest in ~0.3 s |
 /// | `hold_s` | 0.5 s | after the last sample, holding the last pose: does it stay up? |
 /// | `start_clearance_m` | 0.1 mm | soles just above the ground at the start |
@@ -119,8 +119,8 @@ pub struct SimConfig {
     /// Friction coefficient of the left and right sole, `None` = the ground's.
     /// A contact gets the lower of the sole's and the ground's coefficient.
     pub sole_friction: [Option<f64>; 2],
-    /// Servo gains and torque limit.
-    pub gains: MotorGains,
+    /// The joint actuators: the DX-117 model (default) or the idealised PD servo.
+    pub servo: crate::servo::ServoModel,
     /// Whether the URDF joint limits act as mechanical stops.
     pub joint_limits: bool,
     /// Free-floating torso (a walk) or fixed in the air (servo tracking only; no ground).
@@ -160,7 +160,7 @@ impl Default for SimConfig {
             friction: 0.8,
             ground_regions: Vec::new(),
             sole_friction: [None, None],
-            gains: MotorGains::default(),
+            servo: crate::servo::ServoModel::default(),
             joint_limits: true,
             base: Base::Floating,
             settle_s: 1.0,
@@ -185,6 +185,13 @@ fn finite_non_negative(field: &'static str, value: f64) -> Result<(), SimError> 
 }
 
 impl SimConfig {
+    /// The defaults with the idealised PD servo ([`crate::servo::ServoModel::Ideal`])
+    /// instead of the DX-117 model: the actuator of every run before the servo
+    /// model existed, kept for comparison and for the tests that characterise it.
+    pub fn ideal() -> Self {
+        Self { servo: crate::servo::ServoModel::ideal(), ..Self::default() }
+    }
+
     /// The default configuration with the torso fixed in the air (servo tracking only).
     pub fn fixed_torso() -> Self {
         Self { base: Base::FixedInAir { lift_m: 0.1 }, ..Self::default() }
@@ -209,17 +216,19 @@ impl SimConfig {
         for mu in self.sole_friction.iter().flatten() {
             finite_non_negative("sole_friction", *mu)?;
         }
-        let g = &self.gains;
-        check(
-            g.kp_nm_per_rad.is_finite() && g.kp_nm_per_rad > 0.0,
-            "gains.kp_nm_per_rad",
-            g.kp_nm_per_rad,
-            "a finite stiffness > 0",
-        )?;
-        finite_non_negative("gains.kd_nm_s_per_rad", g.kd_nm_s_per_rad)?;
-        if let Some(max) = g.max_torque_nm {
-            check(max.is_finite() && max > 0.0, "gains.max_torque_nm", max, "a finite torque > 0")?;
+        if let crate::servo::ServoModel::Ideal(g) = &self.servo {
+            check(
+                g.kp_nm_per_rad.is_finite() && g.kp_nm_per_rad > 0.0,
+                "gains.kp_nm_per_rad",
+                g.kp_nm_per_rad,
+                "a finite stiffness > 0",
+            )?;
+            finite_non_negative("gains.kd_nm_s_per_rad", g.kd_nm_s_per_rad)?;
+            if let Some(max) = g.max_torque_nm {
+                check(max.is_finite() && max > 0.0, "gains.max_torque_nm", max, "a finite torque > 0")?;
+            }
         }
+        self.servo.validate()?;
         if let Base::FixedInAir { lift_m } = self.base {
             check(lift_m.is_finite() && lift_m > 0.0, "base.lift_m", lift_m, "a finite height > 0")?;
         }
@@ -293,12 +302,23 @@ impl SimConfig {
         }
     }
 
-    /// The servo of a joint with the given URDF effort limit.
+    /// The idealised servo's gains: those of [`crate::servo::ServoModel::Ideal`],
+    /// else the defaults (the DX-117 model uses them only to hold the start
+    /// pose until its first step).
+    pub fn gains(&self) -> MotorGains {
+        match &self.servo {
+            crate::servo::ServoModel::Ideal(g) => *g,
+            crate::servo::ServoModel::Dx117 { .. } => MotorGains::default(),
+        }
+    }
+
+    /// The ideal servo of a joint with the given URDF effort limit (see [`Self::gains`]).
     pub fn motor(&self, effort_nm: f64) -> crate::PdMotor {
+        let gains = self.gains();
         crate::PdMotor {
-            kp_nm_per_rad: self.gains.kp_nm_per_rad,
-            kd_nm_s_per_rad: self.gains.kd_nm_s_per_rad,
-            max_torque_nm: self.gains.max_torque_nm.unwrap_or(if effort_nm > 0.0 {
+            kp_nm_per_rad: gains.kp_nm_per_rad,
+            kd_nm_s_per_rad: gains.kd_nm_s_per_rad,
+            max_torque_nm: gains.max_torque_nm.unwrap_or(if effort_nm > 0.0 {
                 effort_nm
             } else {
                 DX117_STALL_TORQUE_NM
@@ -320,8 +340,10 @@ mod tests {
 
     #[test]
     fn errors_name_the_field() {
-        let cfg =
-            SimConfig { gains: MotorGains { kp_nm_per_rad: -1.0, ..MotorGains::default() }, ..SimConfig::default() };
+        let cfg = SimConfig {
+            servo: crate::servo::ServoModel::Ideal(MotorGains { kp_nm_per_rad: -1.0, ..MotorGains::default() }),
+            ..SimConfig::default()
+        };
         assert!(matches!(cfg.validate(), Err(SimError::InvalidConfig { field: "gains.kp_nm_per_rad", .. })));
         let cfg = SimConfig {
             disturbances: vec![Disturbance::Force { t_s: 1.0, duration_s: 0.0, force_n: Vector3::x() }],

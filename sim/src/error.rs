@@ -111,6 +111,17 @@ pub enum SimError {
         reason: String,
     },
 
+    /// A servo command stream (CSV) that cannot be replayed.
+    #[error("servo stream {file}, line {line}: {reason}")]
+    InvalidServoStream {
+        /// The file (or `"plan"` for a stream made from a plan).
+        file: String,
+        /// The 1-based line (the header is line 1; 0 = the file as a whole).
+        line: u64,
+        /// What is wrong, naming the column and value.
+        reason: String,
+    },
+
     /// A file could not be written.
     #[error("cannot write {path}: {message}")]
     Io {

@@ -10,8 +10,8 @@
 
 use nalgebra::{Isometry3, Unit, Vector3};
 use rapier3d::dynamics::{
-    GenericJoint, GenericJointBuilder, JointAxesMask, JointAxis, MotorModel, Multibody, MultibodyJointHandle,
-    RigidBodyHandle,
+    GenericJoint, GenericJointBuilder, JointAxesMask, JointAxis, MassProperties, MotorModel, Multibody,
+    MultibodyJointHandle, RigidBodyBuilder, RigidBodyHandle,
 };
 use rapier3d::math::{Pose, Rotation, Vector};
 
@@ -59,6 +59,26 @@ impl PdMotor {
         (tau, tau.clamp(-self.max_torque_nm, self.max_torque_nm))
     }
 }
+
+/// The motor side of one joint's servo beyond its drive (the DX-117 model):
+/// zero for the idealised PD servo.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct JointDynamics {
+    /// Reflected rotor inertia on the motor side (kg m^2).
+    pub armature_kg_m2: f64,
+    /// Viscous torque on the motor side's speed (N m s/rad): back-EMF plus gear friction.
+    pub damping_nm_s_per_rad: f64,
+    /// Coulomb gear friction (N m).
+    pub coulomb_friction_nm: f64,
+    /// Free play between motor and link, full width (rad); 0 = none.
+    pub backlash_rad: f64,
+}
+
+/// Mass (kg) of the small body between a servo's motor side and its link when
+/// the joint has backlash: rapier needs a body between the two hinges; 0.1 g
+/// with a 1e-9 kg m^2 inertia is 0.04 % of the robot per joint, left out of
+/// the centre of mass.
+pub const BACKLASH_BODY_MASS_KG: f64 = 1e-4;
 
 /// A revolute (hinge) joint between a parent and a child body, in the URDF
 /// way: a joint frame fixed in each body, coincident at angle 0, and an axis in
@@ -239,6 +259,89 @@ impl PhysicsWorld {
                 motor.kd_nm_s_per_rad as f32,
             )
             .set_motor_max_force(JointAxis::AngX, motor.max_torque_nm as f32);
+        Ok(())
+    }
+
+    /// Joins `child` to `parent` by a servo's hinge: the motor side (`spec`,
+    /// with its motor and limits) and, when `dynamics` has backlash, a free
+    /// play between motor side and link — a second hinge about the same axis,
+    /// with stops at `+-backlash/2`, through a small body
+    /// ([`BACKLASH_BODY_MASS_KG`], labelled `<label>_backlash`). Sets the motor
+    /// side's armature, damping and Coulomb friction. Returns the motor-side
+    /// hinge and the play hinge.
+    pub fn insert_servo_hinge(
+        &mut self,
+        parent: RigidBodyHandle,
+        child: RigidBodyHandle,
+        spec: &RevoluteSpec,
+        dynamics: &JointDynamics,
+        label: &str,
+    ) -> Result<(MultibodyJointHandle, Option<MultibodyJointHandle>), SimError> {
+        let (motor, play) = if dynamics.backlash_rad > 0.0 {
+            let pose = self.body_pose(child)?;
+            let tiny = MassProperties::new(Vector::ZERO, BACKLASH_BODY_MASS_KG as f32, Vector::splat(1e-9));
+            let between = self.insert_body(
+                format!("{label}_backlash"),
+                RigidBodyBuilder::dynamic().pose(pose_from_isometry(&pose)).additional_mass_properties(tiny),
+            );
+            let motor = self.insert_revolute(parent, between, spec)?;
+            let half = 0.5 * dynamics.backlash_rad;
+            // The small body sits where the child does, so the joint frame is
+            // `child_from_joint` in both.
+            let play_spec = RevoluteSpec {
+                child_from_joint: spec.child_from_joint,
+                limits_rad: Some([-half, half]),
+                ..RevoluteSpec::new(spec.child_from_joint, spec.axis_in_joint)
+            };
+            (motor, Some(self.insert_revolute(between, child, &play_spec)?))
+        } else {
+            (self.insert_revolute(parent, child, spec)?, None)
+        };
+        self.set_joint_dynamics(
+            motor,
+            dynamics.armature_kg_m2,
+            dynamics.damping_nm_s_per_rad,
+            dynamics.coulomb_friction_nm,
+        )?;
+        Ok((motor, play))
+    }
+
+    /// Sets the motor-side dynamics of a revolute joint's degree of freedom:
+    /// armature (reflected rotor inertia, kg m^2), implicit viscous damping
+    /// (N m s/rad) and dry (Coulomb) friction (N m), rapier 0.36.1's per-DOF
+    /// `armature`, `damping` and `frictions` (MuJoCo's armature, damping and
+    /// frictionloss).
+    pub fn set_joint_dynamics(
+        &mut self,
+        joint: MultibodyJointHandle,
+        armature_kg_m2: f64,
+        damping_nm_s_per_rad: f64,
+        coulomb_friction_nm: f64,
+    ) -> Result<(), SimError> {
+        let (_, dof) = self.revolute_dof(joint)?;
+        let (multibody, _) = self.multibody_mut(joint)?;
+        multibody.armature_mut()[dof] = armature_kg_m2 as f32;
+        multibody.damping_mut()[dof] = damping_nm_s_per_rad as f32;
+        multibody.frictions_mut()[dof] = coulomb_friction_nm as f32;
+        Ok(())
+    }
+
+    /// Aims a revolute joint's motor as a clamped spring for the next step,
+    /// `tau = clamp(kp (target - q_next), -max, max)` solved implicitly
+    /// (rapier's ForceBased position motor with no damping term), or switches
+    /// it off (`None`).
+    pub fn set_joint_drive(
+        &mut self,
+        joint: MultibodyJointHandle,
+        drive: Option<(f64, f64, f64)>,
+    ) -> Result<(), SimError> {
+        let (link_id, _) = self.revolute_dof(joint)?;
+        let (multibody, _) = self.multibody_mut(joint)?;
+        let data = &mut multibody.link_mut(link_id).expect("link id from rapier").joint.data;
+        let (target, kp, max) = drive.unwrap_or((0.0, 0.0, 0.0));
+        data.set_motor_model(JointAxis::AngX, MotorModel::ForceBased)
+            .set_motor(JointAxis::AngX, target as f32, 0.0, kp as f32, 0.0)
+            .set_motor_max_force(JointAxis::AngX, max as f32);
         Ok(())
     }
 

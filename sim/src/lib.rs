@@ -15,7 +15,8 @@
 //! // One short step, to keep the example quick; the thesis walk is PlanConfig::thesis().
 //! let cfg = PlanConfig { params: GaitParams { steps: 1, ..GaitParams::thesis() }, ..PlanConfig::thesis() };
 //! let plan = plan(&robot, &cfg)?;
-//! let run = simulate(&robot, &plan, &SimConfig { settle_s: 0.3, hold_s: 0.1, ..SimConfig::default() })?;
+//! // The idealised servo: the DX-117 default (`SimConfig::default()`) falls on the thesis gait.
+//! let run = simulate(&robot, &plan, &SimConfig { settle_s: 0.3, hold_s: 0.1, ..SimConfig::ideal() })?;
 //! let report = &run.report; // serde::Serialize
 //! assert!(!report.numerical_failure && !report.fell);
 //! # assert!((report.distance_mm - report.predicted_distance_mm).abs() < 10.0);
@@ -242,6 +243,7 @@
 //! * Joint limits act as rapier's multibody limit constraints (stiff, not the
 //!   servo's mechanical stops).
 
+mod actuation;
 pub mod balance;
 pub mod config;
 pub mod contact;
@@ -250,15 +252,19 @@ mod error;
 pub mod joint;
 mod output;
 pub mod robot;
+pub mod servo;
 pub mod simulate;
 pub mod trajectory;
 pub mod world;
 
+pub use actuation::{JointServoReport, ServoHinge, ServoReadout};
 pub use config::{DEFAULT_KD_NM_S_PER_RAD, DEFAULT_KP_NM_PER_RAD, Disturbance, MotorGains, SimConfig};
 pub use contact::{ContactPoint, center_of_pressure, total_force_in_world};
 pub use error::SimError;
-pub use joint::{DX117_STALL_TORQUE_NM, PdMotor, RevoluteSpec};
+pub use joint::{BACKLASH_BODY_MASS_KG, DX117_STALL_TORQUE_NM, JointDynamics, PdMotor, RevoluteSpec};
 pub use robot::{Base, BuildOptions, SimRobot, build_robot};
+pub use servo::stream::{ServoCommand, ServoStream};
+pub use servo::{ControlTable, Dx117, ServoModel};
 pub use simulate::{FootState, PerFoot, Phase, SettleReport, SimReport, SimRun, SimSample, simulate};
 pub use trajectory::JointTrajectory;
 pub use world::{

@@ -93,6 +93,12 @@ impl SimRun {
             h.push(format!("err_{name}_deg"));
             h.push(format!("tau_{name}_nm"));
         }
+        // The servo's side of the same joints: goal received, internal set point, actual.
+        for name in &self.joint_names {
+            h.push(format!("goal_{name}_deg"));
+            h.push(format!("setpoint_{name}_deg"));
+            h.push(format!("q_{name}_deg"));
+        }
         h
     }
 
@@ -167,6 +173,11 @@ impl SimRun {
             r.push(deg(s.q_target_rad[i] - s.q_rad[i]));
             r.push(num(s.torque_nm[i], 4));
         }
+        for i in 0..12 {
+            r.push(deg(s.q_goal_rad[i]));
+            r.push(deg(s.q_set_point_rad[i]));
+            r.push(deg(s.q_rad[i]));
+        }
         r
     }
 
@@ -209,7 +220,7 @@ mod tests {
         let robot = Robot::thesis();
         let cfg = PlanConfig { params: GaitParams { steps: 1, ..GaitParams::thesis() }, ..PlanConfig::thesis() };
         let p = plan(&robot, &cfg).unwrap();
-        let run = simulate(&robot, &p, &SimConfig { settle_s: 0.1, hold_s: 0.04, ..SimConfig::default() }).unwrap();
+        let run = simulate(&robot, &p, &SimConfig { settle_s: 0.1, hold_s: 0.04, ..SimConfig::ideal() }).unwrap();
         let header = run.csv_header();
         assert_eq!(header.len(), header.iter().collect::<HashSet<_>>().len(), "duplicate column names");
         for name in &header {

@@ -30,7 +30,7 @@ use rapier3d::dynamics::{MassProperties, MultibodyJointHandle, RigidBodyBuilder,
 use rapier3d::geometry::{ColliderBuilder, ColliderHandle, SharedShape};
 
 use crate::convert::{mass_properties_from_inertial, pose_from_isometry};
-use crate::{PdMotor, PhysicsWorld, RevoluteSpec, SimError};
+use crate::{JointDynamics, PdMotor, PhysicsWorld, RevoluteSpec, SimError};
 
 /// How the torso is held.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -63,6 +63,8 @@ pub struct BuildOptions {
     pub sole_friction: [Option<f64>; 2],
     /// Whether the URDF joint limits act as mechanical stops.
     pub joint_limits: bool,
+    /// Motor-side dynamics per joint (left, right; thesis order).
+    pub dynamics: [[JointDynamics; 6]; 2],
 }
 
 /// Handles of the simulated robot in a [`PhysicsWorld`].
@@ -76,8 +78,13 @@ pub struct SimRobot {
     pub torso_body_from_ukks: Isometry3<f64>,
     /// Link bodies per leg (left, right), hip roll link first; `links[s][5]` is the foot.
     pub links: [[RigidBodyHandle; 6]; 2],
-    /// The revolute joints per leg, thesis order.
+    /// The revolute joints per leg, thesis order: the motor side of each
+    /// servo (the hinge its motor drives).
     pub joints: [[MultibodyJointHandle; 6]; 2],
+    /// The free-play hinges between the motor side and the link (stops at
+    /// `+-backlash/2`), for joints with backlash. A joint's angle is the
+    /// motor side's plus its play's.
+    pub play: [[Option<MultibodyJointHandle>; 6]; 2],
     /// The servo of each joint.
     pub motors: [[PdMotor; 6]; 2],
     /// Sole colliders (left, right).
@@ -94,6 +101,26 @@ impl SimRobot {
     /// The torso's UKKS frame in the world.
     pub fn world_from_ukks(&self, world: &PhysicsWorld) -> Result<Isometry3<f64>, SimError> {
         Ok(world.body_pose(self.torso)? * self.torso_body_from_ukks)
+    }
+
+    /// A joint's angle (rad): the motor side's hinge plus its free play, if any.
+    pub fn joint_angle_rad(&self, world: &PhysicsWorld, side: Side, k: usize) -> Result<f64, SimError> {
+        let s = side_index(side);
+        let play = match self.play[s][k] {
+            Some(p) => world.joint_angle_rad(p)?,
+            None => 0.0,
+        };
+        Ok(world.joint_angle_rad(self.joints[s][k])? + play)
+    }
+
+    /// A joint's angular velocity (rad/s): the motor side's plus its free play's.
+    pub fn joint_velocity_rad_per_s(&self, world: &PhysicsWorld, side: Side, k: usize) -> Result<f64, SimError> {
+        let s = side_index(side);
+        let play = match self.play[s][k] {
+            Some(p) => world.joint_velocity_rad_per_s(p)?,
+            None => 0.0,
+        };
+        Ok(world.joint_velocity_rad_per_s(self.joints[s][k])? + play)
     }
 
     /// The foot body of a leg.
@@ -179,6 +206,7 @@ pub fn build_robot(world: &mut PhysicsWorld, robot: &Robot, options: &BuildOptio
 
     let mut links = [[torso; 6]; 2];
     let mut joints = Vec::with_capacity(12);
+    let mut play = [[None; 6]; 2];
     let mut soles = Vec::with_capacity(2);
     for side in Side::BOTH {
         let s = side_index(side);
@@ -223,7 +251,10 @@ pub fn build_robot(world: &mut PhysicsWorld, robot: &Robot, options: &BuildOptio
                 limits_rad: options.joint_limits.then_some([j.lower, j.upper]),
                 ..RevoluteSpec::new(parent_from_joint, j.axis)
             };
-            joints.push(world.insert_revolute(parent, body, &spec)?);
+            let (motor_joint, play_joint) =
+                world.insert_servo_hinge(parent, body, &spec, &options.dynamics[s][k], &link.name)?;
+            play[s][k] = play_joint;
+            joints.push(motor_joint);
             links[s][k] = body;
             parent = body;
         }
@@ -235,6 +266,9 @@ pub fn build_robot(world: &mut PhysicsWorld, robot: &Robot, options: &BuildOptio
     world.set_joint_angles(&angles)?;
     for s in 0..2 {
         for k in 0..6 {
+            // After every insertion: rapier merges multibodies as links are added.
+            let d = options.dynamics[s][k];
+            world.set_joint_dynamics(joints[s][k], d.armature_kg_m2, d.damping_nm_s_per_rad, d.coulomb_friction_nm)?;
             world.set_motor_target(joints[s][k], options.q[s][k], 0.0, &options.motors[s][k])?;
         }
     }
@@ -250,6 +284,7 @@ pub fn build_robot(world: &mut PhysicsWorld, robot: &Robot, options: &BuildOptio
         torso_body_from_ukks,
         links,
         joints,
+        play,
         motors: options.motors,
         soles: [soles[0], soles[1]],
         fall_colliders,

@@ -7,8 +7,11 @@ use biped_gait::{Plan, Stability, Support, static_stability, support_polygon};
 use biped_model::{Robot, Side, rpy_from_rotation};
 use nalgebra::{Isometry3, Point2, Point3, Translation3, Vector3};
 
+use crate::actuation::{Actuators, JointServoReport};
 use crate::config::SimConfig;
 use crate::robot::{Base, BuildOptions, SimRobot, build_robot, lowest_sole_corner_in_ukks, side_index};
+use crate::servo::ServoModel;
+use crate::servo::stream::ServoStream;
 use crate::trajectory::{JointTrajectory, Joints12};
 use crate::{PhysicsWorld, SimError, center_of_pressure, total_force_in_world};
 
@@ -122,11 +125,19 @@ pub struct SimSample {
     pub predicted_cog_in_world: Point2<f64>,
     /// The plan's static test at this time.
     pub predicted_stability: Stability,
-    /// Servo targets (rad), left leg then right, thesis order.
+    /// The plan's joint angles (rad), left leg then right, thesis order: the
+    /// tracking error is taken against these.
     pub q_target_rad: Joints12,
+    /// The goal each servo holds (rad as a joint angle): the DX-117's last
+    /// command received (whole units), the ideal servo's target.
+    pub q_goal_rad: Joints12,
+    /// Each servo's internal set point (rad as a joint angle).
+    pub q_set_point_rad: Joints12,
     /// Joint angles (rad).
     pub q_rad: Joints12,
-    /// Servo torques (N m) by the PD law and clamp.
+    /// Servo torques on the joints (N m): the DX-117's motor torque, or the
+    /// ideal servo's clamped PD law (estimates from the state after the step:
+    /// rapier does not report motor impulses).
     pub torque_nm: Joints12,
 }
 
@@ -240,6 +251,11 @@ pub struct SimReport {
     pub max_torque_nm: f64,
     /// Fraction of joint-steps (walk and hold) at the torque limit.
     pub torque_saturation_ratio: f64,
+    /// The actuator model and its configuration, as simulated.
+    pub servo: ServoModel,
+    /// Per joint: peak torque against the torque-speed envelope, the fraction
+    /// of steps saturated or speed-limited (walk and hold).
+    pub servo_joints: Vec<JointServoReport>,
     /// The settle.
     pub settle: SettleReport,
     /// Capture point, CoP against the planned ZMP, when balance was lost ([`crate::balance`]).
@@ -334,8 +350,8 @@ impl Meter<'_> {
         let mut qd = [0.0; 12];
         for s in 0..2 {
             for k in 0..6 {
-                q[6 * s + k] = world.joint_angle_rad(self.sim.joints[s][k])?;
-                qd[6 * s + k] = world.joint_velocity_rad_per_s(self.sim.joints[s][k])?;
+                q[6 * s + k] = self.sim.joint_angle_rad(world, Side::BOTH[s], k)?;
+                qd[6 * s + k] = self.sim.joint_velocity_rad_per_s(world, Side::BOTH[s], k)?;
             }
         }
         let touching = world.ground().and_then(|ground| {
@@ -538,6 +554,19 @@ fn to_mm(m: f64) -> f64 {
 /// `Err` only for invalid input (configuration, plan, robot); a fall or a
 /// numerical blow-up is a result, in the report.
 pub fn simulate(robot: &Robot, plan: &Plan, cfg: &SimConfig) -> Result<SimRun, SimError> {
+    simulate_with_stream(robot, plan, cfg, None)
+}
+
+/// [`simulate`] with the DX-117 servos commanded by `stream` (a replayed
+/// `--export-servo` file, hand-edited or logged from the robot) instead of the
+/// plan's own stream ([`ServoStream::from_plan`]); the plan still gives the
+/// start pose and the prediction. `stream` is ignored by the ideal servo.
+pub fn simulate_with_stream(
+    robot: &Robot,
+    plan: &Plan,
+    cfg: &SimConfig,
+    stream: Option<&ServoStream>,
+) -> Result<SimRun, SimError> {
     cfg.validate()?;
     let trajectory = JointTrajectory::from_plan(plan)?;
     let dt = cfg.dt_s;
@@ -571,8 +600,15 @@ pub fn simulate(robot: &Robot, plan: &Plan, cfg: &SimConfig) -> Result<SimRun, S
             torso_mass_scale: cfg.torso_mass_scale,
             sole_friction: cfg.sole_friction,
             joint_limits: cfg.joint_limits,
+            dynamics: crate::actuation::joint_dynamics(&cfg.servo),
         },
     )?;
+    let stream = match (&cfg.servo, stream) {
+        (ServoModel::Ideal(_), _) => None,
+        (ServoModel::Dx117 { .. }, Some(s)) => Some(s.clone()),
+        (ServoModel::Dx117 { command_period_s, .. }, None) => Some(ServoStream::from_plan(plan, *command_period_s)?),
+    };
+    let mut actuators = Actuators::new(&cfg.servo, motors, trajectory.clone(), stream)?;
     let meter = Meter { robot, sim: &sim, contact_threshold_n: cfg.contact_threshold_n };
     let joint_names: Vec<String> =
         Side::BOTH.iter().flat_map(|&s| robot.leg(s).joints.iter().map(|j| j.name.clone())).collect();
@@ -640,7 +676,6 @@ pub fn simulate(robot: &Robot, plan: &Plan, cfg: &SimConfig) -> Result<SimRun, S
     let mut walk_end: Option<Isometry3<f64>> = None;
     let mut fall: Option<(f64, String)> = None;
     let mut failure: Option<(f64, String)> = None;
-    let mut targets = (q0, [0.0; 12]);
     let mut last_snapshot = meter.measure(&world)?;
 
     let clock = Instant::now();
@@ -675,16 +710,7 @@ pub fn simulate(robot: &Robot, plan: &Plan, cfg: &SimConfig) -> Result<SimRun, S
             let (_, t_s, phase, plan_index) = record[next_record];
             next_record += 1;
             let (cog_pred, stab_pred) = predicted(&planned_origins, t_s, plan_index);
-            samples.push(make_sample(
-                &last_snapshot,
-                plan,
-                t_s,
-                phase,
-                (cog_pred, stab_pred),
-                &targets,
-                &sim,
-                &mut slips,
-            ));
+            samples.push(make_sample(&last_snapshot, plan, t_s, phase, (cog_pred, stab_pred), &actuators, &mut slips));
         }
         if n == total_steps {
             break;
@@ -692,13 +718,7 @@ pub fn simulate(robot: &Robot, plan: &Plan, cfg: &SimConfig) -> Result<SimRun, S
 
         // Servo targets for the end of this step, disturbances during it.
         let t_next = time_of(n + 1);
-        targets = trajectory.at(t_next);
-        for s in 0..2 {
-            for k in 0..6 {
-                let i = 6 * s + k;
-                world.set_motor_target(sim.joints[s][k], targets.0[i], targets.1[i], &sim.motors[s][k])?;
-            }
-        }
+        actuators.before_step(&mut world, &sim, t, dt)?;
         if !fixed {
             let force: Vector3<f64> = cfg.disturbances.iter().map(|d| d.force_during(t, dt)).sum();
             world.set_body_force(sim.torso, &force)?;
@@ -713,21 +733,19 @@ pub fn simulate(robot: &Robot, plan: &Plan, cfg: &SimConfig) -> Result<SimRun, S
         snap.com_vel_in_world = (snap.com_in_world - last_snapshot.com_in_world) / dt;
         let in_walk = t_next > t0 + 0.5 * dt;
 
-        // Servo tracking and torque.
+        // Servo tracking (against the plan) and torque.
+        actuators.after_step(&world, &sim, &snap.q, &snap.qd, in_walk)?;
+        let targets = actuators.targets();
+        let readout = actuators.readout();
         let mut max_err: f64 = 0.0;
-        for s in 0..2 {
-            for k in 0..6 {
-                let i = 6 * s + k;
-                let err = targets.0[i] - snap.q[i];
-                max_err = max_err.max(err.abs());
-                if in_walk {
-                    let motor = &sim.motors[s][k];
-                    let (raw, clamped) = motor.torque_nm(targets.0[i], targets.1[i], snap.q[i], snap.qd[i]);
-                    stats.max_torque = stats.max_torque.max(clamped.abs());
-                    stats.saturated += u64::from(raw.abs() >= motor.max_torque_nm);
-                    stats.sum_err2 += err * err;
-                    stats.n_err += 1;
-                }
+        for i in 0..12 {
+            let err = targets.0[i] - snap.q[i];
+            max_err = max_err.max(err.abs());
+            if in_walk {
+                stats.max_torque = stats.max_torque.max(readout.torque_nm[i].abs());
+                stats.saturated += u64::from(readout.saturated[i]);
+                stats.sum_err2 += err * err;
+                stats.n_err += 1;
             }
         }
         if in_walk {
@@ -805,7 +823,7 @@ pub fn simulate(robot: &Robot, plan: &Plan, cfg: &SimConfig) -> Result<SimRun, S
                 Phase::Hold
             };
             let pred = predicted(&planned_origins, t_next, None);
-            samples.push(make_sample(&last_snapshot, plan, t_next, phase, pred, &targets, &sim, &mut slips));
+            samples.push(make_sample(&last_snapshot, plan, t_next, phase, pred, &actuators, &mut slips));
             break;
         }
     }
@@ -875,6 +893,8 @@ pub fn simulate(robot: &Robot, plan: &Plan, cfg: &SimConfig) -> Result<SimRun, S
         },
         max_torque_nm: stats.max_torque,
         torque_saturation_ratio: if stats.n_err > 0 { stats.saturated as f64 / stats.n_err as f64 } else { 0.0 },
+        servo: cfg.servo.clone(),
+        servo_joints: actuators.report(&joint_names),
         settle,
         balance: crate::balance::analyse_run(
             robot,
@@ -910,8 +930,7 @@ fn make_sample(
     t_s: f64,
     phase: Phase,
     (predicted_cog_in_world, predicted_stability): (Point2<f64>, Stability),
-    (q_target, qd_target): &(Joints12, Joints12),
-    sim: &SimRobot,
+    actuators: &Actuators,
     slips: &mut [SlipTracker; 2],
 ) -> SimSample {
     let mut feet = snap.feet.clone();
@@ -922,13 +941,8 @@ fn make_sample(
     let polygon_in_world = polygon_of(&feet);
     let cog_in_world = snap.com_in_world.xy();
     let (roll, pitch, yaw) = rpy_from_rotation(&snap.torso.rotation.to_rotation_matrix());
-    let mut torque_nm = [0.0; 12];
-    for s in 0..2 {
-        for k in 0..6 {
-            let i = 6 * s + k;
-            torque_nm[i] = sim.motors[s][k].torque_nm(q_target[i], qd_target[i], snap.q[i], snap.qd[i]).1;
-        }
-    }
+    let (q_target, _) = actuators.targets();
+    let readout = actuators.readout();
     let support_planned = if phase == Phase::Walk { plan.support_points.support_at(t_s) } else { Support::Both };
     SimSample {
         t_s,
@@ -947,8 +961,10 @@ fn make_sample(
         predicted_cog_in_world,
         predicted_stability,
         q_target_rad: *q_target,
+        q_goal_rad: readout.goal_rad,
+        q_set_point_rad: readout.set_point_rad,
         q_rad: snap.q,
-        torque_nm,
+        torque_nm: readout.torque_nm,
     }
 }
 

@@ -25,7 +25,7 @@ fn a_near_massless_torso_goes_non_finite_and_is_a_numerical_failure() {
     // multibody's mass matrix becomes singular at the first step and rapier
     // quarantines the body. The configuration is valid (any scale > 0 is);
     // the physics cannot take it.
-    let r = thesis_run(&SimConfig { torso_mass_scale: 1e-30, ..SimConfig::default() });
+    let r = thesis_run(&SimConfig { torso_mass_scale: 1e-30, ..SimConfig::ideal() });
     println!("{:?} at t = {:?} s", r.numerical_failure_message, r.numerical_failure_time_s);
     assert_numerical_failure(&r);
     assert!(r.numerical_failure_message.as_deref().unwrap().contains("non-finite"));
@@ -38,7 +38,7 @@ fn an_absurd_kick_is_an_absurd_velocity_not_a_fall() {
     // blow-up check comes first.
     let cfg = SimConfig {
         disturbances: vec![Disturbance::Impulse { t_s: 1.0, impulse_n_s: Vector3::new(0.0, 1000.0, 0.0) }],
-        ..SimConfig::default()
+        ..SimConfig::ideal()
     };
     let r = thesis_run(&cfg);
     println!("{:?} at t = {:?} s", r.numerical_failure_message, r.numerical_failure_time_s);

@@ -25,7 +25,7 @@ fn run(cfg: &SimConfig) -> SimRun {
 /// The default run, shared by the tests of this file.
 fn default_run() -> &'static SimRun {
     static RUN: OnceLock<SimRun> = OnceLock::new();
-    RUN.get_or_init(|| run(&SimConfig::default()))
+    RUN.get_or_init(|| run(&SimConfig::ideal()))
 }
 
 #[test]
@@ -80,7 +80,7 @@ fn thesis_walk_static_prediction_fails_by_rocking_not_by_falling() {
 #[test]
 fn halving_the_timestep_keeps_the_outcome() {
     let coarse = &default_run().report;
-    let fine = run(&SimConfig { dt_s: 0.5e-3, ..SimConfig::default() }).report;
+    let fine = run(&SimConfig { dt_s: 0.5e-3, ..SimConfig::ideal() }).report;
     let change = (fine.distance_mm - coarse.distance_mm) / coarse.distance_mm;
     println!(
         "dt 1 ms: fell {}, {:.2} mm; dt 0.5 ms: fell {}, {:.2} mm ({:+.2} %); max tilt {:.2} / {:.2} deg",
@@ -100,7 +100,7 @@ fn halving_the_timestep_keeps_the_outcome() {
 #[test]
 fn same_run_twice_is_identical() {
     let first = default_run();
-    let second = run(&SimConfig::default());
+    let second = run(&SimConfig::ideal());
     let strip = |r: &biped_sim::SimReport| {
         let mut v = serde_json::to_value(r).unwrap();
         let o = v.as_object_mut().unwrap();

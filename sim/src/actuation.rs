@@ -1,0 +1,354 @@
+//! The twelve servos of a run, step by step: what each is commanded, how its
+//! motor is aimed in rapier for the next physics step, and what it gave (the
+//! torque estimate, saturation, speed limit). The laws themselves are in
+//! [`crate::servo`]; this module applies them to the [`SimRobot`].
+//!
+//! * [`ServoModel::Ideal`]: targets from the plan re-interpolated every
+//!   physics step ([`JointTrajectory`]), PD on the tracking error with the
+//!   plan's velocity fed forward ([`PdMotor`]).
+//! * [`ServoModel::Dx117`]: a [`ServoStream`] of goal positions and moving
+//!   speeds, each command acting `latency_s` after its send time; per step
+//!   the set point advances ([`Dx117State::advance`]) and the drive is aimed
+//!   from the sensed (quantised) link position ([`Dx117::drive_motor`]) on the
+//!   motor side's hinge. Armature, back-EMF and gear friction were set on the
+//!   hinge when the robot was built ([`crate::robot::JointDynamics`]).
+
+use rapier3d::dynamics::MultibodyJointHandle;
+
+use crate::robot::SimRobot;
+use crate::servo::stream::{ServoStream, joint_from_units, motor_sign, units_from_joint};
+use crate::servo::{Dx117, Dx117State, POSITION_MIDDLE_UNITS, POSITION_UNIT_RAD, ServoModel};
+use crate::trajectory::{JointTrajectory, Joints12};
+use crate::{JointDynamics, PdMotor, PhysicsWorld, SimError};
+
+/// A DX-117 on a hinge, as the simulation drives it: the motor side's hinge
+/// (which carries the drive, armature, back-EMF and gear friction), the free
+/// play to the link if any, and the sign between joint angle and servo
+/// position (`units = 512 + sign q / 0.293 deg`; 5.1.4's sigma for the robot).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ServoHinge {
+    /// The motor side's hinge.
+    pub motor: MultibodyJointHandle,
+    /// The free-play hinge between motor side and link, if the servo has backlash.
+    pub play: Option<MultibodyJointHandle>,
+    /// +1 or -1.
+    pub sign: f64,
+}
+
+impl ServoHinge {
+    /// The link's angle (rad): motor side plus play.
+    pub fn link_angle_rad(&self, world: &PhysicsWorld) -> Result<f64, SimError> {
+        let play = match self.play {
+            Some(p) => world.joint_angle_rad(p)?,
+            None => 0.0,
+        };
+        Ok(world.joint_angle_rad(self.motor)? + play)
+    }
+
+    /// Servo position (units, unquantised) of a joint angle.
+    pub fn units(&self, q_rad: f64) -> f64 {
+        POSITION_MIDDLE_UNITS + self.sign * q_rad / POSITION_UNIT_RAD
+    }
+
+    /// Joint angle (rad) of a servo position.
+    pub fn joint_rad(&self, units: f64) -> f64 {
+        self.sign * (units - POSITION_MIDDLE_UNITS) * POSITION_UNIT_RAD
+    }
+
+    /// Aims the drive for the next step from the sensed link position and the
+    /// set point ([`Dx117::drive_motor`]), on the motor side's hinge.
+    pub fn aim(&self, world: &mut PhysicsWorld, servo: &Dx117, set_point_units: f64) -> Result<(), SimError> {
+        let q_link = self.link_angle_rad(world)?;
+        let q_motor = world.joint_angle_rad(self.motor)?;
+        let drive = servo.drive_motor(set_point_units, self.units(q_link)).map(|d| {
+            // The drive's target as a link angle, moved onto the motor side's hinge.
+            let target_link = self.joint_rad(d.target_units);
+            (q_motor + (target_link - q_link), d.kp_nm_per_rad, d.max_torque_nm)
+        });
+        world.set_joint_drive(self.motor, drive)
+    }
+
+    /// The servo's state now: `(torque on the joint (N m), drive, motor-side
+    /// speed in servo coordinates (rad/s))`, the torque being the motor's
+    /// `tau_s drive - b omega` before gear friction.
+    pub fn output(
+        &self,
+        world: &PhysicsWorld,
+        servo: &Dx117,
+        set_point_units: f64,
+    ) -> Result<(f64, f64, f64), SimError> {
+        let sensed = servo.sensed_units(self.units(self.link_angle_rad(world)?));
+        let drive = servo.drive(set_point_units - sensed);
+        let omega_m = self.sign * world.joint_velocity_rad_per_s(self.motor)?;
+        Ok((self.sign * servo.motor_torque_nm(drive, omega_m), drive, omega_m))
+    }
+}
+
+/// Per-joint servo statistics over the walk and hold (report).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct JointServoReport {
+    /// The joint's URDF name.
+    pub joint: String,
+    /// Largest |torque| the servo gave (N m).
+    pub peak_torque_nm: f64,
+    /// The servo's largest torque at standstill (N m): the DX-117's
+    /// `L tau_stall(V)`, or the ideal servo's clamp.
+    pub torque_limit_nm: f64,
+    /// Smallest headroom to the torque-speed envelope (N m): at every step,
+    /// the envelope at the motor's speed minus |torque| in the direction the
+    /// motor drives (0 = on the envelope).
+    pub min_envelope_headroom_nm: f64,
+    /// Fraction of steps with the drive at its limit (on the torque-speed line).
+    pub saturated_fraction: f64,
+    /// Fraction of steps with the motor side at 90 % or more of the no-load
+    /// speed at the torque limit (DX-117 only; 0 for the ideal servo).
+    pub speed_limited_fraction: f64,
+}
+
+/// What every joint's servo did in the last step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ServoReadout {
+    /// The goal position the servo holds (joint angle, rad): the DX-117's last
+    /// goal received, or the ideal servo's interpolated target.
+    pub goal_rad: Joints12,
+    /// The internal set point (joint angle, rad); the ideal servo's target.
+    pub set_point_rad: Joints12,
+    /// Torque on the joint (N m): the DX-117's motor torque `tau_s drive - b omega`
+    /// (before gear friction), or the ideal servo's clamped PD law.
+    pub torque_nm: Joints12,
+    /// Drive at its limit.
+    pub saturated: [bool; 12],
+    /// Motor side at >= 90 % of its speed limit.
+    pub speed_limited: [bool; 12],
+}
+
+struct Dx117Run {
+    servos: [Dx117; 12],
+    stream: ServoStream,
+    latency_s: f64,
+    next: usize,
+    state: [Dx117State; 12],
+}
+
+enum Kind {
+    Ideal { motors: Box<[[PdMotor; 6]; 2]> },
+    Dx117(Box<Dx117Run>),
+}
+
+#[derive(Clone, Copy, Default)]
+struct Stat {
+    peak_torque_nm: f64,
+    min_headroom_nm: f64,
+    saturated: u64,
+    speed_limited: u64,
+}
+
+/// The servos of one run.
+pub(crate) struct Actuators {
+    kind: Kind,
+    trajectory: JointTrajectory,
+    /// The plan's targets at the end of the current step (angles, velocities).
+    targets: (Joints12, Joints12),
+    last: ServoReadout,
+    stats: [Stat; 12],
+    counted: u64,
+}
+
+/// Joint `i`'s servo hinge on the robot.
+fn hinge(sim: &SimRobot, i: usize) -> ServoHinge {
+    ServoHinge { motor: sim.joints[i / 6][i % 6], play: sim.play[i / 6][i % 6], sign: motor_sign(i) }
+}
+
+/// The motor-side dynamics the robot must be built with for this servo model.
+pub(crate) fn joint_dynamics(model: &ServoModel) -> [[JointDynamics; 6]; 2] {
+    match model {
+        ServoModel::Ideal(_) => [[JointDynamics::default(); 6]; 2],
+        ServoModel::Dx117 { servos, .. } => std::array::from_fn(|s| {
+            std::array::from_fn(|k| {
+                let d = &servos[6 * s + k];
+                JointDynamics {
+                    armature_kg_m2: d.armature_kg_m2,
+                    damping_nm_s_per_rad: d.damping_nm_s_per_rad(),
+                    coulomb_friction_nm: d.coulomb_friction_nm,
+                    backlash_rad: d.backlash_rad,
+                }
+            })
+        }),
+    }
+}
+
+impl Actuators {
+    /// The servos for a run of `trajectory`, commanded by `stream` (DX-117; `None`
+    /// = the plan's own stream, made by the caller) and starting at rest at the
+    /// trajectory's first pose.
+    pub(crate) fn new(
+        model: &ServoModel,
+        motors: [[PdMotor; 6]; 2],
+        trajectory: JointTrajectory,
+        stream: Option<ServoStream>,
+    ) -> Result<Self, SimError> {
+        let (q0, _) = trajectory.at(trajectory.start_s());
+        let kind = match model {
+            ServoModel::Ideal(_) => Kind::Ideal { motors: Box::new(motors) },
+            ServoModel::Dx117 { servos, latency_s, .. } => {
+                let stream = stream.ok_or(SimError::InvalidServoStream {
+                    file: "plan".into(),
+                    line: 0,
+                    reason: "the DX-117 model needs a command stream".into(),
+                })?;
+                let state = std::array::from_fn(|i| Dx117State::at(units_from_joint(i, q0[i]).round()));
+                Kind::Dx117(Box::new(Dx117Run { servos: **servos, stream, latency_s: *latency_s, next: 0, state }))
+            }
+        };
+        let mut last = ServoReadout { goal_rad: q0, set_point_rad: q0, ..ServoReadout::default() };
+        if let Kind::Dx117(run) = &kind {
+            last.goal_rad = std::array::from_fn(|i| joint_from_units(i, run.state[i].goal_units));
+            last.set_point_rad = last.goal_rad;
+        }
+        Ok(Self {
+            kind,
+            targets: (q0, [0.0; 12]),
+            trajectory,
+            last,
+            stats: [Stat { min_headroom_nm: f64::INFINITY, ..Stat::default() }; 12],
+            counted: 0,
+        })
+    }
+
+    /// The plan's joint angles and velocities at the end of the current step.
+    pub(crate) fn targets(&self) -> &(Joints12, Joints12) {
+        &self.targets
+    }
+
+    /// What the servos did in the last step.
+    pub(crate) fn readout(&self) -> &ServoReadout {
+        &self.last
+    }
+
+    /// Commands the servos for the step `[t_s, t_s + dt_s)` and aims the motors.
+    pub(crate) fn before_step(
+        &mut self,
+        world: &mut PhysicsWorld,
+        sim: &SimRobot,
+        t_s: f64,
+        dt_s: f64,
+    ) -> Result<(), SimError> {
+        self.targets = self.trajectory.at(t_s + dt_s);
+        match &mut self.kind {
+            Kind::Ideal { motors } => {
+                for s in 0..2 {
+                    for k in 0..6 {
+                        let i = 6 * s + k;
+                        world.set_motor_target(
+                            sim.joints[s][k],
+                            self.targets.0[i],
+                            self.targets.1[i],
+                            &motors[s][k],
+                        )?;
+                    }
+                }
+            }
+            Kind::Dx117(run) => {
+                // Commands that have arrived by the start of this step.
+                while run.next < run.stream.commands.len()
+                    && run.stream.commands[run.next].t_s + run.latency_s <= t_s + 0.5 * dt_s
+                {
+                    let c = &run.stream.commands[run.next];
+                    for i in 0..12 {
+                        run.state[i].command(c.goal_units[i], c.moving_speed[i]);
+                    }
+                    run.next += 1;
+                }
+                for i in 0..12 {
+                    run.state[i].advance(dt_s);
+                    hinge(sim, i).aim(world, &run.servos[i], run.state[i].set_point_units)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Reads what the servos give after the step (state `q`, `qd` of the links)
+    /// and counts it into the report when `count`.
+    pub(crate) fn after_step(
+        &mut self,
+        world: &PhysicsWorld,
+        sim: &SimRobot,
+        q: &Joints12,
+        qd: &Joints12,
+        count: bool,
+    ) -> Result<(), SimError> {
+        let mut out = ServoReadout::default();
+        let mut headroom = [f64::INFINITY; 12];
+        match &self.kind {
+            Kind::Ideal { motors } => {
+                for s in 0..2 {
+                    for k in 0..6 {
+                        let i = 6 * s + k;
+                        let m = &motors[s][k];
+                        let (raw, clamped) = m.torque_nm(self.targets.0[i], self.targets.1[i], q[i], qd[i]);
+                        out.torque_nm[i] = clamped;
+                        out.saturated[i] = raw.abs() >= m.max_torque_nm;
+                        out.goal_rad[i] = self.targets.0[i];
+                        out.set_point_rad[i] = self.targets.0[i];
+                        headroom[i] = m.max_torque_nm - clamped.abs();
+                    }
+                }
+            }
+            Kind::Dx117(run) => {
+                for i in 0..12 {
+                    {
+                        let servo = &run.servos[i];
+                        let st = &run.state[i];
+                        let (tau, drive, omega_m) = hinge(sim, i).output(world, servo, st.set_point_units)?;
+                        let tau_m = motor_sign(i) * tau;
+                        out.torque_nm[i] = tau;
+                        let limit = servo.limit_fraction();
+                        out.saturated[i] = limit > 0.0 && drive.abs() >= limit * (1.0 - 1e-9);
+                        out.speed_limited[i] = omega_m.abs() >= 0.9 * limit * servo.no_load_speed_rad_s();
+                        out.goal_rad[i] = joint_from_units(i, st.goal_units);
+                        out.set_point_rad[i] = joint_from_units(i, st.set_point_units);
+                        // Envelope in the direction the motor drives.
+                        let dir = if drive != 0.0 { drive.signum() } else { tau_m.signum() };
+                        let envelope = servo.stall_torque_nm() * limit - servo.back_emf_nm_s_per_rad() * dir * omega_m;
+                        headroom[i] = envelope - tau_m.abs();
+                    }
+                }
+            }
+        }
+        if count {
+            self.counted += 1;
+            for i in 0..12 {
+                let st = &mut self.stats[i];
+                st.peak_torque_nm = st.peak_torque_nm.max(out.torque_nm[i].abs());
+                st.min_headroom_nm = st.min_headroom_nm.min(headroom[i]);
+                st.saturated += u64::from(out.saturated[i]);
+                st.speed_limited += u64::from(out.speed_limited[i]);
+            }
+        }
+        self.last = out;
+        Ok(())
+    }
+
+    /// Per-joint statistics of the counted steps.
+    pub(crate) fn report(&self, joint_names: &[String]) -> Vec<JointServoReport> {
+        let n = self.counted.max(1) as f64;
+        (0..12)
+            .map(|i| {
+                let st = &self.stats[i];
+                let torque_limit_nm = match &self.kind {
+                    Kind::Ideal { motors } => motors[i / 6][i % 6].max_torque_nm,
+                    Kind::Dx117(run) => run.servos[i].stall_torque_nm() * run.servos[i].limit_fraction(),
+                };
+                JointServoReport {
+                    joint: joint_names.get(i).cloned().unwrap_or_default(),
+                    peak_torque_nm: st.peak_torque_nm,
+                    torque_limit_nm,
+                    min_envelope_headroom_nm: if st.min_headroom_nm.is_finite() { st.min_headroom_nm } else { 0.0 },
+                    saturated_fraction: st.saturated as f64 / n,
+                    speed_limited_fraction: st.speed_limited as f64 / n,
+                }
+            })
+            .collect()
+    }
+}

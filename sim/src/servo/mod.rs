@@ -1,0 +1,611 @@
+//! The joint actuator: a Robotis Dynamixel DX-117 as its owner configures it
+//! (`../shared/spec/servo-dx117.md`), or the idealised PD servo of earlier
+//! versions ([`ServoModel::Ideal`]) for comparison.
+//!
+//! # The DX-117 model
+//!
+//! Everything here is on the servo's output shaft (after the 192.6:1 gear),
+//! in the servo's own position units where the control table speaks them:
+//! `0..1023` over `0..300 deg`, 512 at the middle (150 deg, the thesis's zero
+//! pose, 5.1.4), one unit = [`POSITION_UNIT_RAD`] (0.293 deg).
+//!
+//! 1. **Commands.** The host sends *goal position* (units) and *moving speed*
+//!    (units of [`SPEED_UNIT_RAD_S`], 0 = as fast as the motor goes) every
+//!    `command_period_s`; each command arrives `latency_s` after it is sent
+//!    ([`stream::ServoStream`]).
+//! 2. **Set point.** The servo's internal set point moves towards the goal no
+//!    faster than the moving speed ([`Dx117State::advance`]).
+//! 3. **Drive** ([`Dx117::drive`]), with `e = set point - present position`
+//!    (present position quantised to whole units), margin `M`, slope `S` (the
+//!    firmware's bin, [`slope_bin`]), punch `P = punch / 1023`, limit
+//!    `L = torque_limit / 1023`; CCW values for `e > 0`, CW for `e < 0`:
+//!
+//!    ```text
+//!    drive(e) = 0                                         if |e| <= M
+//!    drive(e) = sign(e) min(L, P + (L - P) (|e| - M) / S)  otherwise
+//!    ```
+//! 4. **Motor** (PWM duty = drive, as Rhoban measured for the MX series):
+//!    `tau = tau_stall(V) drive - (tau_stall(V) / omega_no_load(V)) omega`, with
+//!    stall torque and no-load speed proportional to the supply voltage `V`
+//!    (so the back-EMF slope `tau_stall / omega_no_load` is voltage-free), on
+//!    the motor side's absolute speed `omega` — no velocity feed-forward.
+//! 5. **Gear and rotor**: armature (reflected rotor inertia), Coulomb and
+//!    viscous gear friction, and a free play (backlash) of `+-b/2` between the
+//!    motor side and the link.
+//!
+//! How these map onto rapier is in [`crate::joint`]: the drive is rapier's
+//! implicit, clamped position motor re-aimed every physics step (the ramp is
+//! linear in the error, so it is a spring with an offset target and the limit
+//! `L tau_stall`), the back-EMF and viscous terms are the joint's implicit
+//! damping, the armature and the Coulomb friction rapier's per-DOF armature
+//! and dry friction, the backlash a second hinge with stops at `+-b/2`.
+//!
+//! # Defaults and their sources
+//!
+//! | parameter | default | source |
+//! |---|---|---|
+//! | reference voltage | 18.5 V | datasheet (stall torque and speed are given there) |
+//! | stall torque at 18.5 V | 3.7 N m | datasheet |
+//! | no-load speed at 18.5 V | 8.90 rad/s (85 rpm) | datasheet |
+//! | supply | 14.8 V | datasheet's recommended supply (a 4-cell LiPo); the thesis gives none |
+//! | gear ratio | 192.6 | datasheet (informational: every value here is output-side) |
+//! | compliance margin CW/CCW | 1 / 1 | factory default |
+//! | compliance slope CW/CCW | 32 / 32 | factory default (see the README: the thesis walk falls with it) |
+//! | punch | 32 | factory default |
+//! | torque limit | 1023 | factory default |
+//! | moving speed | from the command stream | the host sends it with every goal |
+//! | armature | 0.012 kg m^2 | stand-in: Rhoban BAM's identified MX-64 (200:1, coreless motor) |
+//! | Coulomb gear friction | 0.09 N m | stand-in: BAM MX-64 model M1 |
+//! | viscous gear friction | 0.012 N m s/rad | stand-in: BAM MX-64 model M1 |
+//! | backlash | 0.33 deg | stand-in: MX-64/MX-106 datasheets |
+//! | position resolution | 300 deg / 1023 units | datasheet |
+//! | command period | the plan's sample spacing (20 ms) | the host sends one goal per plan sample |
+//! | bus latency | 0 ms | not published; the project's choice, swept in the servo sweep |
+
+pub mod stream;
+
+use std::f64::consts::PI;
+
+use crate::SimError;
+
+/// One position unit (rad): 300 deg over 1023 units (the export's scale, 5.1.4).
+pub const POSITION_UNIT_RAD: f64 = (300.0 / 1023.0) * PI / 180.0;
+/// The position unit at the middle of the range (150 deg, the zero pose).
+pub const POSITION_MIDDLE_UNITS: f64 = 512.0;
+/// One moving-speed unit (rad/s): about 0.111 rpm (1023 ~ 114 rpm).
+pub const SPEED_UNIT_RAD_S: f64 = 0.111 * std::f64::consts::TAU / 60.0;
+/// The DX-117 datasheet's reference voltage (V) for stall torque and no-load speed.
+pub const DX117_REFERENCE_V: f64 = 18.5;
+/// The DX-117's stall torque at [`DX117_REFERENCE_V`] (N m), datasheet.
+pub const DX117_STALL_TORQUE_AT_REFERENCE_NM: f64 = 3.7;
+/// The DX-117's no-load speed at [`DX117_REFERENCE_V`] (rad/s): 85 rpm, datasheet.
+pub const DX117_NO_LOAD_SPEED_AT_REFERENCE_RAD_S: f64 = 85.0 * std::f64::consts::TAU / 60.0;
+
+/// The firmware's slope bin: a register value of 0-3 acts as 2, 4-7 as 4,
+/// 8-15 as 8, 16-31 as 16, 32-63 as 32, 64-127 as 64, 128-254 as 128.
+pub fn slope_bin(register: u8) -> u8 {
+    match register {
+        0..=3 => 2,
+        4..=7 => 4,
+        8..=15 => 8,
+        16..=31 => 16,
+        32..=63 => 32,
+        64..=127 => 64,
+        _ => 128,
+    }
+}
+
+/// The control table registers the owner sets (protocol 1), as raw register values.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct ControlTable {
+    /// CW compliance margin (position units, 0..=254): the dead band for `e < 0`.
+    pub cw_margin: u8,
+    /// CCW compliance margin (position units, 0..=254): the dead band for `e > 0`.
+    pub ccw_margin: u8,
+    /// CW compliance slope register (1..=254, used in bins, [`slope_bin`]).
+    pub cw_slope: u8,
+    /// CCW compliance slope register.
+    pub ccw_slope: u8,
+    /// Punch (0..=1023 of full drive): the drive at the edge of the margin.
+    pub punch: u16,
+    /// Torque limit (0..=1023 of full drive): the largest drive.
+    pub torque_limit: u16,
+}
+
+impl ControlTable {
+    /// The factory defaults: margins 1, slopes 32, punch 32, torque limit 1023.
+    pub const FACTORY: Self =
+        Self { cw_margin: 1, ccw_margin: 1, cw_slope: 32, ccw_slope: 32, punch: 32, torque_limit: 1023 };
+}
+
+/// A DX-117 as configured by its owner, plus what the datasheet lacks.
+/// All values output-side, SI unless the name says otherwise.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Dx117 {
+    /// Supply voltage (V).
+    pub supply_v: f64,
+    /// The voltage the stall torque and no-load speed are given at (V).
+    pub reference_v: f64,
+    /// Stall torque at `reference_v` (N m).
+    pub stall_torque_at_reference_nm: f64,
+    /// No-load speed at `reference_v` (rad/s).
+    pub no_load_speed_at_reference_rad_s: f64,
+    /// Gear ratio (informational: every value here is output-side).
+    pub gear_ratio: f64,
+    /// The control table.
+    pub control: ControlTable,
+    /// Reflected rotor inertia (kg m^2).
+    pub armature_kg_m2: f64,
+    /// Coulomb gear friction (N m).
+    pub coulomb_friction_nm: f64,
+    /// Viscous gear friction (N m s/rad).
+    pub viscous_friction_nm_s_per_rad: f64,
+    /// Free play between motor and link, full width (rad): the link moves
+    /// freely through `+-backlash/2` about the motor side.
+    pub backlash_rad: f64,
+    /// Position resolution (rad): the controller sees positions in these steps.
+    pub resolution_rad: f64,
+}
+
+impl Default for Dx117 {
+    /// The defaults of the module docs' table.
+    fn default() -> Self {
+        Self {
+            supply_v: 14.8,
+            reference_v: DX117_REFERENCE_V,
+            stall_torque_at_reference_nm: DX117_STALL_TORQUE_AT_REFERENCE_NM,
+            no_load_speed_at_reference_rad_s: DX117_NO_LOAD_SPEED_AT_REFERENCE_RAD_S,
+            gear_ratio: 192.6,
+            control: ControlTable::FACTORY,
+            armature_kg_m2: 0.012,
+            coulomb_friction_nm: 0.09,
+            viscous_friction_nm_s_per_rad: 0.012,
+            backlash_rad: 0.33f64.to_radians(),
+            resolution_rad: POSITION_UNIT_RAD,
+        }
+    }
+}
+
+fn check(ok: bool, field: &'static str, value: f64, expected: &'static str) -> Result<(), SimError> {
+    if ok { Ok(()) } else { Err(SimError::InvalidConfig { field, value, expected }) }
+}
+
+impl Dx117 {
+    /// Checks every value's range; the error names the field (`servo.<field>`).
+    pub fn validate(&self) -> Result<(), SimError> {
+        let pos = |v: f64| v.is_finite() && v > 0.0;
+        let nonneg = |v: f64| v.is_finite() && v >= 0.0;
+        check(pos(self.supply_v) && self.supply_v <= 30.0, "servo.supply_v", self.supply_v, "0 < V <= 30")?;
+        check(pos(self.reference_v), "servo.reference_v", self.reference_v, "a voltage > 0")?;
+        check(
+            pos(self.stall_torque_at_reference_nm),
+            "servo.stall_torque_nm",
+            self.stall_torque_at_reference_nm,
+            "a torque > 0",
+        )?;
+        check(
+            pos(self.no_load_speed_at_reference_rad_s),
+            "servo.no_load_speed_rad_s",
+            self.no_load_speed_at_reference_rad_s,
+            "a speed > 0",
+        )?;
+        check(pos(self.gear_ratio), "servo.gear_ratio", self.gear_ratio, "a ratio > 0")?;
+        let c = &self.control;
+        for (field, v) in [("servo.cw_margin", c.cw_margin), ("servo.ccw_margin", c.ccw_margin)] {
+            check(v <= 254, field, f64::from(v), "0..=254 position units")?;
+        }
+        for (field, v) in [("servo.cw_slope", c.cw_slope), ("servo.ccw_slope", c.ccw_slope)] {
+            check((1..=254).contains(&v), field, f64::from(v), "1..=254")?;
+        }
+        check(c.torque_limit <= 1023, "servo.torque_limit", f64::from(c.torque_limit), "0..=1023")?;
+        check(c.punch <= 1023, "servo.punch", f64::from(c.punch), "0..=1023")?;
+        check(
+            nonneg(self.armature_kg_m2) && self.armature_kg_m2 <= 1.0,
+            "servo.armature_kg_m2",
+            self.armature_kg_m2,
+            "0..=1 kg m^2",
+        )?;
+        check(nonneg(self.coulomb_friction_nm), "servo.friction_nm", self.coulomb_friction_nm, "a torque >= 0")?;
+        check(
+            nonneg(self.viscous_friction_nm_s_per_rad),
+            "servo.viscous_friction_nm_s_per_rad",
+            self.viscous_friction_nm_s_per_rad,
+            "a damping >= 0",
+        )?;
+        check(
+            nonneg(self.backlash_rad) && self.backlash_rad <= 10f64.to_radians(),
+            "servo.backlash_deg",
+            self.backlash_rad.to_degrees(),
+            "0..=10 deg",
+        )?;
+        check(
+            nonneg(self.resolution_rad) && self.resolution_rad <= 5f64.to_radians(),
+            "servo.resolution_deg",
+            self.resolution_rad.to_degrees(),
+            "0..=5 deg (0 = continuous)",
+        )?;
+        Ok(())
+    }
+
+    /// Stall torque at the supply voltage (N m): proportional to the voltage.
+    pub fn stall_torque_nm(&self) -> f64 {
+        self.stall_torque_at_reference_nm * self.supply_v / self.reference_v
+    }
+
+    /// No-load speed at the supply voltage (rad/s): proportional to the voltage.
+    pub fn no_load_speed_rad_s(&self) -> f64 {
+        self.no_load_speed_at_reference_rad_s * self.supply_v / self.reference_v
+    }
+
+    /// The motor's back-EMF damping, `tau_stall / omega_no_load` (N m s/rad):
+    /// independent of the supply.
+    pub fn back_emf_nm_s_per_rad(&self) -> f64 {
+        self.stall_torque_at_reference_nm / self.no_load_speed_at_reference_rad_s
+    }
+
+    /// All speed-proportional torque on the motor side (N m s/rad): back-EMF
+    /// plus viscous gear friction.
+    pub fn damping_nm_s_per_rad(&self) -> f64 {
+        self.back_emf_nm_s_per_rad() + self.viscous_friction_nm_s_per_rad
+    }
+
+    /// Torque limit as a fraction of full drive, `L`.
+    pub fn limit_fraction(&self) -> f64 {
+        f64::from(self.control.torque_limit) / 1023.0
+    }
+
+    /// Punch as a fraction of full drive, `P` (never above `L`).
+    pub fn punch_fraction(&self) -> f64 {
+        (f64::from(self.control.punch) / 1023.0).min(self.limit_fraction())
+    }
+
+    /// `(margin, slope)` in position units for an error of this sign
+    /// (CCW for `e > 0`, CW for `e < 0`), the slope as the firmware's bin.
+    pub fn margin_and_slope(&self, error_units: f64) -> (f64, f64) {
+        let c = &self.control;
+        if error_units >= 0.0 {
+            (f64::from(c.ccw_margin), f64::from(slope_bin(c.ccw_slope)))
+        } else {
+            (f64::from(c.cw_margin), f64::from(slope_bin(c.cw_slope)))
+        }
+    }
+
+    /// The drive (fraction of full PWM, signed) for a position error in units
+    /// (set point minus quantised present position): the spec's law.
+    pub fn drive(&self, error_units: f64) -> f64 {
+        let (m, s) = self.margin_and_slope(error_units);
+        let e = error_units.abs();
+        if e <= m {
+            return 0.0;
+        }
+        let (p, l) = (self.punch_fraction(), self.limit_fraction());
+        error_units.signum() * l.min(p + (l - p) * (e - m) / s)
+    }
+
+    /// The motor's output torque (N m, before gear friction) at a drive and a
+    /// motor-side speed: `tau_stall (drive - omega / omega_no_load)`.
+    pub fn motor_torque_nm(&self, drive: f64, speed_rad_s: f64) -> f64 {
+        self.stall_torque_nm() * drive - self.back_emf_nm_s_per_rad() * speed_rad_s
+    }
+
+    /// The largest torque the motor gives in the direction of `speed` at that
+    /// speed, at full allowed drive `L` (N m; the torque-speed envelope, 0 at
+    /// `L` times the no-load speed).
+    pub fn envelope_nm(&self, speed_rad_s: f64) -> f64 {
+        (self.stall_torque_nm() * self.limit_fraction() - self.back_emf_nm_s_per_rad() * speed_rad_s.abs()).max(0.0)
+    }
+
+    /// Position in servo units of a motor-relative angle `m = chi - 150 deg` (rad), unquantised.
+    pub fn units_from_motor_rad(&self, m_rad: f64) -> f64 {
+        POSITION_MIDDLE_UNITS + m_rad / POSITION_UNIT_RAD
+    }
+
+    /// Motor-relative angle (rad) of a position in units.
+    pub fn motor_rad_from_units(&self, units: f64) -> f64 {
+        (units - POSITION_MIDDLE_UNITS) * POSITION_UNIT_RAD
+    }
+
+    /// What the controller reads for a true position in units: whole steps of
+    /// `resolution_rad` (rounded), or the position itself at resolution 0.
+    pub fn sensed_units(&self, units: f64) -> f64 {
+        if self.resolution_rad <= 0.0 {
+            return units;
+        }
+        let step = self.resolution_rad / POSITION_UNIT_RAD;
+        ((units - POSITION_MIDDLE_UNITS) / step).round() * step + POSITION_MIDDLE_UNITS
+    }
+
+    /// The drive as rapier's implicit position motor for one physics step: a
+    /// linear spring `kp (target - m)` clamped at `max_torque`, in motor-relative
+    /// radians, that equals [`Self::drive`] times the stall torque at the
+    /// present position and follows the ramp for the motion within the step.
+    /// `None` inside the dead band (no drive).
+    ///
+    /// With `e` the error in units from the sensed position and `r` the
+    /// quantisation residual (true minus sensed), on the ramp
+    /// `tau = tau_s (P + (L - P)(|e| - M)/S)` is `kp (m_true + e - sign(e) (M - P S / (L - P)) - m)`
+    /// with `kp = tau_s (L - P) / S` per unit.
+    pub fn drive_motor(&self, set_point_units: f64, present_units: f64) -> Option<DriveMotor> {
+        let sensed = self.sensed_units(present_units);
+        let e = set_point_units - sensed;
+        let (m, s) = self.margin_and_slope(e);
+        if e.abs() <= m {
+            return None;
+        }
+        let (p, l) = (self.punch_fraction(), self.limit_fraction());
+        let tau_s = self.stall_torque_nm();
+        let max_torque_nm = l * tau_s;
+        if max_torque_nm <= 0.0 {
+            return None;
+        }
+        let (kp_per_unit, offset_units) = if l - p > 1e-9 {
+            (tau_s * (l - p) / s, e - e.signum() * (m - p * s / (l - p)))
+        } else {
+            // No ramp (punch = limit): full allowed drive outside the margin.
+            let kp = 1e4 * POSITION_UNIT_RAD;
+            (kp, e.signum() * 2.0 * max_torque_nm / kp)
+        };
+        Some(DriveMotor {
+            target_units: present_units + offset_units,
+            kp_nm_per_rad: kp_per_unit / POSITION_UNIT_RAD,
+            max_torque_nm,
+        })
+    }
+}
+
+/// The drive as a clamped linear motor for one physics step (see [`Dx117::drive_motor`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DriveMotor {
+    /// Target position (servo units, unquantised).
+    pub target_units: f64,
+    /// Stiffness (N m per rad of motor angle).
+    pub kp_nm_per_rad: f64,
+    /// Torque limit (N m): `L tau_stall`.
+    pub max_torque_nm: f64,
+}
+
+/// A servo's internal state: the last goal received, its moving speed and the set point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dx117State {
+    /// Goal position (units).
+    pub goal_units: f64,
+    /// Moving speed (rad/s of set-point motion), `None` = no limit (register 0).
+    pub moving_speed_rad_s: Option<f64>,
+    /// The internal set point (units).
+    pub set_point_units: f64,
+}
+
+impl Dx117State {
+    /// At rest at a position.
+    pub fn at(units: f64) -> Self {
+        Self { goal_units: units, moving_speed_rad_s: None, set_point_units: units }
+    }
+
+    /// A command arrives: goal (units) and moving speed register (0 = no limit).
+    pub fn command(&mut self, goal_units: u16, moving_speed: u16) {
+        self.goal_units = f64::from(goal_units);
+        self.moving_speed_rad_s = (moving_speed > 0).then(|| f64::from(moving_speed) * SPEED_UNIT_RAD_S);
+    }
+
+    /// Moves the set point towards the goal for `dt_s`, no faster than the
+    /// moving speed. Returns whether the speed limit held it back.
+    pub fn advance(&mut self, dt_s: f64) -> bool {
+        let gap = self.goal_units - self.set_point_units;
+        match self.moving_speed_rad_s {
+            None => {
+                self.set_point_units = self.goal_units;
+                false
+            }
+            Some(v) => {
+                let max_step = v * dt_s / POSITION_UNIT_RAD;
+                if gap.abs() <= max_step {
+                    self.set_point_units = self.goal_units;
+                    false
+                } else {
+                    self.set_point_units += gap.signum() * max_step;
+                    true
+                }
+            }
+        }
+    }
+}
+
+/// Which actuator model the joints have.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[serde(tag = "model", rename_all = "snake_case")]
+pub enum ServoModel {
+    /// The idealised PD servo: stiffness on the tracking error, damping on the
+    /// velocity error with the plan's velocity fed forward, targets
+    /// re-interpolated every physics step, a torque clamp; nothing else.
+    Ideal(crate::MotorGains),
+    /// A DX-117 per joint (left leg then right, thesis order), commanded by a
+    /// stream of goal positions and moving speeds.
+    Dx117 {
+        /// The twelve servos.
+        servos: Box<[Dx117; 12]>,
+        /// How often the host sends a goal (s); `None` = at every plan sample.
+        command_period_s: Option<f64>,
+        /// Bus latency (s): a command acts this long after it is sent.
+        latency_s: f64,
+    },
+}
+
+impl Default for ServoModel {
+    /// Twelve default [`Dx117`]s, a goal per plan sample, no latency.
+    fn default() -> Self {
+        ServoModel::Dx117 { servos: Box::new([Dx117::default(); 12]), command_period_s: None, latency_s: 0.0 }
+    }
+}
+
+impl ServoModel {
+    /// The idealised PD servo with the default gains.
+    pub fn ideal() -> Self {
+        ServoModel::Ideal(crate::MotorGains::default())
+    }
+
+    /// Checks every value; the error names the field.
+    pub fn validate(&self) -> Result<(), SimError> {
+        match self {
+            ServoModel::Ideal(_) => Ok(()),
+            ServoModel::Dx117 { servos, command_period_s, latency_s } => {
+                for s in servos.iter() {
+                    s.validate()?;
+                }
+                if let Some(p) = command_period_s {
+                    check(
+                        p.is_finite() && *p > 0.0 && *p <= 1.0,
+                        "servo.command_period_ms",
+                        p * 1e3,
+                        "0 < period <= 1000 ms",
+                    )?;
+                }
+                check(
+                    latency_s.is_finite() && (0.0..=1.0).contains(latency_s),
+                    "servo.latency_ms",
+                    latency_s * 1e3,
+                    "0..=1000 ms",
+                )
+            }
+        }
+    }
+
+    /// `"ideal"` or `"dx117"`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            ServoModel::Ideal(_) => "ideal",
+            ServoModel::Dx117 { .. } => "dx117",
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn servo(control: ControlTable) -> Dx117 {
+        Dx117 { control, ..Dx117::default() }
+    }
+
+    #[test]
+    fn slope_registers_act_in_bins() {
+        assert_eq!(slope_bin(40), 32);
+        assert_eq!(slope_bin(1), 2);
+        assert_eq!(slope_bin(3), 2);
+        assert_eq!(slope_bin(4), 4);
+        assert_eq!(slope_bin(127), 64);
+        assert_eq!(slope_bin(254), 128);
+        // A register of 40 acts exactly as 32.
+        let a = servo(ControlTable { cw_slope: 40, ccw_slope: 40, ..ControlTable::FACTORY });
+        let b = servo(ControlTable::FACTORY);
+        for e in [-30.0, -5.0, 2.5, 7.0, 31.0] {
+            assert_eq!(a.drive(e), b.drive(e));
+        }
+    }
+
+    #[test]
+    fn no_drive_inside_the_margin_punch_at_its_edge_ramp_between() {
+        let c = ControlTable { cw_margin: 3, ccw_margin: 2, cw_slope: 16, ccw_slope: 8, punch: 100, torque_limit: 800 };
+        let s = servo(c);
+        assert_eq!(s.drive(0.0), 0.0);
+        assert_eq!(s.drive(2.0), 0.0);
+        assert_eq!(s.drive(-3.0), 0.0);
+        let (p, l) = (100.0 / 1023.0, 800.0 / 1023.0);
+        // Just past the CCW margin: punch.
+        assert_relative_eq!(s.drive(2.0 + 1e-9), p, epsilon = 1e-8);
+        // On the CCW ramp (slope bin 8): 4 units past the margin.
+        assert_relative_eq!(s.drive(6.0), p + (l - p) * 4.0 / 8.0, epsilon = 1e-12);
+        // CW side: slope 16, margin 3.
+        assert_relative_eq!(s.drive(-11.0), -(p + (l - p) * 8.0 / 16.0), epsilon = 1e-12);
+        // Far out: the limit.
+        assert_relative_eq!(s.drive(500.0), l, epsilon = 1e-12);
+        assert_relative_eq!(s.drive(-500.0), -l, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn stall_torque_and_speed_scale_with_the_supply_and_back_emf_does_not() {
+        let s18 = Dx117 { supply_v: 18.5, ..Dx117::default() };
+        let s14 = Dx117 { supply_v: 14.8, ..Dx117::default() };
+        assert_relative_eq!(s18.stall_torque_nm(), 3.7, epsilon = 1e-12);
+        assert_relative_eq!(s14.stall_torque_nm(), 2.96, epsilon = 1e-12);
+        assert_relative_eq!(s18.no_load_speed_rad_s(), 8.901, epsilon = 1e-3);
+        assert_relative_eq!(s14.no_load_speed_rad_s(), 7.121, epsilon = 1e-3);
+        assert_relative_eq!(s18.back_emf_nm_s_per_rad(), s14.back_emf_nm_s_per_rad());
+        assert_relative_eq!(s18.back_emf_nm_s_per_rad(), 0.416, epsilon = 1e-3);
+        // Locked rotor at full drive: the stall torque; half the no-load speed: half of it.
+        assert_relative_eq!(s14.motor_torque_nm(1.0, 0.0), 2.96, epsilon = 1e-12);
+        assert_relative_eq!(s14.motor_torque_nm(1.0, 0.5 * s14.no_load_speed_rad_s()), 1.48, epsilon = 1e-12);
+        assert_relative_eq!(s14.motor_torque_nm(1.0, s14.no_load_speed_rad_s()), 0.0, epsilon = 1e-12);
+        // Locked rotor at part drive: stall torque times drive.
+        assert_relative_eq!(s14.motor_torque_nm(0.4, 0.0), 0.4 * 2.96, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn the_drive_motor_equals_the_law_at_the_present_position() {
+        let c = ControlTable { cw_margin: 1, ccw_margin: 1, cw_slope: 4, ccw_slope: 32, punch: 32, torque_limit: 1023 };
+        let s = servo(c);
+        for present in [500.2, 511.6, 512.0, 513.49, 530.0] {
+            for set in [480.0, 505.3, 512.0, 514.0, 520.0, 600.0] {
+                let law = s.drive(set - s.sensed_units(present)) * s.stall_torque_nm();
+                match s.drive_motor(set, present) {
+                    None => assert_eq!(law, 0.0, "present {present} set {set}"),
+                    Some(m) => {
+                        let raw = m.kp_nm_per_rad * (m.target_units - present) * POSITION_UNIT_RAD;
+                        let tau = raw.clamp(-m.max_torque_nm, m.max_torque_nm);
+                        assert_relative_eq!(tau, law, epsilon = 1e-9);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_controller_sees_whole_position_units() {
+        let s = Dx117::default();
+        // Within one unit bin the drive is constant; it steps at the bin edge.
+        let set = 520.0;
+        let d: Vec<f64> = [511.6, 511.9, 512.2, 512.49].iter().map(|&p| s.drive(set - s.sensed_units(p))).collect();
+        assert!(d.windows(2).all(|w| w[0] == w[1]), "{d:?}");
+        assert_ne!(s.drive(set - s.sensed_units(512.49)), s.drive(set - s.sensed_units(512.51)));
+        assert_eq!(s.sensed_units(512.49), 512.0);
+        assert_eq!(s.sensed_units(512.51), 513.0);
+        let continuous = Dx117 { resolution_rad: 0.0, ..s };
+        assert_eq!(continuous.sensed_units(512.3), 512.3);
+    }
+
+    #[test]
+    fn the_set_point_never_outruns_the_moving_speed() {
+        let mut st = Dx117State::at(512.0);
+        st.command(612, 100);
+        let v = 100.0 * SPEED_UNIT_RAD_S;
+        let dt = 1e-3;
+        let mut last = st.set_point_units;
+        let mut steps = 0;
+        while st.set_point_units < 612.0 {
+            let limited = st.advance(dt);
+            let speed = (st.set_point_units - last) * POSITION_UNIT_RAD / dt;
+            assert!(speed <= v * (1.0 + 1e-9), "step {steps}: {speed} > {v}");
+            assert!(limited || st.set_point_units == 612.0);
+            last = st.set_point_units;
+            steps += 1;
+        }
+        // 100 units at 100 speed units: (100 * 5.12 mrad) / (100 * 11.6 mrad/s) = 0.44 s.
+        let expected = 100.0 * POSITION_UNIT_RAD / v / dt;
+        assert!((steps as f64 - expected).abs() <= 1.0, "{steps} vs {expected}");
+        // Moving speed 0: no limit.
+        st.command(400, 0);
+        assert!(!st.advance(dt));
+        assert_eq!(st.set_point_units, 400.0);
+    }
+
+    #[test]
+    fn bad_values_name_their_field() {
+        let s = Dx117 { control: ControlTable { cw_slope: 0, ..ControlTable::FACTORY }, ..Dx117::default() };
+        assert!(s.validate().unwrap_err().to_string().contains("servo.cw_slope"));
+        let s = Dx117 { supply_v: -1.0, ..Dx117::default() };
+        assert!(s.validate().unwrap_err().to_string().contains("servo.supply_v"));
+        let s = Dx117 { control: ControlTable { torque_limit: 2000, ..ControlTable::FACTORY }, ..Dx117::default() };
+        assert!(s.validate().unwrap_err().to_string().contains("servo.torque_limit"));
+        Dx117::default().validate().unwrap();
+    }
+}

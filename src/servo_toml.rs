@@ -1,0 +1,380 @@
+//! The `[servo]` table of a scenario (and of the sweep keys and `biped simulate`
+//! flags that set the same values): the joint actuators as the robot's owner
+//! configures them, with units in the key names.
+//!
+//! ```toml
+//! [servo]
+//! model = "dx117"            # or "ideal" (the PD servo; gains in [physics] kp_nm_per_rad / kd_nm_s_per_rad)
+//! supply_v = 14.8
+//! compliance_slope = 32      # both directions; cw_compliance_slope / ccw_compliance_slope for one
+//! compliance_margin = 1      # likewise cw_ / ccw_
+//! punch = 32
+//! torque_limit = 1023
+//! moving_speed = 0           # replaces the stream's speeds (0 = as fast as the motor goes); unset = the stream's
+//! backlash_deg = 0.33
+//! armature_kg_m2 = 0.012
+//! friction_nm = 0.09
+//! viscous_friction_nm_s_per_rad = 0.012
+//! resolution_deg = 0.2933
+//! command_period_ms = 20     # unset = one goal per plan sample
+//! latency_ms = 0
+//!
+//! [servo.ankles]             # per joint group: hips (roll, yaw, pitch), knees, ankles (pitch, roll)
+//! compliance_slope = 8
+//! ```
+//!
+//! Every per-servo key may appear at the top level (all twelve servos) and in
+//! `[servo.hips]`, `[servo.knees]`, `[servo.ankles]` (that group, over the top
+//! level). Unknown keys and out-of-range values are errors that name the key.
+
+use biped_sim::servo::{ControlTable, Dx117, ServoModel};
+use serde::{Deserialize, Serialize};
+
+use crate::scenario::ScenarioError;
+
+/// The per-servo keys: at the top level of `[servo]` and in each group table.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ServoParamsToml {
+    /// Supply voltage, V.
+    pub supply_v: Option<f64>,
+    /// Stall torque at `reference_v`, N m [3.7, datasheet].
+    pub stall_torque_nm: Option<f64>,
+    /// No-load speed at `reference_v`, rad/s [8.90, datasheet].
+    pub no_load_speed_rad_s: Option<f64>,
+    /// The voltage stall torque and no-load speed are given at, V [18.5].
+    pub reference_v: Option<f64>,
+    /// Compliance slope register, both directions (1..=254; used in bins of 2, 4, ..., 128).
+    pub compliance_slope: Option<i64>,
+    /// CW compliance slope register.
+    pub cw_compliance_slope: Option<i64>,
+    /// CCW compliance slope register.
+    pub ccw_compliance_slope: Option<i64>,
+    /// Compliance margin, both directions, position units (0..=254).
+    pub compliance_margin: Option<i64>,
+    /// CW compliance margin.
+    pub cw_compliance_margin: Option<i64>,
+    /// CCW compliance margin.
+    pub ccw_compliance_margin: Option<i64>,
+    /// Punch (0..=1023 of full drive).
+    pub punch: Option<i64>,
+    /// Torque limit (0..=1023 of full drive).
+    pub torque_limit: Option<i64>,
+    /// Free play between motor and link, full width, deg.
+    pub backlash_deg: Option<f64>,
+    /// Reflected rotor inertia, kg m^2.
+    pub armature_kg_m2: Option<f64>,
+    /// Coulomb gear friction, N m.
+    pub friction_nm: Option<f64>,
+    /// Viscous gear friction, N m s/rad.
+    pub viscous_friction_nm_s_per_rad: Option<f64>,
+    /// Position resolution, deg (0 = continuous).
+    pub resolution_deg: Option<f64>,
+}
+
+/// The `[servo]` table.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ServoToml {
+    /// `"dx117"` (default) or `"ideal"`.
+    pub model: Option<String>,
+    /// Every servo.
+    #[serde(flatten)]
+    pub all: ServoParamsToml,
+    /// Hip roll, yaw and pitch of both legs.
+    pub hips: Option<ServoParamsToml>,
+    /// Both knees.
+    pub knees: Option<ServoParamsToml>,
+    /// Ankle pitch and roll of both legs.
+    pub ankles: Option<ServoParamsToml>,
+    /// Moving speed register sent with every goal, replacing the stream's
+    /// (0..=1023; 0 = as fast as the motor goes).
+    pub moving_speed: Option<i64>,
+    /// Period of the host's goals, ms [one per plan sample].
+    pub command_period_ms: Option<f64>,
+    /// Bus latency: a goal acts this long after it is sent, ms.
+    pub latency_ms: Option<f64>,
+}
+
+impl ServoParamsToml {
+    /// Values of `other` replace those of `self` where `other` has them.
+    pub fn overlay(&mut self, other: &ServoParamsToml) {
+        macro_rules! take {
+            ($($f:ident),*) => { $( if other.$f.is_some() { self.$f = other.$f; } )* };
+        }
+        take!(
+            supply_v,
+            stall_torque_nm,
+            no_load_speed_rad_s,
+            reference_v,
+            compliance_slope,
+            cw_compliance_slope,
+            ccw_compliance_slope,
+            compliance_margin,
+            cw_compliance_margin,
+            ccw_compliance_margin,
+            punch,
+            torque_limit,
+            backlash_deg,
+            armature_kg_m2,
+            friction_nm,
+            viscous_friction_nm_s_per_rad,
+            resolution_deg
+        );
+    }
+
+    /// A servo: `base` with these keys applied; `prefix` names the table in errors.
+    fn apply(&self, base: Dx117, origin: &str, prefix: &str) -> Result<Dx117, ScenarioError> {
+        let bad = |key: &str, value: String, expected: &str| ScenarioError::Invalid {
+            path: origin.into(),
+            field: format!("{prefix}{key}"),
+            value,
+            expected: expected.into(),
+        };
+        let real = |key: &str,
+                    v: Option<f64>,
+                    ok: &dyn Fn(f64) -> bool,
+                    expected: &str|
+         -> Result<Option<f64>, ScenarioError> {
+            match v {
+                Some(x) if !(x.is_finite() && ok(x)) => Err(bad(key, x.to_string(), expected)),
+                other => Ok(other),
+            }
+        };
+        let int = |key: &str, v: Option<i64>, lo: i64, hi: i64| -> Result<Option<i64>, ScenarioError> {
+            match v {
+                Some(x) if !(lo..=hi).contains(&x) => {
+                    Err(bad(key, x.to_string(), &format!("a whole number {lo}..={hi}")))
+                }
+                other => Ok(other),
+            }
+        };
+        let mut s = base;
+        if let Some(v) = real("supply_v", self.supply_v, &|x| x > 0.0 && x <= 30.0, "a voltage in (0, 30] V")? {
+            s.supply_v = v;
+        }
+        if let Some(v) =
+            real("stall_torque_nm", self.stall_torque_nm, &|x| x > 0.0 && x <= 100.0, "a torque in (0, 100] N m")?
+        {
+            s.stall_torque_at_reference_nm = v;
+        }
+        if let Some(v) = real(
+            "no_load_speed_rad_s",
+            self.no_load_speed_rad_s,
+            &|x| x > 0.0 && x <= 100.0,
+            "a speed in (0, 100] rad/s",
+        )? {
+            s.no_load_speed_at_reference_rad_s = v;
+        }
+        if let Some(v) = real("reference_v", self.reference_v, &|x| x > 0.0 && x <= 30.0, "a voltage in (0, 30] V")? {
+            s.reference_v = v;
+        }
+        let c = &mut s.control;
+        if let Some(v) = int("compliance_slope", self.compliance_slope, 1, 254)? {
+            (c.cw_slope, c.ccw_slope) = (v as u8, v as u8);
+        }
+        if let Some(v) = int("cw_compliance_slope", self.cw_compliance_slope, 1, 254)? {
+            c.cw_slope = v as u8;
+        }
+        if let Some(v) = int("ccw_compliance_slope", self.ccw_compliance_slope, 1, 254)? {
+            c.ccw_slope = v as u8;
+        }
+        if let Some(v) = int("compliance_margin", self.compliance_margin, 0, 254)? {
+            (c.cw_margin, c.ccw_margin) = (v as u8, v as u8);
+        }
+        if let Some(v) = int("cw_compliance_margin", self.cw_compliance_margin, 0, 254)? {
+            c.cw_margin = v as u8;
+        }
+        if let Some(v) = int("ccw_compliance_margin", self.ccw_compliance_margin, 0, 254)? {
+            c.ccw_margin = v as u8;
+        }
+        if let Some(v) = int("punch", self.punch, 0, 1023)? {
+            c.punch = v as u16;
+        }
+        if let Some(v) = int("torque_limit", self.torque_limit, 0, 1023)? {
+            c.torque_limit = v as u16;
+        }
+        if let Some(v) =
+            real("backlash_deg", self.backlash_deg, &|x| (0.0..=10.0).contains(&x), "an angle in [0, 10] deg")?
+        {
+            s.backlash_rad = v.to_radians();
+        }
+        if let Some(v) =
+            real("armature_kg_m2", self.armature_kg_m2, &|x| (0.0..=1.0).contains(&x), "an inertia in [0, 1] kg m^2")?
+        {
+            s.armature_kg_m2 = v;
+        }
+        if let Some(v) =
+            real("friction_nm", self.friction_nm, &|x| (0.0..=10.0).contains(&x), "a torque in [0, 10] N m")?
+        {
+            s.coulomb_friction_nm = v;
+        }
+        if let Some(v) = real(
+            "viscous_friction_nm_s_per_rad",
+            self.viscous_friction_nm_s_per_rad,
+            &|x| (0.0..=10.0).contains(&x),
+            "a damping in [0, 10] N m s/rad",
+        )? {
+            s.viscous_friction_nm_s_per_rad = v;
+        }
+        if let Some(v) = real(
+            "resolution_deg",
+            self.resolution_deg,
+            &|x| (0.0..=5.0).contains(&x),
+            "an angle in [0, 5] deg (0 = continuous)",
+        )? {
+            s.resolution_rad = v.to_radians();
+        }
+        Ok(s)
+    }
+}
+
+/// Which group a joint (0..6, thesis order) belongs to.
+fn group_of(k: usize) -> usize {
+    match k {
+        0..=2 => 0,
+        3 => 1,
+        _ => 2,
+    }
+}
+
+/// The resolved `[servo]` table: the model and whether it replaces the stream's moving speeds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ServoSpec {
+    /// The actuator model (the ideal servo's gains come from `[physics]`).
+    pub model: ServoModel,
+    /// A moving speed register that replaces the stream's, if set.
+    pub moving_speed: Option<u16>,
+}
+
+impl Default for ServoSpec {
+    fn default() -> Self {
+        Self { model: ServoModel::default(), moving_speed: None }
+    }
+}
+
+impl ServoToml {
+    /// Values of `other` replace those of `self` where `other` has them.
+    pub fn overlay(&mut self, other: &ServoToml) {
+        if other.model.is_some() {
+            self.model.clone_from(&other.model);
+        }
+        self.all.overlay(&other.all);
+        for (mine, theirs) in
+            [(&mut self.hips, &other.hips), (&mut self.knees, &other.knees), (&mut self.ankles, &other.ankles)]
+        {
+            if let Some(t) = theirs {
+                mine.get_or_insert_with(ServoParamsToml::default).overlay(t);
+            }
+        }
+        macro_rules! take {
+            ($($f:ident),*) => { $( if other.$f.is_some() { self.$f = other.$f; } )* };
+        }
+        take!(moving_speed, command_period_ms, latency_ms);
+    }
+
+    /// Validates the table; `origin` names the file in errors.
+    pub fn resolve(&self, origin: &str) -> Result<ServoSpec, ScenarioError> {
+        let bad = |field: &str, value: String, expected: &str| ScenarioError::Invalid {
+            path: origin.into(),
+            field: format!("servo.{field}"),
+            value,
+            expected: expected.into(),
+        };
+        let model = self.model.as_deref().unwrap_or("dx117");
+        match model {
+            "ideal" => {
+                if self.all != ServoParamsToml::default()
+                    || self.hips.is_some()
+                    || self.knees.is_some()
+                    || self.ankles.is_some()
+                    || self.moving_speed.is_some()
+                    || self.command_period_ms.is_some()
+                    || self.latency_ms.is_some()
+                {
+                    return Err(bad(
+                        "model",
+                        "\"ideal\"".into(),
+                        "no DX-117 keys with the ideal servo (its gains are [physics] kp_nm_per_rad, kd_nm_s_per_rad)",
+                    ));
+                }
+                return Ok(ServoSpec { model: ServoModel::ideal(), moving_speed: None });
+            }
+            "dx117" => {}
+            other => return Err(bad("model", format!("\"{other}\""), "\"dx117\" or \"ideal\"")),
+        }
+        let all = self.all.apply(Dx117::default(), origin, "servo.")?;
+        let groups = [("hips", &self.hips), ("knees", &self.knees), ("ankles", &self.ankles)];
+        let mut per_group = [all; 3];
+        for (g, (name, table)) in groups.iter().enumerate() {
+            if let Some(t) = table {
+                per_group[g] = t.apply(all, origin, &format!("servo.{name}."))?;
+            }
+        }
+        let servos: [Dx117; 12] = std::array::from_fn(|i| per_group[group_of(i % 6)]);
+        let moving_speed = match self.moving_speed {
+            None => None,
+            Some(v) if (0..=1023).contains(&v) => Some(v as u16),
+            Some(v) => return Err(bad("moving_speed", v.to_string(), "a whole number 0..=1023 (0 = no limit)")),
+        };
+        let command_period_s = match self.command_period_ms {
+            None => None,
+            Some(p) if p.is_finite() && p > 0.0 && p <= 1000.0 => Some(p * 1e-3),
+            Some(p) => return Err(bad("command_period_ms", p.to_string(), "a period in (0, 1000] ms")),
+        };
+        let latency_s = match self.latency_ms {
+            None => 0.0,
+            Some(l) if l.is_finite() && (0.0..=1000.0).contains(&l) => l * 1e-3,
+            Some(l) => return Err(bad("latency_ms", l.to_string(), "a latency in [0, 1000] ms")),
+        };
+        let model = ServoModel::Dx117 { servos: Box::new(servos), command_period_s, latency_s };
+        model.validate().map_err(|e| bad("?", String::new(), &e.to_string()))?;
+        Ok(ServoSpec { model, moving_speed })
+    }
+}
+
+/// The factory control table, for docs and tests.
+pub const FACTORY: ControlTable = ControlTable::FACTORY;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<ServoSpec, ScenarioError> {
+        let t: ServoToml =
+            toml::from_str(text).map_err(|e| ScenarioError::Toml { path: "t".into(), message: e.to_string() })?;
+        t.resolve("t.toml")
+    }
+
+    #[test]
+    fn groups_override_the_top_level() {
+        let spec = parse("compliance_slope = 16\nsupply_v = 12.0\n[ankles]\ncompliance_slope = 4\n").unwrap();
+        let ServoModel::Dx117 { servos, .. } = spec.model else { panic!("dx117 expected") };
+        for i in 0..12 {
+            let k = i % 6;
+            assert_eq!(servos[i].supply_v, 12.0);
+            assert_eq!(servos[i].control.cw_slope, if k >= 4 { 4 } else { 16 }, "joint {i}");
+        }
+    }
+
+    #[test]
+    fn bad_keys_and_values_name_the_key() {
+        let err = parse("complience_slope = 16").unwrap_err().to_string();
+        assert!(err.contains("complience_slope"), "{err}");
+        let err = parse("[knees]\npunch = 2000").unwrap_err().to_string();
+        assert!(err.contains("servo.knees.punch") && err.contains("2000"), "{err}");
+        let err = parse("model = \"ideal\"\nbacklash_deg = 0.3").unwrap_err().to_string();
+        assert!(err.contains("servo.model"), "{err}");
+        let err = parse("latency_ms = -1").unwrap_err().to_string();
+        assert!(err.contains("servo.latency_ms"), "{err}");
+        let err = parse("model = \"mx64\"").unwrap_err().to_string();
+        assert!(err.contains("dx117"), "{err}");
+    }
+
+    #[test]
+    fn an_empty_table_is_the_default() {
+        assert_eq!(parse("").unwrap(), ServoSpec::default());
+        let ServoModel::Dx117 { servos, .. } = parse("model = \"dx117\"").unwrap().model else { panic!() };
+        assert_eq!(servos[0], Dx117::default());
+    }
+}
