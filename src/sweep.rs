@@ -780,7 +780,7 @@ pub fn read_rows(path: &Path, grid: &Grid) -> Result<Vec<(usize, Vec<String>)>, 
     let class_col = want.iter().position(|h| h == "class").expect("the header has a class column");
     let mut out = Vec::new();
     for rec in rdr.records() {
-        let rec = rec.map_err(|e| data_err(path, e))?;
+        let rec = rec.map_err(|e| data_err(path, csv_problem(&e)))?;
         let line = rec.position().map_or(0, |p| p.line());
         let bad = |what: String| data_err(path, format!("line {line}: {what} (not a row of this sweep)"));
         let v: usize = rec[0].parse().map_err(|_| bad(format!("bad variant number `{}`", &rec[0])))?;
@@ -798,6 +798,19 @@ pub fn read_rows(path: &Path, grid: &Grid) -> Result<Vec<(usize, Vec<String>)>, 
         out.push((v, rec.iter().map(String::from).collect()));
     }
     Ok(out)
+}
+
+/// A CSV reader's error as "line N: what" (the line counted from 1, as an editor does).
+fn csv_problem(e: &csv::Error) -> String {
+    match e.kind() {
+        csv::ErrorKind::UnequalLengths { pos: Some(pos), expected_len, len } => {
+            format!("line {}: {len} fields, expected {expected_len} (not a row of this sweep)", pos.line())
+        }
+        _ => match e.position() {
+            Some(pos) => format!("line {}: {e}", pos.line()),
+            None => e.to_string(),
+        },
+    }
 }
 
 /// `rows.csv` open for appending: one row per [`RowWriter::append`], written with
