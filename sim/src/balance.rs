@@ -126,7 +126,8 @@ pub struct BalanceReport {
     pub planned_zmp_stable: Option<bool>,
     /// The plan's smallest ZMP margin, mm.
     pub planned_min_zmp_margin_mm: Option<f64>,
-    /// Smallest capture-point margin over the walk, mm (negative: outside).
+    /// Smallest capture-point margin over the walk, mm (negative: outside),
+    /// over the samples with a contact polygon.
     pub min_capture_margin_mm: Option<f64>,
     /// Walk samples with both CoP and planned ZMP, over which the errors are taken.
     pub zmp_error_samples: usize,
@@ -213,7 +214,8 @@ pub fn analyse(
     let walk = || samples.iter().zip(&rows).filter(|(s, _)| s.phase == Phase::Walk);
     let min_capture = walk()
         .map(|(_, r)| r.capture_margin_m)
-        .filter(|m| !m.is_nan())
+        // Finite margins only: no contact gives minus infinity (counted as outside above).
+        .filter(|m| m.is_finite())
         .fold(None, |acc: Option<f64>, m| Some(acc.map_or(m, |a| a.min(m))));
     let errors: Vec<(f64, f64)> = walk().filter_map(|(s, r)| r.zmp_error_m.map(|e| (s.t_s, e))).collect();
     let rms =
