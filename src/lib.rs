@@ -12,4 +12,5 @@ pub mod scenario;
 pub mod servo_toml;
 pub mod sweep;
 pub mod sweep_plots;
+pub mod sweep_predictors;
 pub mod sweep_run;

@@ -33,7 +33,7 @@ pub struct GaitArgs {
     /// Number of steps [thesis: 4].
     #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub steps: Option<i64>,
-    /// Interpolation: none, cubic (natural spline) or bspline [default: cubic].
+    /// Interpolation: none, cubic (natural spline), cubic-clamped (at rest at both ends) or bspline [default: cubic].
     #[arg(long)]
     pub interp: Option<Interpolation>,
     /// Sample spacing of the trajectory check, ms [default: 20].

@@ -986,6 +986,7 @@ pub fn summary_json(spec: &SweepSpec, rows: &[Vec<String>]) -> Value {
         "classes": Class::ALL.iter().map(|k| (k.name().to_string(), json!(c(*k)))).collect::<serde_json::Map<_, _>>(),
         "confusion_matrix": confusion,
         "boundaries": boundaries,
+        "predictors": crate::sweep_predictors::summary(spec, rows),
     })
 }
 
