@@ -12,6 +12,7 @@
 mod model_cmd;
 mod plan_cmd;
 mod record_cmd;
+mod servo_cmd;
 mod sim_cmd;
 mod sweep_cmd;
 
@@ -70,6 +71,7 @@ struct RobotArgs {
 }
 
 #[derive(Subcommand, Debug)]
+#[allow(clippy::large_enum_variant)] // reason: parsed once per run; boxing flattened clap args buys nothing
 enum Command {
     /// Masses, zero-pose foot points and centre of mass, joint ranges (delta and motor angles).
     Model {
@@ -150,6 +152,9 @@ enum Command {
     Sweep(sweep_cmd::SweepCmd),
     /// Print the URDF generated from the thesis tables (the source of assets/fellmann_biped.urdf).
     Urdf,
+    /// One DX-117 configuration's characteristic, without physics: drive and torque against
+    /// position error, torque against speed (PNG); `--error-deg E --speed-rad-s W` for one point.
+    Servo(servo_cmd::ServoCmd),
 }
 
 fn main() -> ExitCode {
@@ -235,6 +240,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             sim_cmd::simulate(&gait, &physics, &sim_cmd::SimOptions { out, json, record })
         }
         Some(Command::Sweep(cmd)) => sweep_cmd::sweep(&cmd),
+        Some(Command::Servo(cmd)) => servo_cmd::servo(&cmd),
         Some(Command::Model { robot }) => model_cmd::model(&robot),
         Some(Command::Fk { leg, deg, robot }) => model_cmd::fk(&leg, &deg, &robot),
         Some(Command::Ik { leg, target, seed_deg, knee, robot }) => {

@@ -4,7 +4,7 @@
 use crate::scenario::Scenario;
 use anyhow::{Context, Result, bail};
 use biped_gait::{Plan, Support, Violation, ViolationKind, ZmpSample, static_stability, zmp_stable};
-use biped_model::{Robot, Side, thesis};
+use biped_model::{Robot, Side};
 use serde_json::{Value, json};
 use std::path::Path;
 
@@ -315,60 +315,20 @@ pub fn summary_json(plan: &Plan, zmp: Option<&[ZmpSample]>, scenario: &Scenario)
     })
 }
 
-/// DX-117 position units per radian: 0..1023 over 0..300 deg.
-const POSITION_UNITS_PER_RAD: f64 = 1023.0 / thesis::MOTOR_RANGE;
-/// DX-117 moving-speed unit, rad/s: about 0.111 rpm per unit (1023 ~ 114 rpm).
-const SPEED_UNIT_RAD_S: f64 = 0.111 * std::f64::consts::TAU / 60.0;
-
-/// Writes the servo replay CSV: per sample and servo the DX-117 goal position
-/// (0..1023 over 0..300 deg, 150 deg = the zero pose = 512, 5.1.4) and the moving speed
-/// that reaches the next sample's goal in time (|delta chi| / dt, in DX-117 units
-/// of about 0.111 rpm, at least 1 because 0 means "no speed control").
+/// Writes the servo replay CSV: the command stream a host sends to replay the
+/// plan, [`biped_sim::ServoStream::from_plan`] — at each plan sample, per servo,
+/// the DX-117 goal position of the *next* sample (0..1023 over 0..300 deg,
+/// 150 deg = the zero pose = 512, 5.1.4) and the moving speed that reaches it in
+/// one sample period (units of about 0.111 rpm, at least 1 because 0 means "no
+/// speed control"). `biped simulate` sends the simulated servos exactly this
+/// stream, and `biped simulate --servo-stream FILE` replays such a file.
 /// `ids` are the servo IDs of l_hip_roll..l_ankle_roll, r_hip_roll..r_ankle_roll.
 pub fn write_servo_csv(plan: &Plan, robot: &Robot, ids: &[u8; 12], path: &Path) -> Result<()> {
     if !plan.limits_ok() {
         bail!("servo export refused: the plan has joint-range violations (see plan.json); a servo cannot replay it");
     }
-    let mut w = csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
-    w.write_record(["t_ms", "servo_id", "joint", "chi_deg", "goal_position", "moving_speed"])?;
-    let n = plan.samples.len();
-    for (i, s) in plan.samples.iter().enumerate() {
-        for side in Side::BOTH {
-            let leg = robot.leg(side);
-            let li = if side == Side::Left { 0 } else { 1 };
-            for k in 0..6 {
-                let chi = thesis::motor_from_joint(side, k, s.legs[li].q[k]);
-                if !(0.0..=thesis::MOTOR_RANGE).contains(&chi) {
-                    bail!(
-                        "servo export: {} at t = {} s needs motor angle {:.2} deg, outside the DX-117's 0..300 deg",
-                        leg.joints[k].name,
-                        s.t_s,
-                        chi.to_degrees()
-                    );
-                }
-                let speed = if i + 1 < n {
-                    let next = &plan.samples[i + 1];
-                    let chi_next = thesis::motor_from_joint(side, k, next.legs[li].q[k]);
-                    (chi_next - chi).abs() / (next.t_s - s.t_s)
-                } else {
-                    0.0
-                };
-                let units = (speed / SPEED_UNIT_RAD_S).round().clamp(1.0, 1023.0) as u16;
-                // Centred on the DX-117's 512 at 150 deg (the zero pose), 1023 units per 300 deg.
-                let m = chi - thesis::MOTOR_MIDDLE;
-                let goal = (512.0 + (m * POSITION_UNITS_PER_RAD).round()).clamp(0.0, 1023.0) as u16;
-                w.write_record([
-                    format!("{}", (s.t_s * 1e3).round()),
-                    ids[li * 6 + k].to_string(),
-                    leg.joints[k].name.clone(),
-                    format!("{:.4}", chi.to_degrees()),
-                    goal.to_string(),
-                    units.to_string(),
-                ])?;
-            }
-        }
-    }
-    w.flush()?;
+    let stream = biped_sim::ServoStream::from_plan(plan, None).map_err(|e| anyhow::anyhow!("servo export: {e}"))?;
+    stream.write_csv(robot, ids, path)?;
     Ok(())
 }
 

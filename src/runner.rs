@@ -94,8 +94,14 @@ pub fn run_scenario(scenario: &Scenario) -> Result<(Plan, SimRun)> {
 
 /// Plans and simulates a scenario on an already loaded robot (its [`robot_for`]).
 pub fn run_scenario_with(robot: &Robot, scenario: &Scenario) -> Result<(Plan, SimRun)> {
+    run_scenario_replay(robot, scenario, None)
+}
+
+/// [`run_scenario_with`], the servos commanded by `replay` (a `--servo-stream`
+/// file) instead of the plan's own stream.
+pub fn run_scenario_replay(robot: &Robot, scenario: &Scenario, replay: Option<&ServoStream>) -> Result<(Plan, SimRun)> {
     let plan = biped_gait::plan(robot, &scenario.plan).map_err(|e| anyhow::anyhow!("{}: {e}", scenario.source))?;
-    let run = simulate_physics(robot, &plan, &scenario.physics, None)
+    let run = simulate_physics(robot, &plan, &scenario.physics, replay)
         .map_err(|e| anyhow::anyhow!("{}: {e}", scenario.source))?;
     Ok((plan, run))
 }

@@ -239,7 +239,8 @@ fn group_of(k: usize) -> usize {
 }
 
 /// The resolved `[servo]` table: the model and whether it replaces the stream's moving speeds.
-#[derive(Debug, Clone, PartialEq)]
+/// Default: twelve default DX-117s, the stream's speeds.
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct ServoSpec {
     /// The actuator model (the ideal servo's gains come from `[physics]`).
     pub model: ServoModel,
@@ -247,11 +248,6 @@ pub struct ServoSpec {
     pub moving_speed: Option<u16>,
 }
 
-impl Default for ServoSpec {
-    fn default() -> Self {
-        Self { model: ServoModel::default(), moving_speed: None }
-    }
-}
 
 impl ServoToml {
     /// Values of `other` replace those of `self` where `other` has them.

@@ -3,7 +3,7 @@
 use crate::plan_cmd::GaitArgs;
 use anyhow::{Context, Result};
 use biped::expect;
-use biped::runner::{outcome, run_scenario_with};
+use biped::runner::outcome;
 use biped::scenario::{PhysicsToml, Scenario};
 use biped_gait::Plan;
 use biped_sim::{SimReport, SimRun};
@@ -34,6 +34,105 @@ pub struct PhysicsArgs {
     /// Simulated torso mass over the planned one (1.2 = 20 % heavier) [default: 1].
     #[arg(long, value_name = "K", allow_hyphen_values = true)]
     pub torso_mass_scale: Option<f64>,
+    #[command(flatten)]
+    pub servo: ServoArgs,
+}
+
+/// The actuator model.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ServoKind {
+    /// Twelve Dynamixel DX-117s commanded by goal position and moving speed (the default).
+    Dx117,
+    /// The idealised PD servo (352 N m/rad on the tracking error, velocity fed forward, 3.6 N m clamp).
+    Ideal,
+}
+
+/// Servo flags; each overrides the scenario's `[servo]` (all twelve servos).
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct ServoArgs {
+    /// Actuator model [default: the scenario's, else dx117].
+    #[arg(long, value_enum)]
+    pub servo: Option<ServoKind>,
+    /// Compliance slope register, both directions (1..=254, in bins 2, 4, ..., 128) [factory: 32].
+    #[arg(long, value_name = "S", allow_hyphen_values = true)]
+    pub compliance_slope: Option<i64>,
+    /// Compliance margin, both directions, position units (0..=254) [factory: 1].
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub compliance_margin: Option<i64>,
+    /// Punch (0..=1023) [factory: 32].
+    #[arg(long, value_name = "P", allow_hyphen_values = true)]
+    pub punch: Option<i64>,
+    /// Torque limit (0..=1023) [factory: 1023].
+    #[arg(long, value_name = "L", allow_hyphen_values = true)]
+    pub torque_limit: Option<i64>,
+    /// Supply voltage, V [default: 14.8].
+    #[arg(long, value_name = "V", allow_hyphen_values = true)]
+    pub supply_v: Option<f64>,
+    /// Gear backlash (full free play), deg [default: 0.33].
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    pub backlash_deg: Option<f64>,
+    /// Reflected rotor inertia, kg m^2 [default: 0.012].
+    #[arg(long, value_name = "I", allow_hyphen_values = true)]
+    pub armature_kg_m2: Option<f64>,
+    /// Coulomb gear friction, N m [default: 0.09].
+    #[arg(long, value_name = "NM", allow_hyphen_values = true)]
+    pub gear_friction_nm: Option<f64>,
+    /// Moving speed register sent with every goal, replacing the stream's (0 = as fast as the motor goes).
+    #[arg(long, value_name = "UNITS", allow_hyphen_values = true)]
+    pub moving_speed: Option<i64>,
+    /// Period of the host's goals, ms [default: one per plan sample].
+    #[arg(long, value_name = "MS", allow_hyphen_values = true)]
+    pub command_period_ms: Option<f64>,
+    /// Bus latency, ms [default: 0].
+    #[arg(long, value_name = "MS", allow_hyphen_values = true)]
+    pub latency_ms: Option<f64>,
+    /// Replay this servo stream (the CSV of `biped plan --export-servo`, hand-edited or logged
+    /// from the robot) instead of the plan's own; the plan still gives the start pose and the prediction.
+    #[arg(long, value_name = "FILE")]
+    pub servo_stream: Option<PathBuf>,
+    /// Servo IDs of the stream's rows, l_hip_roll..l_ankle_roll then r_hip_roll..r_ankle_roll [default: 1..12].
+    #[arg(long, value_name = "IDS", value_delimiter = ',', num_args = 12)]
+    pub servo_ids: Option<Vec<u8>>,
+}
+
+impl ServoArgs {
+    /// The flags as a `[servo]` overlay.
+    pub fn overrides(&self) -> biped::servo_toml::ServoToml {
+        use biped::servo_toml::{ServoParamsToml, ServoToml};
+        ServoToml {
+            model: self.servo.map(|k| match k {
+                ServoKind::Dx117 => "dx117".to_string(),
+                ServoKind::Ideal => "ideal".to_string(),
+            }),
+            all: ServoParamsToml {
+                supply_v: self.supply_v,
+                compliance_slope: self.compliance_slope,
+                compliance_margin: self.compliance_margin,
+                punch: self.punch,
+                torque_limit: self.torque_limit,
+                backlash_deg: self.backlash_deg,
+                armature_kg_m2: self.armature_kg_m2,
+                friction_nm: self.gear_friction_nm,
+                ..Default::default()
+            },
+            moving_speed: self.moving_speed,
+            command_period_ms: self.command_period_ms,
+            latency_ms: self.latency_ms,
+            ..Default::default()
+        }
+    }
+
+    /// The replay stream, if `--servo-stream` was given.
+    pub fn stream(&self) -> Result<Option<biped_sim::ServoStream>> {
+        let Some(path) = &self.servo_stream else { return Ok(None) };
+        let ids: [u8; 12] = match &self.servo_ids {
+            None => biped_sim::servo::stream::DEFAULT_SERVO_IDS,
+            Some(v) => {
+                v.as_slice().try_into().map_err(|_| anyhow::anyhow!("--servo-ids needs 12 ids, got {}", v.len()))?
+            }
+        };
+        Ok(Some(biped_sim::ServoStream::read_csv(path, &ids)?))
+    }
 }
 
 impl PhysicsArgs {
@@ -54,9 +153,12 @@ impl PhysicsArgs {
 /// scenario's `[expect]` block (written for the file's values) is then not checked,
 /// and a note says so.
 pub fn scenario(gait: &GaitArgs, physics: &PhysicsArgs) -> Result<Scenario> {
-    let (gait_over, phys_over) = (gait.overrides(), physics.overrides());
-    let changed = gait_over != biped::scenario::GaitToml::default() || phys_over != PhysicsToml::default();
-    let mut scenario = scenario_with(gait, &gait_over, &phys_over)?;
+    let (gait_over, phys_over, servo_over) = (gait.overrides(), physics.overrides(), physics.servo.overrides());
+    let changed = gait_over != biped::scenario::GaitToml::default()
+        || phys_over != PhysicsToml::default()
+        || servo_over != biped::servo_toml::ServoToml::default()
+        || physics.servo.servo_stream.is_some();
+    let mut scenario = scenario_with(gait, &gait_over, &phys_over, &servo_over)?;
     if changed && scenario.expect != biped::scenario::ExpectToml::default() {
         eprintln!("note: flags change `{}`, so its [expect] block is not checked", scenario.name);
         scenario.expect = biped::scenario::ExpectToml::default();
@@ -64,13 +166,25 @@ pub fn scenario(gait: &GaitArgs, physics: &PhysicsArgs) -> Result<Scenario> {
     Ok(scenario)
 }
 
-fn scenario_with(gait: &GaitArgs, gait_over: &biped::scenario::GaitToml, phys_over: &PhysicsToml) -> Result<Scenario> {
+fn scenario_with(
+    gait: &GaitArgs,
+    gait_over: &biped::scenario::GaitToml,
+    phys_over: &PhysicsToml,
+    servo_over: &biped::servo_toml::ServoToml,
+) -> Result<Scenario> {
     Ok(match &gait.scenario {
-        Some(path) => Scenario::load_with(path, gait_over, phys_over)?,
+        Some(path) => {
+            let mut file = biped::scenario::ScenarioToml::read(path)?;
+            file.gait.overlay(gait_over);
+            file.physics.overlay(phys_over);
+            file.servo.overlay(servo_over);
+            Scenario::resolve(file, &path.display().to_string(), path.parent())?
+        }
         None => {
             let mut file = biped::scenario::ScenarioToml::parse(THESIS_WALK_TOML, "scenarios/thesis-walk.toml")?;
             file.gait.overlay(gait_over);
             file.physics.overlay(phys_over);
+            file.servo.overlay(servo_over);
             Scenario::resolve(file, "scenarios/thesis-walk.toml (built in)", None)?
         }
     })
@@ -94,7 +208,8 @@ pub fn simulate(gait: &GaitArgs, physics: &PhysicsArgs, opts: &SimOptions) -> Re
     std::fs::create_dir_all(&opts.out).with_context(|| format!("cannot create {}", opts.out.display()))?;
     let rrd = opts.record.target(&opts.out, "sim.rrd")?;
     let robot = biped::runner::robot_for(&scenario)?;
-    let (plan, run) = run_scenario_with(&robot, &scenario)?;
+    let replay = physics.servo.stream()?;
+    let (plan, run) = biped::runner::run_scenario_replay(&robot, &scenario, replay.as_ref())?;
     run.write_csv(opts.out.join("sim.csv"))?;
     let checks = expect::check(&scenario.expect, &outcome(&plan, Some(&run.report)));
     let report = report_json(&scenario, &run, &checks);
@@ -165,6 +280,7 @@ fn print_summary(scenario: &Scenario, plan: &Plan, r: &SimReport, checks: &[expe
                 r.first_disagreement.as_ref().map_or(String::new(), |d| format!(" ({d})"))
             ),
         ),
+        ("servo", servo_line(&r.servo)),
         ("tracking error max / rms", format!("{:.2} / {:.2} deg", r.max_tracking_error_deg, r.rms_tracking_error_deg)),
         (
             "torque saturation",
@@ -204,4 +320,35 @@ fn print_summary(scenario: &Scenario, plan: &Plan, r: &SimReport, checks: &[expe
         }
     }
     println!("\n  wrote {}/report.json and sim.csv", out.display());
+}
+
+/// The actuator configuration in one line.
+pub fn servo_line(model: &biped_sim::ServoModel) -> String {
+    match model {
+        biped_sim::ServoModel::Ideal(g) => format!(
+            "ideal PD: {} N m/rad, {} N m s/rad on the tracking error, velocity fed forward",
+            g.kp_nm_per_rad, g.kd_nm_s_per_rad
+        ),
+        biped_sim::ServoModel::Dx117 { servos, command_period_s, latency_s } => {
+            let s = &servos[0];
+            let c = &s.control;
+            let same = servos.iter().all(|x| x == s);
+            format!(
+                "DX-117{} at {} V: slope {}/{}, margin {}/{}, punch {}, limit {}; backlash {:.2} deg, armature {} kg m^2, friction {} N m; goals every {}, latency {} ms",
+                if same { " x12" } else { " (per group; first shown)" },
+                s.supply_v,
+                c.cw_slope,
+                c.ccw_slope,
+                c.cw_margin,
+                c.ccw_margin,
+                c.punch,
+                c.torque_limit,
+                s.backlash_rad.to_degrees(),
+                s.armature_kg_m2,
+                s.coulomb_friction_nm,
+                command_period_s.map_or("plan sample".to_string(), |p| format!("{} ms", p * 1e3)),
+                latency_s * 1e3
+            )
+        }
+    }
 }
