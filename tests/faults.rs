@@ -383,3 +383,77 @@ fn ctrl_c_stops_between_rows_and_says_how_to_resume() {
     assert!(String::from_utf8_lossy(&o.stderr).contains(&format!("{n} variants already done")), "{}", text(&o));
     same_as_reference(&d);
 }
+
+// ---------------------------------------------------------------- numerical abuse
+
+/// Every number of a report, wherever it sits, with its path.
+fn numbers(v: &serde_json::Value, path: &str, out: &mut Vec<(String, serde_json::Value)>) {
+    match v {
+        serde_json::Value::Object(m) => m.iter().for_each(|(k, x)| numbers(x, &format!("{path}.{k}"), out)),
+        serde_json::Value::Array(a) => a.iter().enumerate().for_each(|(i, x)| numbers(x, &format!("{path}[{i}]"), out)),
+        other => out.push((path.to_string(), other.clone())),
+    }
+}
+
+/// Absurd but well-formed parameters either run and report honestly (exit 0, 4 or 5
+/// with a finite report: serde_json writes NaN as null, so the measured quantities
+/// must be numbers) or are refused with a reason naming the field (exit 2). Never a
+/// panic (101) and never a NaN. What each gives is listed in the README's Reliability.
+#[test]
+fn absurd_parameters_run_and_report_honestly_or_are_refused() {
+    let d = tmp("abuse");
+    std::fs::create_dir_all(&d).unwrap();
+    let push = d.join("push-100.toml");
+    std::fs::write(
+        &push,
+        "name = \"push-100\"\n[[disturbance]]\nkind = \"impulse\"\nt_s = 1.0\nimpulse_n_s = [0.0, 100.0, 0.0]\n",
+    )
+    .unwrap();
+    let cases: &[(&str, &[&str])] = &[
+        ("step-height-0", &["--step-height-mm", "0"]),
+        ("step-length-1e308", &["--step-length-mm", "1e308"]),
+        ("plan-dt-0.1", &["--dt-ms", "0.1"]),
+        ("plan-dt-200", &["--dt-ms", "200"]),
+        ("sim-dt-0.1", &["--sim-dt-ms", "0.1"]),
+        ("sim-dt-200", &["--sim-dt-ms", "200"]),
+        ("friction-0", &["--friction", "0"]),
+        ("friction-10", &["--friction", "10"]),
+        ("torso-10x", &["--torso-mass-scale", "10"]),
+        ("push-100", &[push.to_str().unwrap()]),
+    ];
+    std::thread::scope(|s| {
+        for (name, extra) in cases {
+            let d = &d;
+            s.spawn(move || {
+                let out = d.join(name);
+                let mut args = vec!["simulate", "--json", "--out", out.to_str().unwrap()];
+                args.extend(extra.iter());
+                let o = biped(&args);
+                match o.status.code() {
+                    Some(2) => {
+                        let err = String::from_utf8_lossy(&o.stderr);
+                        assert!(err.contains("expected"), "{name}: refused without a reason: {err}");
+                    }
+                    Some(0 | 4 | 5) => {
+                        let r: serde_json::Value =
+                            serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("{name}: {e}\n{}", text(&o)));
+                        for key in
+                            ["distance_mm", "max_tilt_deg", "lateral_drift_mm", "predicted_min_margin_mm", "sim_time_s"]
+                        {
+                            assert!(r[key].as_f64().is_some_and(f64::is_finite), "{name}: {key} = {}", r[key]);
+                        }
+                        let mut all = Vec::new();
+                        numbers(&r, "", &mut all);
+                        for (p, v) in all {
+                            if let Some(x) = v.as_f64() {
+                                assert!(x.is_finite(), "{name}: {p} = {x}");
+                            }
+                        }
+                        assert_eq!(r["numerical_failure"].as_bool(), Some(o.status.code() == Some(5)), "{name}");
+                    }
+                    other => panic!("{name}: exit {other:?}\n{}", text(&o)),
+                }
+            });
+        }
+    });
+}
