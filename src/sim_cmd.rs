@@ -200,9 +200,35 @@ pub struct SimOptions {
     pub record: crate::record_cmd::RecordArgs,
 }
 
+/// The longest walk `simulate` runs, s of simulated time: an hour, about four
+/// minutes of computing at the release build's ~15 x real time. Without a bound a
+/// well-formed but absurd file (`step_duration_s = 1e6` with `dt_ms = 1e9`) would
+/// run for ever; `biped plan` has no such limit.
+pub const MAX_WALK_S: f64 = 3600.0;
+
+/// Refuses a walk longer than [`MAX_WALK_S`] (bad input, naming the values).
+pub fn check_walk_duration(scenario: &Scenario) -> Result<()> {
+    let p = &scenario.plan;
+    let walk_s = match &p.phase_times_s {
+        Some(t) => t.last().copied().unwrap_or(0.0),
+        None => f64::from(p.params.steps) * p.params.step_duration_s,
+    };
+    if !(walk_s.is_finite() && walk_s <= MAX_WALK_S) {
+        anyhow::bail!(
+            "{}: the walk lasts {walk_s} s ({} steps of {} s): expected at most {MAX_WALK_S} s of simulated time \
+             (about 4 min of computing per simulated hour); `biped plan` has no such limit",
+            scenario.source,
+            p.params.steps,
+            p.params.step_duration_s
+        );
+    }
+    Ok(())
+}
+
 /// `biped simulate`.
 pub fn simulate(gait: &GaitArgs, physics: &PhysicsArgs, opts: &SimOptions) -> Result<ExitCode> {
     let scenario = scenario(gait, physics)?;
+    check_walk_duration(&scenario)?;
     // The output folders exist before the run, so a folder that cannot be made
     // fails in a moment, not after the whole walk.
     std::fs::create_dir_all(&opts.out).with_context(|| format!("cannot create {}", opts.out.display()))?;

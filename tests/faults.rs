@@ -457,3 +457,31 @@ fn absurd_parameters_run_and_report_honestly_or_are_refused() {
         }
     });
 }
+
+/// A walk of 4 x 10^6 s (well-formed: `dt_ms` may be as long as a step) would be
+/// simulated for ever; it is refused before the run, naming the values.
+#[test]
+fn an_endless_walk_is_refused_not_run() {
+    let out = tmp("endless");
+    let mut child = exe()
+        .args(["simulate", "--step-duration-s", "1000000", "--dt-ms", "1000000000", "--out", out.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        if start.elapsed() > Duration::from_secs(60) {
+            let _ = child.kill();
+            panic!("simulate started a walk of 4e6 s instead of refusing it");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    let mut err = String::new();
+    child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
+    assert_eq!(status.code(), Some(2), "{err}");
+    assert!(err.contains("4000000 s") && err.contains("at most 3600 s"), "{err}");
+}
