@@ -238,7 +238,7 @@ fn grid_strings() {
         match Grid::parse(&specs) {
             Ok(g) => {
                 // A grid that parses is usable: every variant has one value per axis.
-                prop_assert!(g.len() >= 1 && g.len() <= sweep::MAX_VARIANTS);
+                prop_assert!(!g.is_empty() && g.len() <= sweep::MAX_VARIANTS);
                 prop_assert_eq!(g.variant(g.len() - 1).len(), g.axes.len());
             }
             Err(e) => {
