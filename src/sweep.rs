@@ -118,7 +118,21 @@ pub const KEYS: &[(&str, &str)] = &[
     ("kp_nm_per_rad", "physics"),
     ("kd_nm_s_per_rad", "physics"),
     ("sim_dt_ms", "physics"),
+    ("compliance_slope", "servo"),
+    ("compliance_margin", "servo"),
+    ("punch", "servo"),
+    ("torque_limit", "servo"),
+    ("supply_v", "servo"),
+    ("backlash_deg", "servo"),
+    ("armature_kg_m2", "servo"),
+    ("friction_nm", "servo"),
+    ("moving_speed", "servo"),
+    ("command_period_ms", "servo"),
+    ("latency_ms", "servo"),
 ];
+
+/// Servo keys whose values are register contents: whole numbers.
+const WHOLE_SERVO_KEYS: [&str; 5] = ["compliance_slope", "compliance_margin", "punch", "torque_limit", "moving_speed"];
 
 /// Most variants one sweep may have (a typo like `:0.0001` should not start a month of work).
 pub const MAX_VARIANTS: usize = 1_000_000;
@@ -190,6 +204,9 @@ pub fn parse_axis(spec: &str) -> Result<Axis, SweepError> {
         }
         values
     };
+    if WHOLE_SERVO_KEYS.contains(&key) && values.iter().any(|v| v.fract() != 0.0) {
+        return Err(err(format!("{key} is a servo register: whole numbers only")));
+    }
     if key == "steps" && values.iter().any(|v| v.fract() != 0.0 || *v < 1.0) {
         return Err(err("steps must be whole numbers >= 1".into()));
     }
@@ -250,6 +267,7 @@ impl Grid {
         let mut s = base.clone();
         let mut gait = GaitToml::default();
         let mut physics = PhysicsToml::default();
+        let mut servo = crate::servo_toml::ServoToml::default();
         for (axis, v) in self.axes.iter().zip(self.variant(i)) {
             match axis.key.as_str() {
                 "step_height_mm" => gait.step_height_mm = Some(v),
@@ -263,11 +281,23 @@ impl Grid {
                 "kp_nm_per_rad" => physics.kp_nm_per_rad = Some(v),
                 "kd_nm_s_per_rad" => physics.kd_nm_s_per_rad = Some(v),
                 "sim_dt_ms" => physics.dt_ms = Some(v),
+                "compliance_slope" => servo.all.compliance_slope = Some(v as i64),
+                "compliance_margin" => servo.all.compliance_margin = Some(v as i64),
+                "punch" => servo.all.punch = Some(v as i64),
+                "torque_limit" => servo.all.torque_limit = Some(v as i64),
+                "supply_v" => servo.all.supply_v = Some(v),
+                "backlash_deg" => servo.all.backlash_deg = Some(v),
+                "armature_kg_m2" => servo.all.armature_kg_m2 = Some(v),
+                "friction_nm" => servo.all.friction_nm = Some(v),
+                "moving_speed" => servo.moving_speed = Some(v as i64),
+                "command_period_ms" => servo.command_period_ms = Some(v),
+                "latency_ms" => servo.latency_ms = Some(v),
                 other => unreachable!("key `{other}` was validated against KEYS"),
             }
         }
         s.gait.overlay(&gait);
         s.physics.overlay(&physics);
+        s.servo.overlay(&servo);
         s
     }
 }

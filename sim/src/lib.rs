@@ -51,7 +51,27 @@
 //! touch the ground only (touching it is a fall) and nothing touches anything
 //! else.
 //!
-//! # The motor law
+//! # The actuators
+//!
+//! Two models ([`ServoModel`], [`SimConfig::servo`]):
+//!
+//! * **DX-117** (the default, [`servo`]): the Dynamixel as its owner configures
+//!   it — control table (compliance margin and slope per direction, punch,
+//!   torque limit), supply voltage, torque-speed line on the motor side's
+//!   absolute speed, armature, Coulomb and viscous gear friction, backlash,
+//!   quantised position sensing — commanded as the robot is: a goal position
+//!   and a moving speed per servo at every plan sample ([`ServoStream`], the
+//!   same as `biped plan --export-servo`), after a bus latency. [`servo`] has
+//!   the law, how it maps onto rapier and every default with its source. On
+//!   the thesis gait at 2 s per step it falls at every compliance slope
+//!   (`scenarios/sweeps/servo-slope-x-duration.toml`).
+//! * **Ideal PD** ([`SimConfig::ideal`]): the servo of earlier versions,
+//!   described next. It lacks what the DX-117 has (no armature, no dead band,
+//!   no torque-speed line, no quantisation, targets every physics step) and
+//!   has what it lacks (damping on the tracking error with the plan's velocity
+//!   fed forward), and is kept for comparison.
+//!
+//! ## The ideal PD law
 //!
 //! Each joint is a rapier multibody revolute joint with a
 //! [`MotorModel::ForceBased`](rapier3d::dynamics::MotorModel) position motor
@@ -227,10 +247,19 @@
 //!   biased pass's velocities, in which friction is not solved): a slip below
 //!   ~3 mm, or a `slip_path` of several mm with a small `slip`, is this creep,
 //!   not sliding.
-//! * The servo model is the PD law above: no backlash, no gear friction, no
-//!   rotor inertia (armature), no speed limit (the URDF's 7 rad/s is not
-//!   enforced), no dead band (compliance margin), no position quantisation,
-//!   no bus latency; the real DX-117 takes no velocity feed-forward.
+//! * The DX-117 model's stand-ins (armature, gear friction, backlash) are
+//!   those of servos of the same class, not DX-117 measurements; its
+//!   controller runs at the physics rate (the real loop rate is not
+//!   published); the drive is a PWM duty (measured for the MX series, not
+//!   documented for the DX). At standstill it hunts: with slope 2, or with
+//!   backlash, the whole robot's CoP swings by up to ~35-50 mm about the COG
+//!   (a limit cycle of the quantised dead-band controller; the same at
+//!   dt 0.25-1 ms and 4-20 PGS iterations, so not numerical).
+//! * Backlash is a second hinge per joint (24 joint DOFs instead of 12): the
+//!   run costs about 2.5x more (README, *Speed*).
+//! * The ideal PD servo: no backlash, no gear friction, no rotor inertia, no
+//!   speed limit, no dead band, no quantisation, no latency, and a velocity
+//!   feed-forward the real DX-117 does not take.
 //! * The inertia tensors are the URDF's solid-box estimates (the thesis gives
 //!   none); the upper body is one rigid mass.
 //! * Links touch the ground only, never each other: legs may pass through each

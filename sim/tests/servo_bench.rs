@@ -332,3 +332,49 @@ fn armature_adds_to_a_pendulums_inertia() {
         assert_relative_eq!(period, expected, max_relative = 0.01);
     }
 }
+
+#[test]
+fn goals_change_only_when_a_command_arrives_and_the_set_point_keeps_to_the_moving_speed() {
+    use biped_gait::{GaitParams, PlanConfig, plan};
+    use biped_model::Robot;
+    use biped_sim::{ServoModel, ServoStream, SimConfig, simulate};
+    // Goals every 100 ms, 30 ms on the bus; the servos in the air (torso fixed), one step.
+    let robot = Robot::thesis();
+    let one = PlanConfig { params: GaitParams { steps: 1, ..GaitParams::thesis() }, ..PlanConfig::thesis() };
+    let p = plan(&robot, &one).unwrap();
+    let (period, latency) = (0.1, 0.03);
+    let servo = ServoModel::Dx117 {
+        servos: Box::new([Dx117::default(); 12]),
+        command_period_s: Some(period),
+        latency_s: latency,
+    };
+    let cfg = SimConfig { servo, settle_s: 0.2, hold_s: 0.2, ..SimConfig::fixed_torso() };
+    let run = simulate(&robot, &p, &cfg).unwrap();
+    let stream = ServoStream::from_plan(&p, Some(period)).unwrap();
+    let fastest = stream
+        .commands
+        .iter()
+        .flat_map(|c| c.moving_speed.iter())
+        .map(|&v| f64::from(v) * biped_sim::servo::SPEED_UNIT_RAD_S)
+        .fold(0.0, f64::max);
+    let arrivals: Vec<f64> = stream.commands.iter().map(|c| c.t_s + latency).collect();
+    let mut changes = 0;
+    for w in run.samples.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        let arrived = arrivals.iter().any(|&t| t > a.t_s + 1e-9 && t <= b.t_s + 1e-9);
+        for i in 0..12 {
+            if a.q_goal_rad[i] != b.q_goal_rad[i] {
+                changes += 1;
+                assert!(arrived, "joint {i}: goal changed between {} and {} s with no command arriving", a.t_s, b.t_s);
+            }
+            let moved = (b.q_set_point_rad[i] - a.q_set_point_rad[i]).abs();
+            assert!(
+                moved <= fastest * (b.t_s - a.t_s) + 1e-9,
+                "joint {i}: set point moved {moved} rad in {} s, faster than {fastest} rad/s",
+                b.t_s - a.t_s
+            );
+        }
+    }
+    println!("{changes} goal changes over {} commands", stream.commands.len());
+    assert!(changes > 20, "the goals hardly changed: {changes}");
+}
