@@ -196,14 +196,20 @@ fn run_to_end(out: &Path) -> Output {
     o
 }
 
-/// The uninterrupted sweep, once per test binary.
-fn reference() -> &'static Path {
-    static REF: OnceLock<PathBuf> = OnceLock::new();
+/// The uninterrupted sweep, once per test binary, and how long it took (only to
+/// spread the kill moments over a run; nothing asserts on it).
+fn reference_run() -> &'static (PathBuf, Duration) {
+    static REF: OnceLock<(PathBuf, Duration)> = OnceLock::new();
     REF.get_or_init(|| {
         let d = tmp("reference");
+        let start = Instant::now();
         run_to_end(&d);
-        d
+        (d, start.elapsed())
     })
+}
+
+fn reference() -> &'static Path {
+    &reference_run().0
 }
 
 fn bytes(p: &Path) -> Vec<u8> {
@@ -338,7 +344,8 @@ fn xorshift(state: &mut u64) -> u64 {
 
 /// SIGKILL at random moments (while it starts, creates its files, writes rows), then
 /// resumed: the files are those of an uninterrupted run, byte for byte. Bounded: four
-/// kills, each within 2.5 s of the start, then one run to the end.
+/// kills, each at a random moment within the wall time of one whole run (at most
+/// 20 s), then one run to the end.
 #[cfg(unix)]
 #[test]
 fn sigkill_at_random_moments_then_resume_gives_the_same_files() {
@@ -347,7 +354,8 @@ fn sigkill_at_random_moments_then_resume_gives_the_same_files() {
     let mut state = seed;
     let mut progress = Vec::new();
     for _ in 0..4 {
-        let delay = Duration::from_millis(xorshift(&mut state) % 2500);
+        let span_ms = reference_run().1.as_millis().clamp(500, 20_000) as u64;
+        let delay = Duration::from_millis(xorshift(&mut state) % span_ms);
         let mut child = sweep_cmd(&d, "2").stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
         std::thread::sleep(delay);
         child.kill().unwrap(); // SIGKILL
