@@ -89,6 +89,10 @@
 //! | `plots/slip_mm/{left,right}/sim`, `plots/normal_force_n/{left,right}/sim` | slip in the contact episode, normal force | per sample |
 //! | `plots/tracking_error_deg/{left,right}/{joint}/sim`, `plots/torque_nm/{left,right}/{joint}/sim` | target - measured, servo torque | per sample |
 //! | `plots/states/sim/{contact,phase,verdict}` | feet in contact (both/left/right/none), settle/walk/hold, agrees/disagrees/fallen/blown up | on change |
+//! | `world/plan/zmp`, `world/plan/zmp_path` | the planned ZMP in the world ([`ZMP_COLOUR`]), its path | per walk sample, static |
+//! | `world/sim/capture_point` | the capture point c + c'/omega ([`CAPTURE_POINT_COLOUR`]) | per sample |
+//! | `plots/zmp/gap_mm/plan`, `plots/zmp/error_mm/sim`, `plots/zmp/capture_margin_mm/sim` | planned \|zmp - cog\|, \|CoP - planned ZMP\|, capture-point margin | per sample |
+//! | `events/sim` | also "balance lost" ([`biped_sim::balance`]) | on event |
 //!
 //! `{layer}` is `plan` (the prediction, [`PREDICTED`] colour) or `sim` (the
 //! simulation, [`SIMULATED`] colour).
@@ -1454,6 +1458,7 @@ pub fn record_sim(
         }
     }
     log_sim_events(&rec, plan, run)?;
+    log_balance(&rec, robot, plan, run)?;
     let bytes = rec.finish()?;
     Ok(RecordingSummary {
         path: path.to_path_buf(),
@@ -1461,6 +1466,67 @@ pub fn record_sim(
         time_range_s: (first.t_s, last.t_s),
         bytes,
     })
+}
+
+/// Colour of the planned ZMP (orange, beside the COGs' blue and red).
+pub const ZMP_COLOUR: [u8; 4] = [251, 140, 0, 255];
+/// Colour of the capture point (purple).
+pub const CAPTURE_POINT_COLOUR: [u8; 4] = [142, 36, 170, 255];
+
+/// The dynamic prediction beside the static one ([`biped_gait::zmp`],
+/// [`biped_sim::balance`]): the planned ZMP and its path, the capture point,
+/// the static-to-dynamic gap, the ZMP error and the capture margin as series,
+/// and the balance-lost event. A run without a planned ZMP (no interpolation)
+/// gets the capture point and its margin only.
+fn log_balance(rec: &Recorder, robot: &Robot, plan: &Plan, run: &SimRun) -> Result<(), RecordError> {
+    use biped_sim::balance::{BalanceConfig, balance_rows, balance_samples};
+    let zmp = biped_gait::planned_zmp(robot, plan).ok().flatten();
+    let samples = balance_samples(robot, plan, zmp.as_deref(), &run.samples);
+    let rows = balance_rows(&samples, &BalanceConfig::default());
+    let (gap, error, margin) = ("plots/zmp/gap_mm/plan", "plots/zmp/error_mm/sim", "plots/zmp/capture_margin_mm/sim");
+    rec.style_series(gap, "|zmp - cog| planned (mm)", ZMP_COLOUR)?;
+    rec.style_series(error, "|CoP - planned ZMP| (mm)", SIMULATED)?;
+    rec.style_series(margin, "capture point margin (mm)", CAPTURE_POINT_COLOUR)?;
+    let lift = |p: nalgebra::Point2<f64>| [p.x as f32, p.y as f32, 0.001f32];
+    let mut path = Vec::new();
+    for ((s, b), r) in run.samples.iter().zip(&samples).zip(&rows) {
+        rec.set_time_s(s.t_s);
+        if let Some(z) = b.planned_zmp_in_world {
+            path.push(lift(z));
+            rec.log("world/plan/zmp", &Points3D::new([lift(z)]).with_colors([ZMP_COLOUR]).with_radii([0.004f32]))?;
+            let i = plan.samples.partition_point(|p| p.t_s <= s.t_s + 1e-9).max(1) - 1;
+            if let Some(zs) = zmp.as_ref().and_then(|z| z.get(i)) {
+                rec.log_scalar(gap, zs.gap_m * 1e3)?;
+            }
+        }
+        if r.capture_point_in_world.x.is_finite() {
+            rec.log(
+                "world/sim/capture_point",
+                &Points3D::new([lift(r.capture_point_in_world)])
+                    .with_colors([CAPTURE_POINT_COLOUR])
+                    .with_radii([0.004f32]),
+            )?;
+        }
+        if let Some(e) = r.zmp_error_m {
+            rec.log_scalar(error, e * 1e3)?;
+        }
+        rec.log_scalar(margin, r.capture_margin_m * 1e3)?;
+    }
+    if !path.is_empty() {
+        rec.log_static(
+            "world/plan/zmp_path",
+            &LineStrips3D::new([path]).with_colors([ZMP_COLOUR]).with_radii([0.0008f32]),
+        )?;
+    }
+    if let Some(t) = run.report.balance.balance_lost_s {
+        rec.set_time_s(t);
+        rec.mark_event(
+            Layer::Sim,
+            EventLevel::Warn,
+            "balance lost: the capture point outside the feet's polygon and the CoP at its edge for 100 ms",
+        )?;
+    }
+    Ok(())
 }
 
 /// Alpha of the planned robot's ghost beside the simulated one.
