@@ -203,13 +203,16 @@ fn one_step_plan_verifies_and_holds_robot_cog_polygon_and_series() {
             "/world/plan/polygon",
             "/world/plan/foot_paths/left",
             "/world/plan/foot_paths/right",
-            "/plots/stability/stable_x/plan",
-            "/plots/stability/stable_y/plan",
+            "/world/plan/cog/ring",
+            "/plots/stable_x/plan",
+            "/plots/stable_y/plan",
+            "/plots/stable_x/edge",
+            "/plots/stable_y/edge",
             "/plots/margin_mm/plan",
             "/plots/joints_deg/left/l_knee/plan",
             "/plots/joints_deg/right/r_ankle_roll/plan",
-            "/plots/states/plan/support",
-            "/plots/states/plan/static",
+            "/lanes/planned_support",
+            "/lanes/planned_stability",
             "/events/plan",
             "/info/scenario",
         ]
@@ -240,11 +243,11 @@ fn assert_entities(dump: &str, want: &[String]) {
 }
 
 /// The chunks of a `rerun rrd print` dump that hold this project's data (entity
-/// paths under `/world`, `/plots`, `/events`, `/info`), not the blueprint's
+/// paths under `/world`, `/plots`, `/lanes`, `/events`, `/info`), not the blueprint's
 /// (`/container/…`, `/view/…`, `/viewport`), which the same file carries and
 /// which always has a `log_time` index.
 fn recording_store(dump: &str) -> String {
-    const DATA: [&str; 4] = ["/world", "/plots", "/events", "/info"];
+    const DATA: [&str; 5] = ["/world", "/plots", "/lanes", "/events", "/info"];
     dump.split("\nChunk(")
         .skip(1)
         .filter(|chunk| {
@@ -281,16 +284,30 @@ fn iso_duration_s(cell: &str) -> Option<f64> {
 fn record_time_range(cli: &str, path: &Path) -> (f64, f64) {
     let out = rerun(cli, &["rrd", "print", "-vvv", path.to_str().unwrap()]);
     assert!(out.status.success(), "`rerun rrd print -vvv` failed:\n{}", text(&out));
-    let dump = recording_store(&text(&out));
-    let times: Vec<f64> = dump
-        .lines()
+    let times = sim_times(&recording_store(&text(&out)));
+    assert!(!times.is_empty(), "no sim_time values found in `rerun rrd print -vvv`");
+    (times.iter().copied().fold(f64::INFINITY, f64::min), times.iter().copied().fold(f64::NEG_INFINITY, f64::max))
+}
+
+/// Every `sim_time` cell of the rows of a `rerun rrd print -vvv` dump (or of a part of it), s.
+fn sim_times(dump: &str) -> Vec<f64> {
+    dump.lines()
         .filter(|l| l.contains("row_"))
         .flat_map(|l| {
             l.split('┆').filter_map(|c| iso_duration_s(c.trim_matches(|ch: char| ch.is_whitespace() || ch == '│')))
         })
-        .collect();
-    assert!(!times.is_empty(), "no sim_time values found in `rerun rrd print -vvv`");
-    (times.iter().copied().fold(f64::INFINITY, f64::min), times.iter().copied().fold(f64::NEG_INFINITY, f64::max))
+        .collect()
+}
+
+/// The chunks of a `rerun rrd print` dump as (entity path, chunk text).
+fn chunks(dump: &str) -> Vec<(String, &str)> {
+    dump.split("\nChunk(")
+        .skip(1)
+        .filter_map(|chunk| {
+            let header = chunk.lines().next()?;
+            Some((header.split(" - ").nth(1)?.trim().to_string(), chunk))
+        })
+        .collect()
 }
 
 #[test]
@@ -332,9 +349,19 @@ fn thesis_plan_recording_stays_small() {
 
 // --- The simulation recording -------------------------------------------------
 
+/// The thesis set shortened to `steps` steps on the idealised servo
+/// (`scenarios/thesis-walk-ideal-servo.toml`), which walks: on the default
+/// DX-117 model the thesis walk falls in its first weight shift (see
+/// `scenarios/thesis-walk.toml`), and these tests want a whole walk with its hold.
+fn sim_scenario(steps: i64) -> Scenario {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/thesis-walk-ideal-servo.toml");
+    Scenario::load(&path, &GaitToml { steps: Some(steps), ..Default::default() })
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
 /// The scenario of `steps` steps planned and simulated, recorded to `name`.
 fn write_sim(name: &str, steps: i64) -> (Robot, Plan, SimRun, RecordingSummary) {
-    let sc = scenario(steps);
+    let sc = sim_scenario(steps);
     let (plan, run) = biped::runner::run_scenario(&sc).expect("the thesis set simulates");
     let robot = Robot::thesis();
     let path = out_path(name);
@@ -366,19 +393,26 @@ fn one_step_simulation_verifies_and_holds_robot_contacts_cogs_polygons_and_serie
             "/world/sim/contacts/right/cop",
             "/world/sim/contacts/right/force",
             "/world/sim/cop",
+            "/world/sim/cop/ring",
             "/world/sim/cog",
+            "/world/sim/cog/ring",
+            "/world/sim/capture_point",
+            "/world/plan/zmp",
+            "/world/plan/zmp_path",
             "/world/plan/cog",
             "/world/plan/com",
             "/world/sim/polygon",
             "/world/plan/polygon",
             "/world/sim/foot_paths/left",
             "/world/plan/foot_paths/right",
-            "/plots/stability/stable_x/sim",
-            "/plots/stability/stable_y/plan",
+            "/plots/stable_x/sim",
+            "/plots/stable_y/plan",
+            "/plots/stable_y/edge",
             "/plots/margin_mm/sim",
             "/plots/margin_mm/plan",
             "/plots/torso_deg/roll/sim",
-            "/plots/torso_deg/pitch/plan",
+            "/plots/torso_deg/pitch/sim",
+            "/plots/torso_deg/upright/plan",
             "/plots/slip_mm/left/sim",
             "/plots/slip_mm/right/sim",
             "/plots/normal_force_n/left/sim",
@@ -386,10 +420,13 @@ fn one_step_simulation_verifies_and_holds_robot_contacts_cogs_polygons_and_serie
             "/plots/joints_deg/left/l_knee/plan",
             "/plots/tracking_error_deg/right/r_hip_pitch/sim",
             "/plots/torque_nm/left/l_ankle_roll/sim",
-            "/plots/states/plan/support",
-            "/plots/states/sim/contact",
-            "/plots/states/sim/phase",
-            "/plots/states/sim/verdict",
+            "/plots/zmp/gap_mm/plan",
+            "/plots/zmp/error_mm/sim",
+            "/plots/zmp/capture_margin_mm/sim",
+            "/lanes/planned_support",
+            "/lanes/feet_on_ground",
+            "/lanes/phase",
+            "/lanes/sim_vs_plan",
             "/events/sim",
             "/info/scenario",
         ]
@@ -417,7 +454,7 @@ fn one_step_simulation_verifies_and_holds_robot_contacts_cogs_polygons_and_serie
 
 #[test]
 fn sim_robot_is_posed_where_the_physics_has_its_feet_and_the_ghost_where_the_sim_predicts() {
-    let sc = scenario(1);
+    let sc = sim_scenario(1);
     let (plan, run) = biped::runner::run_scenario(&sc).expect("simulates");
     let robot = Robot::thesis();
     // The drawn robot: FK from the recorded torso pose and joint angles must put
@@ -457,6 +494,67 @@ fn the_same_walk_recorded_twice_compares_equal() {
     verify(cli, &b.path);
     let out = rerun(cli, &["rrd", "compare", "--unordered", a.path.to_str().unwrap(), b.path.to_str().unwrap()]);
     assert!(out.status.success(), "the same walk recorded twice differs:\n{}", text(&out));
+}
+
+/// The `[lo, hi]` of a `ScalarAxis:range` cell (`[[-1.6, 1.6]]`) in a chunk's text.
+fn scalar_axis_range(chunk: &str) -> Option<(f64, f64)> {
+    let row = chunk.lines().find(|l| l.contains("row_"))?;
+    let inner = &row[row.find("[[")? + 2..];
+    let inner = &inner[..inner.find("]]")?];
+    let (lo, hi) = inner.split_once(',')?;
+    Some((lo.trim().parse().ok()?, hi.trim().parse().ok()?))
+}
+
+#[test]
+fn the_layout_in_the_file_sets_the_camera_the_stability_range_and_the_legends() {
+    let Some(cli) = rerun_cli() else { return };
+    for (name, path) in [("plan", write("layout_plan.rrd", 1).1.path), ("sim", write_sim("layout_sim.rrd", 1).3.path)] {
+        let out = rerun(cli, &["rrd", "print", "-vvv", path.to_str().unwrap()]);
+        assert!(out.status.success(), "`rerun rrd print -vvv` failed:\n{}", text(&out));
+        let dump = text(&out);
+        let all = chunks(&dump);
+        let props = |what: &str| -> Vec<&str> {
+            all.iter().filter(|(p, _)| p.starts_with("/view/") && p.ends_with(what)).map(|(_, c)| *c).collect()
+        };
+        // One 3D view, opened by its eye (position and look target), without the viewer's own grid.
+        let eyes = props("/EyeControls3D");
+        assert_eq!(eyes.len(), 1, "{name}: one 3D camera expected, found {}", eyes.len());
+        assert!(eyes[0].contains("EyeControls3D:position") && eyes[0].contains("EyeControls3D:look_target"));
+        assert_eq!(props("/LineGrid3D").len(), 1, "{name}: the viewer's grid setting is missing");
+        // stable_x and stable_y: a fixed range that shows the ±1 band (the polygon's edge) with room,
+        // whatever an outlier does (the thesis walk's simulated stable_y reaches -5).
+        let axes = props("/ScalarAxis");
+        assert_eq!(axes.len(), 2, "{name}: stable_x and stable_y views with a range expected");
+        for chunk in axes {
+            let (lo, hi) = scalar_axis_range(chunk).unwrap_or_else(|| panic!("{name}: no range in\n{chunk}"));
+            assert!(lo < -1.0 && hi > 1.0 && hi - lo <= 4.0, "{name}: stability range {lo}..{hi} hides the ±1 band");
+        }
+        assert!(props("/PlotLegend").len() >= 3, "{name}: the series views place their legends");
+    }
+}
+
+#[test]
+fn the_ghost_is_drawn_from_t0_only_and_the_robot_from_the_start() {
+    let Some(cli) = rerun_cli() else { return };
+    let (_, _, run, s) = write_sim("ghost.rrd", 1);
+    let out = rerun(cli, &["rrd", "print", "-vvv", s.path.to_str().unwrap()]);
+    assert!(out.status.success(), "`rerun rrd print -vvv` failed:\n{}", text(&out));
+    let dump = text(&out);
+    let all = chunks(&dump);
+    let ghost: Vec<&(String, &str)> = all.iter().filter(|(p, _)| p.starts_with("/world/plan/robot/")).collect();
+    assert!(ghost.iter().any(|(p, _)| p.ends_with("/boxes")), "no ghost geometry in the recording");
+    for (path, chunk) in &ghost {
+        // A static chunk has no time column: it would be drawn (unposed) in the settle too.
+        assert!(chunk.contains("index_name: sim_time"), "{path} is static: drawn before t = 0");
+        let t0 = sim_times(chunk).into_iter().fold(f64::INFINITY, f64::min);
+        assert!(t0 >= -1e-9, "{path} is drawn from t = {t0} s, before the plan starts at 0");
+    }
+    // The simulated robot is there from the settle's first sample.
+    let settle_start = run.samples[0].t_s;
+    assert!(settle_start < 0.0, "the run has a settle");
+    let torso = all.iter().find(|(p, _)| p == "/world/sim/robot/torso").expect("the simulated torso's pose");
+    let t0 = sim_times(torso.1).into_iter().fold(f64::INFINITY, f64::min);
+    assert!((t0 - settle_start).abs() < 1e-6, "the simulated robot starts at {t0} s, the run at {settle_start} s");
 }
 
 // --- The `biped` binary's --rrd and --spawn -----------------------------------
@@ -513,17 +611,30 @@ fn simulate_reports_the_same_walk_with_and_without_rrd() {
 }
 
 #[test]
-fn rrd_into_a_missing_folder_is_a_bad_input_error_naming_it() {
+fn rrd_into_a_missing_folder_creates_it_and_one_that_cannot_be_made_is_an_error_naming_it() {
     let out_dir = fresh_dir("missing_folder");
-    let bad = out_dir.join("no/such/folder/walk.rrd");
+    for cmd in ["simulate", "plan"] {
+        let made = out_dir.join(cmd).join("new/folder/walk.rrd");
+        let out =
+            biped(&[cmd, "--steps", "1", "--out", out_dir.to_str().unwrap(), "--rrd", made.to_str().unwrap()], &[]);
+        assert_eq!(out.status.code(), Some(0), "biped {cmd} --rrd into a missing folder:\n{}", text(&out));
+        assert!(made.is_file(), "{cmd}: {} not written", made.display());
+    }
+    // A folder under a file cannot be made (I/O failure, exit 6), checked before the work.
+    let blocked_out = fresh_dir("blocked_folder");
+    let file = blocked_out.join("a_file");
+    std::fs::write(&file, b"").unwrap();
+    let bad = file.join("walk.rrd");
     for cmd in ["simulate", "plan"] {
         let out =
-            biped(&[cmd, "--steps", "1", "--out", out_dir.to_str().unwrap(), "--rrd", bad.to_str().unwrap()], &[]);
+            biped(&[cmd, "--steps", "1", "--out", blocked_out.to_str().unwrap(), "--rrd", bad.to_str().unwrap()], &[]);
         let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "biped {cmd} --rrd into a missing folder:\n{}", text(&out));
-        assert!(err.contains(bad.to_str().unwrap()) && err.contains("does not exist"), "{cmd}: {err}");
-        // Checked before the work: nothing was written.
-        assert!(!out_dir.join("report.json").exists() && !out_dir.join("plan.csv").exists(), "{cmd} ran anyway");
+        assert_eq!(out.status.code(), Some(6), "biped {cmd} --rrd under a file:\n{}", text(&out));
+        assert!(err.contains(bad.to_str().unwrap()) && err.contains("cannot create the folder"), "{cmd}: {err}");
+        assert!(
+            !blocked_out.join("report.json").exists() && !blocked_out.join("plan.csv").exists(),
+            "{cmd} ran anyway"
+        );
     }
 }
 
