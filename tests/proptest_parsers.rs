@@ -537,3 +537,95 @@ fn damaged_rows_are_refused_with_file_and_line() {
         },
     );
 }
+
+// ---------------------------------------------------------------- the command line
+
+/// Hostile command lines for the quick commands (`fk`, `ik`, `plan --no-plots`,
+/// `model`): numbers of every kind in every flag. The property: the program exits
+/// with a code of the README's table (0, 2 or 3 here), never 101 (a panic), and a
+/// refusal (2) says why on stderr. Each input is a process, so this property tries
+/// a quarter of `BIPED_FUZZ_CASES`.
+#[test]
+fn hostile_command_lines() {
+    let out = scratch("cli");
+    let angles = || prop::collection::vec(number(), 0..8).prop_map(|v| v.join(","));
+    let gait_flag = (
+        prop::sample::select(vec![
+            "--step-height-mm",
+            "--step-length-mm",
+            "--lateral-shift-mm",
+            "--lowering-mm",
+            "--step-duration-s",
+            "--steps",
+            "--dt-ms",
+            "--interp",
+            "--knee",
+        ]),
+        prop_oneof![number(), Just("bspline".to_string()), Just("forward".to_string()), "[a-z]{0,6}"],
+    );
+    let line = prop_oneof![
+        (prop_oneof![Just("left"), Just("right"), Just("up")], angles()).prop_map(|(leg, q)| vec![
+            "fk".to_string(),
+            "--leg".into(),
+            leg.into(),
+            "--deg".into(),
+            q
+        ]),
+        (angles(), prop::option::of(angles()), prop_oneof![Just("backward"), Just("forward"), Just("x")]).prop_map(
+            |(t, seed, knee)| {
+                let mut v = vec![
+                    "ik".into(),
+                    "--leg".into(),
+                    "left".into(),
+                    "--target".into(),
+                    t,
+                    "--knee".into(),
+                    knee.into(),
+                ];
+                if let Some(s) = seed {
+                    v.extend(["--seed-deg".into(), s]);
+                }
+                v
+            }
+        ),
+        prop::collection::vec(gait_flag, 0..4).prop_map(|flags| {
+            let mut v = vec!["plan".to_string(), "--no-plots".into()];
+            for (f, x) in flags {
+                // Keep each plan quick: at most 20 000 samples (1 ms over 20 s).
+                let x = if f == "--dt-ms" {
+                    x.parse::<f64>().map_or(x.clone(), |d| d.abs().max(1.0).to_string())
+                } else {
+                    x
+                };
+                let x = if f == "--steps" || f == "--step-duration-s" {
+                    x.parse::<f64>().map_or(x.clone(), |d| d.clamp(-5.0, 5.0).to_string())
+                } else {
+                    x
+                };
+                v.extend([f.to_string(), x]);
+            }
+            v
+        }),
+    ];
+    let n = (cases() / 4).max(8);
+    let mut runner = TestRunner::new(Config { cases: n, failure_persistence: None, ..Config::default() });
+    let result = runner.run(&line, |args| {
+        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_biped"));
+        c.args(&args);
+        if args[0] == "plan" {
+            c.args(["--out", out.to_str().unwrap()]);
+        }
+        let o = c.output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        match o.status.code() {
+            Some(0 | 3) => {}
+            Some(2) => prop_assert!(err.contains("error"), "{args:?}: exit 2 without a reason: {err}"),
+            other => prop_assert!(false, "{args:?}: exit {other:?}: {err}"),
+        }
+        Ok(())
+    });
+    if let Err(e) = result {
+        panic!("command lines: {e}");
+    }
+    println!("command lines (fk, ik, plan): {n} inputs, 0 panics");
+}
