@@ -36,9 +36,10 @@ fn without_timing(mut v: Value) -> Value {
     v
 }
 
-/// A short walk (2 steps of 1 s, short settle and hold): seconds to simulate.
-fn short() -> [&'static str; 4] {
-    ["--steps", "2", "--step-duration-s", "2"]
+/// A short walk (2 steps of 2 s) on the idealised servo, which walks them (the
+/// default DX-117 model falls on this gait: scenarios/thesis-walk.toml).
+fn short() -> [&'static str; 6] {
+    ["--steps", "2", "--step-duration-s", "2", "--servo", "ideal"]
 }
 
 #[test]
@@ -120,8 +121,12 @@ fn no_arguments_simulates_the_thesis_walk_and_prints_the_summary() {
 fn a_failed_expectation_is_exit_code_4() {
     let d = dir("expect");
     let scenario = d.join("wrong.toml");
-    // Two slow steps do not fall: expecting a fall must fail.
-    std::fs::write(&scenario, "name = \"wrong\"\n[gait]\nsteps = 2\n[expect]\nfell = true\n").unwrap();
+    // Two slow steps on the ideal servo do not fall: expecting a fall must fail.
+    std::fs::write(
+        &scenario,
+        "name = \"wrong\"\n[gait]\nsteps = 2\n[servo]\nmodel = \"ideal\"\n[expect]\nfell = true\n",
+    )
+    .unwrap();
     let o = biped(&["simulate", scenario.to_str().unwrap(), "--out", d.join("out").to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(4), "{}", text(&o));
     assert!(String::from_utf8_lossy(&o.stdout).contains("FAIL"), "{}", text(&o));
