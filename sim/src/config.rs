@@ -12,8 +12,11 @@ use crate::{BlowUpLimits, DX117_STALL_TORQUE_NM, GroundRegion, SimError};
 /// 3.6 N m / 0.0102 rad = 352 N m/rad. See the crate docs.
 pub const DEFAULT_KP_NM_PER_RAD: f64 = 352.0;
 
-/// Default servo damping (N m s/rad): the DX-117's back-EMF damping, stall
-/// torque over no-load speed, 3.6 N m / (60 deg per 0.1 s = 10.5 rad/s) = 0.34.
+/// Default damping of the idealised PD servo (N m s/rad): an early estimate of
+/// the DX-117's back-EMF damping, 3.6 N m over "60 deg per 0.1 s" (10.5 rad/s) =
+/// 0.34, kept so the ideal servo behaves as before. The DX-117 model uses the
+/// datasheet's 3.7 N m and 85 rpm (8.90 rad/s) at 18.5 V: 0.416 N m s/rad
+/// ([`crate::servo::Dx117::back_emf_nm_s_per_rad`]).
 pub const DEFAULT_KD_NM_S_PER_RAD: f64 = 0.34;
 
 /// Gains of the joint servos (the same for all twelve).
