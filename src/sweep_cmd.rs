@@ -183,7 +183,9 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
         let values: Vec<String> =
             grid.axes.iter().zip(grid.variant(i)).map(|(a, v)| format!("{}={v}", a.key)).collect();
         let origin = format!("--grid variant {i} ({})", values.join(", "));
-        Scenario::resolve(grid.apply(&toml, i), &origin, dir.as_deref())?;
+        let variant = Scenario::resolve(grid.apply(&toml, i), &origin, dir.as_deref())?;
+        // A walk that would be simulated for ever is bad input too (as in `simulate`).
+        crate::sim_cmd::check_walk_duration(&variant)?;
     }
     let robot = robot_for(&Scenario::resolve(toml.clone(), &source, dir.as_deref())?)?;
     let spec = SweepSpec { base_source: source.clone(), base_toml: text, grid };

@@ -492,4 +492,11 @@ fn an_endless_walk_is_refused_not_run() {
     child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
     assert_eq!(status.code(), Some(2), "{err}");
     assert!(err.contains("4000000 s") && err.contains("at most 3600 s"), "{err}");
+    // A sweep variant too, before any work (nothing is written).
+    let sweep_out = tmp("endless-sweep");
+    let o =
+        biped(&["sweep", "--grid", "step_duration_s=1,1000000", "--no-plots", "--out", sweep_out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("variant 1 (step_duration_s=1000000)"), "{}", text(&o));
+    assert!(!sweep_out.join("rows.csv").exists());
 }
