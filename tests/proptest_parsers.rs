@@ -1,7 +1,10 @@
 //! Property tests of every parser (issue 11), on stable Rust with proptest: scenario
 //! TOML, sweep files, `--grid` and `--shard` strings, URDF files (mutations of
 //! `assets/fellmann_biped.urdf`: deleted elements, swapped attributes, NaN, huge and
-//! negative numbers, non-UTF-8 bytes) and `rows.csv` on resume and merge.
+//! negative numbers, non-UTF-8 bytes), `rows.csv` on resume and merge, and hostile
+//! command lines of the quick commands (`fk`, `ik`, `plan`) run as processes. The
+//! servo-stream parser (`--servo-stream`) is not covered yet: it was written while
+//! this file was.
 //!
 //! The property, for every input: no panic, and either a value or an error whose
 //! message names the file (or the argument) it is about. Where an error carries a
