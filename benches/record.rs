@@ -1,8 +1,10 @@
 //! The cost of a Rerun recording of the thesis walk:
 //! `cargo bench -p biped --bench record` (bench profile = release).
 //!
-//! Two criterion benchmarks on the thesis walk (`scenarios/thesis-walk.toml`:
-//! 1 s settle, 8 s walk, 0.5 s hold at 1 ms): `walk` plans and simulates it;
+//! Two criterion benchmarks on the thesis walk on the idealised servo
+//! (`scenarios/thesis-walk-ideal-servo.toml`: 1 s settle, 8 s walk, 0.5 s hold
+//! at 1 ms; on the default DX-117 model the thesis walk falls at 0.89 s, and a
+//! recording of a whole walk is what this measures): `walk` plans and simulates it;
 //! `record_sim` writes the recording of one such run into a file under the target
 //! folder. Recording costs `(walk + record_sim) / walk` of a run without it (goal:
 //! under 2x); the file size per simulated second is printed after the benchmarks.
@@ -18,8 +20,8 @@ use std::time::Duration;
 
 fn record(c: &mut Criterion) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let scenario = Scenario::load(&root.join("scenarios/thesis-walk.toml"), &GaitToml::default())
-        .unwrap_or_else(|e| panic!("the thesis walk scenario: {e}"));
+    let scenario = Scenario::load(&root.join("scenarios/thesis-walk-ideal-servo.toml"), &GaitToml::default())
+        .unwrap_or_else(|e| panic!("the ideal-servo thesis walk scenario: {e}"));
     let robot = robot_for(&scenario).expect("the built-in robot");
     let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("bench_record.rrd");
     let (plan, run) = run_scenario(&scenario).expect("the thesis walk runs");
