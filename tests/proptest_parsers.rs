@@ -2,9 +2,8 @@
 //! TOML, sweep files, `--grid` and `--shard` strings, URDF files (mutations of
 //! `assets/fellmann_biped.urdf`: deleted elements, swapped attributes, NaN, huge and
 //! negative numbers, non-UTF-8 bytes), `rows.csv` on resume and merge, and hostile
-//! command lines of the quick commands (`fk`, `ik`, `plan`) run as processes. The
-//! servo-stream parser (`--servo-stream`) is not covered yet: it was written while
-//! this file was.
+//! command lines of the quick commands (`fk`, `ik`, `plan`) run as processes, and
+//! `--servo-stream` files (damaged exports).
 //!
 //! The property, for every input: no panic, and either a value or an error whose
 //! message names the file (or the argument) it is about. Where an error carries a
@@ -631,4 +630,33 @@ fn hostile_command_lines() {
         panic!("command lines: {e}");
     }
     println!("command lines (fk, ik, plan): {n} inputs, 0 panics");
+}
+
+// ---------------------------------------------------------------- servo streams
+
+/// `--servo-stream` files: the stream `--export-servo` writes for the thesis plan
+/// (two steps), damaged byte by byte. The property: no panic; a refusal names the
+/// file and a line.
+#[test]
+fn servo_streams_damaged_byte_by_byte() {
+    use biped_sim::servo::stream::ServoStream;
+    let d = scratch("servo-stream");
+    let robot = Robot::thesis();
+    let mut cfg = biped_gait::PlanConfig::thesis();
+    cfg.params.steps = 2;
+    let plan = biped_gait::plan(&robot, &cfg).unwrap();
+    let ids: [u8; 12] = std::array::from_fn(|i| i as u8 + 1);
+    let good = d.join("good.csv");
+    ServoStream::from_plan(&plan, None).unwrap().write_csv(&robot, &ids, &good).unwrap();
+    let text: &'static str = Box::leak(std::fs::read_to_string(&good).unwrap().into_boxed_str());
+    ServoStream::read_csv(&good, &ids).expect("the exported stream reads back");
+    campaign("servo streams (damaged exports)", damaged(text), move |b| {
+        let p = d.join("stream.csv");
+        std::fs::write(&p, &b).unwrap();
+        if let Err(e) = ServoStream::read_csv(&p, &ids) {
+            let msg = e.to_string();
+            prop_assert!(msg.contains(&p.display().to_string()) && msg.contains("line"), "{msg}");
+        }
+        Ok(())
+    });
 }
