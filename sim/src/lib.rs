@@ -256,7 +256,8 @@
 //!   (a limit cycle of the quantised dead-band controller; the same at
 //!   dt 0.25-1 ms and 4-20 PGS iterations, so not numerical).
 //! * Backlash is a second hinge per joint (24 joint DOFs instead of 12): the
-//!   run costs about 2.5x more (README, *Speed*).
+//!   run costs 2.6x more (README, *Benchmarks*; without backlash the DX-117
+//!   model costs the same as the ideal servo).
 //! * The ideal PD servo: no backlash, no gear friction, no rotor inertia, no
 //!   speed limit, no dead band, no quantisation, no latency, and a velocity
 //!   feed-forward the real DX-117 does not take.
