@@ -149,7 +149,7 @@ fn the_report_carries_the_servo_configuration_and_per_joint_figures() {
     // sim.csv has goal, set point and actual angle per joint.
     let csv = std::fs::read_to_string(d.join("sim.csv")).unwrap();
     let header = csv.lines().next().unwrap();
-    for c in ["goal_l_knee_deg", "setpoint_l_knee_deg", "q_l_knee_deg"] {
+    for c in ["goal_l_knee_deg", "setpoint_l_knee_deg", "q_l_knee_deg", "sat_l_knee"] {
         assert!(header.split(',').any(|h| h == c), "no column {c}");
     }
 }

@@ -93,11 +93,13 @@ impl SimRun {
             h.push(format!("err_{name}_deg"));
             h.push(format!("tau_{name}_nm"));
         }
-        // The servo's side of the same joints: goal received, internal set point, actual.
+        // The servo's side of the same joints: goal received, internal set point,
+        // actual angle, drive at its limit (0/1).
         for name in &self.joint_names {
             h.push(format!("goal_{name}_deg"));
             h.push(format!("setpoint_{name}_deg"));
             h.push(format!("q_{name}_deg"));
+            h.push(format!("sat_{name}"));
         }
         h
     }
@@ -177,6 +179,7 @@ impl SimRun {
             r.push(deg(s.q_goal_rad[i]));
             r.push(deg(s.q_set_point_rad[i]));
             r.push(deg(s.q_rad[i]));
+            r.push(flag(s.servo_saturated[i]));
         }
         r
     }

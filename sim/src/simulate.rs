@@ -133,6 +133,8 @@ pub struct SimSample {
     pub q_goal_rad: Joints12,
     /// Each servo's internal set point (rad as a joint angle).
     pub q_set_point_rad: Joints12,
+    /// Each servo's drive at its limit in the step before the sample (on the torque-speed line).
+    pub servo_saturated: [bool; 12],
     /// Joint angles (rad).
     pub q_rad: Joints12,
     /// Servo torques on the joints (N m): the DX-117's motor torque, or the
@@ -963,6 +965,7 @@ fn make_sample(
         q_target_rad: *q_target,
         q_goal_rad: readout.goal_rad,
         q_set_point_rad: readout.set_point_rad,
+        servo_saturated: readout.saturated,
         q_rad: snap.q,
         torque_nm: readout.torque_nm,
     }
