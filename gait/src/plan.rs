@@ -182,7 +182,11 @@ pub struct Plan {
 /// criterion (3.24-3.29, [`IkConfig::singular_pivot_ratio`]): `Err(smallest pivot /
 /// largest)` when that ratio is below `ratio` (or not a number), or the solution is
 /// not finite. Without the check a nearly singular J gives huge, meaningless speeds.
-fn joint_velocities(jac: &biped_model::Jacobian, twist: &nalgebra::Vector6<f64>, ratio: f64) -> Result<LegJoints, f64> {
+fn joint_velocities(
+    jac: &biped_model::Jacobian,
+    twist: &nalgebra::Vector6<f64>,
+    ratio: f64,
+) -> Result<(LegJoints, crate::zmp::JacobianLu), f64> {
     let lu = jac.lu();
     let pivots = lu.u().diagonal().abs();
     let (lo, hi) = (pivots.min(), pivots.max());
@@ -190,7 +194,8 @@ fn joint_velocities(jac: &biped_model::Jacobian, twist: &nalgebra::Vector6<f64>,
     if pivot_ratio.is_nan() || pivot_ratio <= ratio {
         return Err(pivot_ratio);
     }
-    lu.solve(twist).filter(|qd| qd.iter().all(|v| v.is_finite())).ok_or(pivot_ratio)
+    // The factors are kept for the joint accelerations of the planned ZMP.
+    lu.solve(twist).filter(|qd| qd.iter().all(|v| v.is_finite())).map(|qd| (qd, lu)).ok_or(pivot_ratio)
 }
 
 fn side_index(side: Side) -> usize {
@@ -289,6 +294,7 @@ pub fn plan(robot: &Robot, cfg: &PlanConfig) -> Result<Plan, GaitError> {
         let support = support_points.support_at(t_s);
         let mut legs = [None, None];
         let mut frames = [None, None];
+        let mut lus = [None, None];
         for side in Side::BOTH {
             let s = side_index(side);
             let leg = robot.leg(side);
@@ -348,7 +354,10 @@ pub fn plan(robot: &Robot, cfg: &PlanConfig) -> Result<Plan, GaitError> {
                 let jac = leg.jacobian_from_frames(&f);
                 let twist = nalgebra::Vector6::new(v.x, v.y, v.z, 0.0, 0.0, 0.0);
                 match joint_velocities(&jac, &twist, ik.singular_pivot_ratio) {
-                    Ok(qd) => Some(qd),
+                    Ok((qd, lu)) => {
+                        lus[s] = Some(lu);
+                        Some(qd)
+                    }
                     Err(pivot_ratio) => {
                         // As for the IK (3.24-3.29): a singular Jacobian has no solution here.
                         if ik_ok {
@@ -398,7 +407,8 @@ pub fn plan(robot: &Robot, cfg: &PlanConfig) -> Result<Plan, GaitError> {
         let zmp = feet.acc.as_ref().map(|a| {
             let planted = crate::zmp::planted_of(support, samples.last().map(|p: &Sample| p.support));
             let cog = Point2::new(com_in_ukks.x, com_in_ukks.y);
-            crate::zmp::zmp_at(robot, &[fl, fr], [&ll, &lr], [a[0][i], a[1][i]], planted, &polygon_in_ukks, cog)
+            let lus = [lus[0].as_ref(), lus[1].as_ref()];
+            crate::zmp::zmp_at(robot, &[fl, fr], lus, [&ll, &lr], [a[0][i], a[1][i]], planted, &polygon_in_ukks, cog)
         });
         samples.push(Sample { t_s, support, legs: [ll, lr], com_in_ukks, polygon_in_ukks, stability, zmp });
     }
@@ -426,7 +436,7 @@ mod joint_velocity_tests {
         let mut jac = leg.jacobian(&q);
         let twist = nalgebra::Vector6::new(0.01, 0.0, 0.01, 0.0, 0.0, 0.0);
         // The regular pose: solved, and J qd reproduces the twist.
-        let qd = joint_velocities(&jac, &twist, IkConfig::default().singular_pivot_ratio).unwrap();
+        let qd = joint_velocities(&jac, &twist, IkConfig::default().singular_pivot_ratio).unwrap().0;
         assert!((jac * qd - twist).norm() < 1e-12);
         // Column 4 (ankle pitch) made a hair away from column 3 (knee): rank 5 up to 1e-13.
         let knee = jac.column(3).into_owned();

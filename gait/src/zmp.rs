@@ -255,9 +255,22 @@ pub fn joint_accelerations(leg: &Leg, q: &LegJoints, qd: &LegJoints, acc: &Vecto
 }
 
 fn joint_accelerations_from_frames(leg: &Leg, f: &LegFrames, qd: &LegJoints, acc: &Vector3<f64>) -> Option<LegJoints> {
+    joint_accelerations_with(leg, f, qd, acc, &leg.jacobian_from_frames(f).lu())
+}
+
+/// The LU factors of a leg's Jacobian (the plan keeps those of its velocity solve).
+pub type JacobianLu = nalgebra::linalg::LU<f64, nalgebra::U6, nalgebra::U6>;
+
+fn joint_accelerations_with(
+    leg: &Leg,
+    f: &LegFrames,
+    qd: &LegJoints,
+    acc: &Vector3<f64>,
+    lu: &JacobianLu,
+) -> Option<LegJoints> {
     let bias = leg_motion(leg, f, qd, &LegJoints::zeros()).foot_acc;
     let target = Vector6::new(acc.x, acc.y, acc.z, 0.0, 0.0, 0.0) - bias;
-    leg.jacobian_from_frames(f).lu().solve(&target)
+    lu.solve(&target)
 }
 
 /// The state of the whole robot at one instant of a plan: joint angles,
@@ -363,6 +376,7 @@ pub fn planned_zmp(robot: &Robot, plan: &Plan) -> Result<Option<Vec<ZmpSample>>,
             zmp_at(
                 robot,
                 &frames,
+                [None, None],
                 [&s.legs[0], &s.legs[1]],
                 [acc[0][i], acc[1][i]],
                 planted_feet(plan, i),
@@ -376,12 +390,16 @@ pub fn planned_zmp(robot: &Robot, plan: &Plan) -> Result<Option<Vec<ZmpSample>>,
 
 /// The planned ZMP of one sample: the legs' frames and samples (joint angles
 /// and velocities), the foot targets' accelerations (BBKS), which feet are
-/// planted, the planned polygon and COG (UKKS ground plane). The plan calls
-/// this for every sample; a leg without velocities (singular Jacobian) or
-/// whose acceleration cannot be solved gets zero joint velocities or accelerations.
+/// planted, the planned polygon and COG (UKKS ground plane), and the LU
+/// factors of the legs' Jacobians where the caller has them (else they are
+/// computed). The plan calls this for every sample; a leg without velocities
+/// (singular Jacobian) or whose acceleration cannot be solved gets zero joint
+/// velocities or accelerations.
+#[allow(clippy::too_many_arguments)] // reason: one sample's state, passed once from the plan loop
 pub fn zmp_at(
     robot: &Robot,
     frames: &[LegFrames; 2],
+    lus: [Option<&JacobianLu>; 2],
     legs: [&LegSample; 2],
     foot_acc_in_bbks: [Vector3<f64>; 2],
     planted: [bool; 2],
@@ -399,7 +417,11 @@ pub fn zmp_at(
         let f = &frames[k];
         q[k] = legs[k].q;
         qd[k] = legs[k].qd.unwrap_or_else(LegJoints::zeros);
-        qdd[k] = joint_accelerations_from_frames(leg, f, &qd[k], &foot_acc_in_bbks[k]).unwrap_or_else(LegJoints::zeros);
+        let solved = match lus[k] {
+            Some(lu) => joint_accelerations_with(leg, f, &qd[k], &foot_acc_in_bbks[k], lu),
+            None => joint_accelerations_from_frames(leg, f, &qd[k], &foot_acc_in_bbks[k]),
+        };
+        qdd[k] = solved.unwrap_or_else(LegJoints::zeros);
         if planted[k] {
             // A planted foot is still in the world: UKKS moves by minus its motion.
             torso_acc -= foot_acc_in_bbks[k] / count;
