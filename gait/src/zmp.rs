@@ -300,9 +300,18 @@ pub fn body_motions(robot: &Robot, m: &RobotMotion) -> Vec<BodyMotion> {
 
 /// [`body_motions`] with the legs' frames at `m.q` already computed.
 fn body_motions_from_frames(robot: &Robot, m: &RobotMotion, frames: &[LegFrames; 2]) -> Vec<BodyMotion> {
+    let mut out = Vec::with_capacity(MAX_BODIES);
+    for_each_body(robot, m, frames, |b| out.push(b));
+    out
+}
+
+/// Torso, 6 links and a sole per leg.
+const MAX_BODIES: usize = 15;
+
+/// Calls `f` with every body's motion (no allocation: the plan's hot path).
+fn for_each_body(robot: &Robot, m: &RobotMotion, frames: &[LegFrames; 2], mut f: impl FnMut(BodyMotion)) {
     let lift = |p: Point3<f64>| Point3::new(p.x, p.y, p.z - m.ground_z_in_ukks);
-    let mut out = Vec::with_capacity(15);
-    out.push(BodyMotion {
+    f(BodyMotion {
         mass_kg: robot.torso.mass,
         com: lift(robot.torso.com),
         com_acc: m.torso_acc_in_world,
@@ -314,28 +323,28 @@ fn body_motions_from_frames(robot: &Robot, m: &RobotMotion, frames: &[LegFrames;
             Side::Right => 1,
         };
         let leg = robot.leg(side);
-        let f = &frames[s];
-        let motion = leg_motion(leg, f, &m.qd[s], &m.qdd[s]);
+        let fr = &frames[s];
+        let motion = leg_motion(leg, fr, &m.qd[s], &m.qdd[s]);
         for (k, l) in motion.links.iter().enumerate() {
             let (link, rot) = if k < 6 {
-                (&leg.links[k], f.bbks_from_joint[k].rotation)
+                (&leg.links[k], fr.bbks_from_joint[k].rotation)
             } else {
-                (&leg.sole, f.bbks_from_foot.rotation)
+                (&leg.sole, fr.bbks_from_foot.rotation)
             };
             if link.mass <= 0.0 {
                 continue;
             }
             // In the link's axes: Ldot = R (I alpha_l + omega_l x I omega_l).
-            let (omega_l, alpha_l) = (rot.inverse_transform_vector(&l.omega), rot.inverse_transform_vector(&l.alpha));
-            out.push(BodyMotion {
+            let r = rot.to_rotation_matrix();
+            let (omega_l, alpha_l) = (r.transpose() * l.omega, r.transpose() * l.alpha);
+            f(BodyMotion {
                 mass_kg: link.mass,
                 com: lift(leg.ukks_from_bbks * l.com),
                 com_acc: l.acc + m.torso_acc_in_world,
-                angular_momentum_rate: rot * angular_momentum_rate(&link.inertia, &omega_l, &alpha_l),
+                angular_momentum_rate: r * angular_momentum_rate(&link.inertia, &omega_l, &alpha_l),
             });
         }
     }
-    out
 }
 
 /// The planned ZMP of every sample of `plan` (module docs), or `None` when
@@ -465,11 +474,22 @@ fn zmp_sample_from_frames(
     cog_in_ukks: Point2<f64>,
     g: f64,
 ) -> ZmpSample {
-    let bodies = body_motions_from_frames(robot, motion, frames);
+    let mut buf = [BodyMotion {
+        mass_kg: 0.0,
+        com: Point3::origin(),
+        com_acc: Vector3::zeros(),
+        angular_momentum_rate: Vector3::zeros(),
+    }; MAX_BODIES];
+    let mut n = 0;
+    for_each_body(robot, motion, frames, |b| {
+        buf[n] = b;
+        n += 1;
+    });
+    let bodies = &buf[..n];
     let mass: f64 = bodies.iter().map(|b| b.mass_kg).sum();
     let com = Point3::from(bodies.iter().map(|b| b.com.coords * b.mass_kg).sum::<Vector3<f64>>() / mass);
     let com_acc = bodies.iter().map(|b| b.com_acc * b.mass_kg).sum::<Vector3<f64>>() / mass;
-    let zmp = multibody_zmp(&bodies, g).unwrap_or(Point2::new(f64::NAN, f64::NAN));
+    let zmp = multibody_zmp(bodies, g).unwrap_or(Point2::new(f64::NAN, f64::NAN));
     let cart = cart_table_zmp(&com, &com_acc, g);
     ZmpSample {
         zmp_in_ukks: zmp,
