@@ -393,7 +393,6 @@ fn one_step_simulation_verifies_and_holds_robot_contacts_cogs_polygons_and_serie
             "/world/sim/contacts/right/cop",
             "/world/sim/contacts/right/force",
             "/world/sim/cop",
-            "/world/sim/cop/ring",
             "/world/sim/cog",
             "/world/sim/cog/ring",
             "/world/sim/capture_point",

@@ -34,8 +34,8 @@ pub fn legend_md(sim: bool) -> String {
         );
         let _ = writeln!(
             md,
-            "* **Magenta**: the centre of pressure of each loaded foot (small ball) and of both feet (ball \
-             and ring); the magenta arrow up from a foot's centre of pressure is its normal force \
+            "* **Magenta**: the centre of pressure of each loaded foot (small ball) and of both feet (larger \
+             ball); the magenta arrow up from a foot's centre of pressure is its normal force \
              ({:.0} mm per N).",
             FORCE_ARROW_M_PER_N * 1e3
         );

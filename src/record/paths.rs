@@ -6,7 +6,7 @@
 //! | `world/ground`, `world/ground/grid`, `world/axes` | ground box, 50 mm grid, world axes (at the ground's front-left corner) | static |
 //! | `world/{layer}/robot/{link}` | `Transform3D` world_from_link | per sample |
 //! | `world/{layer}/robot/{link}/boxes` (`cylinders`, `spheres`) | the link's URDF visuals, in the link frame | static (the simulation's ghost: from t = 0) |
-//! | `world/{layer}/cog`, `world/{layer}/cog/ring` | COG on the ground: a ball and a ring around it | per sample |
+//! | `world/{layer}/cog`, `world/{layer}/cog/ring` | COG on the ground: a ball, and a ring around it (its geometry once, from the layer's first sample, then a `Transform3D`) | per sample |
 //! | `world/{layer}/com` | COM (3D) | per sample |
 //! | `world/{layer}/polygon` | support polygon (closed line strip) | per sample |
 //! | `world/{layer}/foot_paths/{left,right}` | foot paths | static |
@@ -24,7 +24,7 @@
 //! | path | what | when |
 //! |---|---|---|
 //! | `world/sim/contacts/{left,right}/points` | the foot's ground contact points | per sample |
-//! | `world/sim/contacts/{left,right}/cop`, `world/sim/cop`, `world/sim/cop/ring` | centre of pressure per foot, of both (a ball and a ring) | per sample |
+//! | `world/sim/contacts/{left,right}/cop`, `world/sim/cop` | centre of pressure per foot, of both feet | per sample |
 //! | `world/sim/contacts/{left,right}/force` | normal force, a vertical arrow from the foot's CoP ([`super::FORCE_ARROW_M_PER_N`]) | per sample |
 //! | `plots/torso_deg/{roll,pitch}/{layer}` | torso attitude (the plan's is 0: upright) | per sample |
 //! | `plots/slip_mm/{left,right}/sim`, `plots/normal_force_n/{left,right}/sim` | slip in the contact episode, normal force | per sample |
@@ -202,11 +202,6 @@ pub fn contact(side: Side, what: &str) -> EntityPath {
 /// `world/sim/cop`: the centre of pressure of all the feet's ground contacts.
 pub fn cop() -> EntityPath {
     join(&["world", "sim", "cop"])
-}
-
-/// `world/sim/cop/ring`: the ring around the centre of pressure of both feet.
-pub fn cop_ring() -> EntityPath {
-    join(&["world", "sim", "cop", "ring"])
 }
 
 /// `plots/torso_deg/{roll|pitch}/{layer}`.

@@ -52,6 +52,8 @@ const BATCHER: rerun::log::ChunkBatcherConfig = rerun::log::ChunkBatcherConfig {
 pub struct Recorder {
     rec: RecordingStream,
     path: PathBuf,
+    /// Whether the COG ring's geometry is logged, per layer (plan, sim).
+    pub(super) rings_drawn: std::cell::Cell<[bool; 2]>,
 }
 
 pub(super) fn f3(p: &Point3<f64>) -> [f32; 3] {
@@ -78,7 +80,7 @@ impl Recorder {
         // Wall-clock time would make every file different and says nothing about the walk.
         rec.set_log_time_enabled(false);
         layout.send(&rec)?;
-        Ok(Recorder { rec, path: path.to_path_buf() })
+        Ok(Recorder { rec, path: path.to_path_buf(), rings_drawn: std::cell::Cell::new([false; 2]) })
     }
 
     /// The underlying stream, for anything this type does not cover.
@@ -183,7 +185,7 @@ impl Recorder {
 
     /// Flushes everything and closes the file (writes its footer). Returns the file size in bytes.
     pub fn finish(self) -> Result<u64, RecordError> {
-        let Recorder { rec, path } = self;
+        let Recorder { rec, path, .. } = self;
         let err = |message: String| RecordError::Finish { path: path.display().to_string(), message };
         rec.flush_blocking().map_err(|e| err(e.to_string()))?;
         // Dropping the last handle joins the writer thread, which writes the footer.

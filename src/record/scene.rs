@@ -15,15 +15,13 @@ use super::{paths, with_alpha};
 use biped_model::Side;
 use biped_sim::SimSample;
 use nalgebra::Point3;
-use rerun::{Arrows3D, Boxes3D, EntityPath, FillMode, LineStrips3D, Points3D, ViewCoordinates};
+use rerun::{Arrows3D, Boxes3D, EntityPath, FillMode, LineStrips3D, Points3D, Transform3D, ViewCoordinates};
 
 /// Radius of a COG marker, m (readable at the default camera, ~1 m away).
 pub const COG_RADIUS_M: f32 = 0.009;
 /// Radius of the ring drawn around a COG on the ground, m: it shows around
 /// the ankle that hides the ball over a stance foot.
 pub const COG_RING_RADIUS_M: f64 = 0.025;
-/// Radius of the ring around the whole robot's centre of pressure, m.
-pub const COP_RING_RADIUS_M: f64 = 0.014;
 /// Radius of a COM marker, m.
 pub const COM_RADIUS_M: f32 = 0.007;
 /// Half-width of a support polygon's outline, m.
@@ -151,11 +149,26 @@ impl Recorder {
                 .with_labels([format!("COG ({})", layer.label())])
                 .with_show_labels(false),
         )?;
+        // The ring's geometry once, from the layer's first COG on (not static: the
+        // simulation's plan layer starts at t = 0), then only its position.
+        let slot = match layer {
+            Layer::Plan => 0,
+            Layer::Sim => 1,
+        };
+        let mut drawn = self.rings_drawn.get();
+        if !drawn[slot] {
+            self.log(
+                paths::cog_ring(layer),
+                &LineStrips3D::new([ring(0.0, 0.0, COG_RING_RADIUS_M)])
+                    .with_colors([colour])
+                    .with_radii([POLYGON_RADIUS_M * 0.8]),
+            )?;
+            drawn[slot] = true;
+            self.rings_drawn.set(drawn);
+        }
         self.log(
             paths::cog_ring(layer),
-            &LineStrips3D::new([ring(cog_in_world.x, cog_in_world.y, COG_RING_RADIUS_M)])
-                .with_colors([colour])
-                .with_radii([POLYGON_RADIUS_M * 0.8]),
+            &Transform3D::from_translation([cog_in_world.x as f32, cog_in_world.y as f32, 0.0]),
         )?;
         if let Some(com) = com_in_world {
             self.log(
@@ -217,11 +230,6 @@ impl Recorder {
                     .with_show_labels(false),
             )?;
         }
-        let rings: Vec<Vec<[f32; 3]>> = s.cop_in_world.iter().map(|p| ring(p.x, p.y, COP_RING_RADIUS_M)).collect();
-        self.log(
-            paths::cop_ring(),
-            &LineStrips3D::new(rings).with_colors([PRESSURE]).with_radii([POLYGON_RADIUS_M * 0.6]),
-        )?;
         let cop: Vec<[f32; 3]> = s.cop_in_world.iter().map(lifted).collect();
         self.log(
             paths::cop(),
