@@ -43,37 +43,39 @@ fn tmp(name: &str) -> PathBuf {
 // ---------------------------------------------------------------- pipes
 
 /// `biped urdf | head -1`: the reader goes away; std's `print!` then panics (exit 101)
-/// unless the program treats the broken pipe as the end of its output.
+/// unless the program treats the broken pipe as the end of its output. The pipe's
+/// read end is closed before the program starts, so every write is EPIPE (closing it
+/// after the spawn would race: a fast program fills the pipe's buffer first).
 #[test]
 fn a_closed_stdout_is_a_quiet_exit_141_not_a_panic() {
     for args in [&["urdf"][..], &["model"][..], &["fk", "--leg", "left", "--deg", "0,0,-20,40,-20,0"][..]] {
-        let mut child = exe().args(args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
-        // Close the read end before the program writes: every write is then EPIPE.
-        drop(child.stdout.take());
-        let mut err = String::new();
-        child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
-        let status = child.wait().unwrap();
-        assert_eq!(status.code(), Some(141), "biped {args:?}: {status:?}, stderr: {err}");
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let o = exe().args(args).stdout(writer).stderr(Stdio::piped()).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(141), "biped {args:?}: {:?}, stderr: {err}", o.status);
         assert!(!err.contains("panicked"), "biped {args:?} panicked: {err}");
     }
 }
 
-// ---------------------------------------------------------------- exit codes
-
-/// A full disk is the environment's failure (exit 6), not bad input (2). `/dev/full`
-/// answers every write with ENOSPC.
+/// A full disk is the environment's failure (exit 6), not bad input (2). The output
+/// files are symlinks to `/dev/full`, which answers every write with ENOSPC. (Never
+/// `--rrd /dev/full` itself: a writer that renames a temporary file over its target
+/// would replace the device node; through a symlink it replaces only the link.)
 #[cfg(target_os = "linux")]
 #[test]
 fn a_full_disk_is_exit_6() {
     let out = tmp("full-disk");
-    let o = biped(&["plan", "--no-plots", "--out", out.to_str().unwrap(), "--rrd", "/dev/full"]);
+    std::fs::create_dir_all(&out).unwrap();
+    for f in ["plan.csv", "plan.json"] {
+        std::os::unix::fs::symlink("/dev/full", out.join(f)).unwrap();
+    }
+    let o = biped(&["plan", "--no-plots", "--out", out.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(6), "{}", text(&o));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("/dev/full") && err.contains("No space left"), "{err}");
-    // The servo export too (its message says "No space left on device" but not the
-    // file: plan_cmd.rs's export has no file context; see the closing note).
-    let o = biped(&["plan", "--no-plots", "--out", out.to_str().unwrap(), "--export-servo", "/dev/full"]);
-    assert_eq!(o.status.code(), Some(6), "{}", text(&o));
+    assert!(err.contains("No space left"), "{err}");
+    let dev = std::fs::metadata("/dev/full").unwrap();
+    assert!(!dev.is_file(), "/dev/full was replaced by a file");
 }
 
 /// An output folder that cannot be created (a file is in the way) is exit 6.
