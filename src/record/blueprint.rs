@@ -229,6 +229,7 @@ pub fn sim_blueprint(camera: &Camera) -> Layout {
             (paths::JOINTS_DEG, "joints (deg)"),
             (paths::TRACKING_ERROR_DEG, "error (deg)"),
             (paths::TORQUE_NM, "torque (Nm)"),
+            (paths::SERVO_DEG, "servo goal / set point / angle (deg)"),
         ],
     );
     let right = Vertical::new([stability, body, legs]).with_row_shares([0.38f32, 0.27, 0.35]);

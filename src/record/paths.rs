@@ -75,6 +75,8 @@ pub const NORMAL_FORCE_N: &str = "plots/normal_force_n";
 pub const TRACKING_ERROR_DEG: &str = "plots/tracking_error_deg";
 /// Root of the per-joint motor torque series.
 pub const TORQUE_NM: &str = "plots/torque_nm";
+/// Root of the per-joint servo series: goal received, internal set point, angle.
+pub const SERVO_DEG: &str = "plots/servo_deg";
 /// The planned ZMP in the world (on the ground picture).
 pub const ZMP: &str = "world/plan/zmp";
 /// The planned ZMP's path (static).
@@ -181,6 +183,12 @@ pub fn margin_mm(layer: Layer) -> EntityPath {
 /// `plots/joints_deg/{left|right}/{joint}/{layer}`.
 pub fn joint_deg(layer: Layer, side: Side, joint: &str) -> EntityPath {
     join(&["plots", "joints_deg", side.name(), joint, layer.name()])
+}
+
+/// `plots/servo_deg/{left|right}/{joint}/{goal|set_point|angle}`: what the
+/// joint's servo holds as its goal, its internal set point, and the joint angle.
+pub fn servo_deg(side: Side, joint: &str, what: &str) -> EntityPath {
+    join(&["plots", "servo_deg", side.name(), joint, what])
 }
 
 /// `lanes/{lane}`: a state lane.

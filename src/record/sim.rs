@@ -125,6 +125,10 @@ pub fn record_sim(
                     (s.q_target_rad[i] - s.q_rad[i]).to_degrees(),
                 )?;
                 rec.log_scalar(paths::per_joint(paths::TORQUE_NM, leg.side, &j.name), s.torque_nm[i])?;
+                // The servo's side: goal received (whole units), set point, angle.
+                rec.log_scalar(paths::servo_deg(leg.side, &j.name, "goal"), s.q_goal_rad[i].to_degrees())?;
+                rec.log_scalar(paths::servo_deg(leg.side, &j.name, "set_point"), s.q_set_point_rad[i].to_degrees())?;
+                rec.log_scalar(paths::servo_deg(leg.side, &j.name, "angle"), s.q_rad[i].to_degrees())?;
             }
         }
         let contact = match (s.feet[0].contact, s.feet[1].contact) {
