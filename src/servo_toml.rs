@@ -248,7 +248,6 @@ pub struct ServoSpec {
     pub moving_speed: Option<u16>,
 }
 
-
 impl ServoToml {
     /// Values of `other` replace those of `self` where `other` has them.
     pub fn overlay(&mut self, other: &ServoToml) {
