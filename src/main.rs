@@ -42,7 +42,7 @@ const EXIT_CODES_HELP: &str = "Exit codes:\n  \
       4    simulate: an [expect] of the scenario did not hold\n  \
       5    simulate: the simulation blew up (numerical failure)\n  \
       6    I/O or environment: a file or folder the system refuses (permission, disk full, read-only),\n       \
-           an output folder locked by another sweep\n  \
+           an output folder locked by another sweep, --spawn without a Rerun viewer (after writing the file)\n  \
       130  sweep: interrupted by Ctrl-C between rows (run the same command again to resume)\n  \
       141  stdout or stderr closed by its reader (broken pipe, e.g. `biped urdf | head -1`)\n\n\
       Without a command, `biped` simulates the thesis walk (scenarios/thesis-walk.toml) and prints the summary.";

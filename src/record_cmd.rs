@@ -39,8 +39,9 @@ impl RecordArgs {
     }
 
     /// Reports a written recording (to stderr when stdout carries JSON) and
-    /// opens it in the viewer with `--spawn`. A missing viewer is a message, not
-    /// an error: the file is there to open later.
+    /// opens it in the viewer with `--spawn`. A missing viewer is an
+    /// environment failure (exit 6) reported after the file is written, so it
+    /// is there to open later.
     pub fn finish(&self, written: Result<RecordingSummary, RecordError>, json: bool) -> Result<()> {
         let s = written?;
         let line = format!(
@@ -59,7 +60,14 @@ impl RecordArgs {
         if self.spawn {
             match record::open_in_viewer(&s.path) {
                 Ok(_) => eprintln!("opened {} in the Rerun viewer", s.path.display()),
-                Err(message) => eprintln!("--spawn: {message}"),
+                // An environment failure (exit 6), after everything was written:
+                // the recording is there to open later.
+                Err(message) => {
+                    return Err(anyhow::Error::new(std::io::Error::other(format!(
+                        "--spawn: {message} (the recording is written: {})",
+                        s.path.display()
+                    ))));
+                }
             }
         }
         Ok(())

@@ -648,7 +648,8 @@ fn spawn_without_a_viewer_records_into_the_out_folder_and_says_how_to_get_one() 
         &["plan", "--steps", "1", "--no-plots", "--out", out_dir.to_str().unwrap(), "--spawn"],
         &[("PATH", empty_path.to_str().unwrap())],
     );
-    assert_eq!(out.status.code(), Some(0), "biped plan --spawn without a viewer:\n{}", text(&out));
+    // A missing viewer is an environment failure (exit 6), reported after the file is written.
+    assert_eq!(out.status.code(), Some(6), "biped plan --spawn without a viewer:\n{}", text(&out));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("--spawn") && err.contains("pip install rerun-sdk==0.36.3"), "{err}");
     let rrd = out_dir.join("plan.rrd");

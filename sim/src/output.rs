@@ -230,6 +230,7 @@ mod tests {
             let unitless = ["t_s", "phase", "support_planned", "support_match", "stable", "stable_pred"];
             let ok = unitless.contains(&name.as_str())
                 || name.starts_with("contact_")
+                || name.starts_with("sat_")
                 || name.starts_with("points_")
                 || name.starts_with("stable_")
                 || ["_mm", "_n", "_deg", "_nm", "_mm_per_s", "_s"].iter().any(|u| name.ends_with(u));
