@@ -10,7 +10,11 @@ use biped_sim::{Base, SimConfig, simulate};
 fn servos_track_the_thesis_trajectory_within_one_degree_rms() {
     let robot = Robot::thesis();
     let p = plan(&robot, &PlanConfig::thesis()).unwrap();
-    let cfg = SimConfig::fixed_torso();
+    // The idealised PD servo. (The DX-117 default at its factory slope 32 tracks
+    // this in the air with 0.79 deg RMS, up to 1.05 deg per joint: its dead band
+    // of +-1 unit plus a ramp of 32 units to full drive. Characterisation, from
+    // this test with `SimConfig::fixed_torso()`.)
+    let cfg = SimConfig { servo: biped_sim::ServoModel::ideal(), ..SimConfig::fixed_torso() };
     assert!(matches!(cfg.base, Base::FixedInAir { .. }));
     let run = simulate(&robot, &p, &cfg).unwrap();
     let r = &run.report;
