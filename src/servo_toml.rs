@@ -27,7 +27,7 @@
 //! `[servo.hips]`, `[servo.knees]`, `[servo.ankles]` (that group, over the top
 //! level). Unknown keys and out-of-range values are errors that name the key.
 
-use biped_sim::servo::{ControlTable, Dx117, ServoModel};
+use biped_sim::servo::{Dx117, ServoModel};
 use serde::{Deserialize, Serialize};
 
 use crate::scenario::ScenarioError;
@@ -327,9 +327,6 @@ impl ServoToml {
         Ok(ServoSpec { model, moving_speed })
     }
 }
-
-/// The factory control table, for docs and tests.
-pub const FACTORY: ControlTable = ControlTable::FACTORY;
 
 #[cfg(test)]
 mod tests {

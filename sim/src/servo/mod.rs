@@ -295,16 +295,6 @@ impl Dx117 {
         (self.stall_torque_nm() * self.limit_fraction() - self.back_emf_nm_s_per_rad() * speed_rad_s.abs()).max(0.0)
     }
 
-    /// Position in servo units of a motor-relative angle `m = chi - 150 deg` (rad), unquantised.
-    pub fn units_from_motor_rad(&self, m_rad: f64) -> f64 {
-        POSITION_MIDDLE_UNITS + m_rad / POSITION_UNIT_RAD
-    }
-
-    /// Motor-relative angle (rad) of a position in units.
-    pub fn motor_rad_from_units(&self, units: f64) -> f64 {
-        (units - POSITION_MIDDLE_UNITS) * POSITION_UNIT_RAD
-    }
-
     /// What the controller reads for a true position in units: whole steps of
     /// `resolution_rad` (rounded), or the position itself at resolution 0.
     pub fn sensed_units(&self, units: f64) -> f64 {
