@@ -146,6 +146,15 @@ pub struct SimConfig {
     pub torso_mass_scale: f64,
     /// Pushes on the torso.
     pub disturbances: Vec<Disturbance>,
+    /// Floor tilt (rad): the floor's angle from the horizontal, modelled as
+    /// gravity tilted against the flat ground ([`crate::world::gravity_for_floor_tilt`]).
+    pub floor_tilt_rad: f64,
+    /// Direction the tilted floor falls towards (rad, yaw from world +x).
+    pub floor_tilt_direction_rad: f64,
+    /// Error of the start pose (rad per joint, left leg then right, thesis
+    /// order): added to the plan's first configuration where the robot is
+    /// built; the servos then pull the joints to the plan.
+    pub start_pose_error_rad: [f64; 12],
     /// What counts as a numerical blow-up.
     pub limits: BlowUpLimits,
 }
@@ -174,6 +183,9 @@ impl Default for SimConfig {
             support_debounce_s: 0.05,
             torso_mass_scale: 1.0,
             disturbances: Vec::new(),
+            floor_tilt_rad: 0.0,
+            floor_tilt_direction_rad: 0.0,
+            start_pose_error_rad: [0.0; 12],
             limits: BlowUpLimits::default(),
         }
     }
@@ -234,6 +246,21 @@ impl SimConfig {
         self.servo.validate()?;
         if let Base::FixedInAir { lift_m } = self.base {
             check(lift_m.is_finite() && lift_m > 0.0, "base.lift_m", lift_m, "a finite height > 0")?;
+        }
+        check(
+            self.floor_tilt_rad.is_finite() && self.floor_tilt_rad.abs() <= 0.5,
+            "floor_tilt_rad",
+            self.floor_tilt_rad,
+            "|tilt| <= 0.5 rad (28.6 deg)",
+        )?;
+        check(
+            self.floor_tilt_direction_rad.is_finite(),
+            "floor_tilt_direction_rad",
+            self.floor_tilt_direction_rad,
+            "a finite angle",
+        )?;
+        for e in self.start_pose_error_rad {
+            check(e.is_finite() && e.abs() <= 0.5, "start_pose_error_rad", e, "|error| <= 0.5 rad per joint")?;
         }
         finite_non_negative("settle_s", self.settle_s)?;
         finite_non_negative("hold_s", self.hold_s)?;
@@ -302,6 +329,7 @@ impl SimConfig {
                 Base::FixedInAir { .. } => None,
             },
             limits: self.limits.clone(),
+            gravity_m_per_s2: crate::world::gravity_for_floor_tilt(self.floor_tilt_rad, self.floor_tilt_direction_rad),
         }
     }
 

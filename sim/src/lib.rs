@@ -298,5 +298,6 @@ pub use servo::{ControlTable, Dx117, ServoModel};
 pub use simulate::{FootState, PerFoot, Phase, SettleReport, SimReport, SimRun, SimSample, simulate};
 pub use trajectory::JointTrajectory;
 pub use world::{
-    BlowUpLimits, GRAVITY_M_PER_S2, Ground, GroundConfig, GroundRegion, PhysicsWorld, WorldConfig, gravity_in_world,
+    BlowUpLimits, GRAVITY_M_PER_S2, Ground, GroundConfig, GroundRegion, PhysicsWorld, WorldConfig,
+    gravity_for_floor_tilt, gravity_in_world,
 };

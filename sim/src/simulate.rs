@@ -578,7 +578,11 @@ pub fn simulate_with_stream(
 
     // Start: the first configuration, soles flat, lowest corner just above the ground.
     let (q0, _) = trajectory.at(t0);
-    let q_start = [biped_model::LegJoints::from_fn(|k, _| q0[k]), biped_model::LegJoints::from_fn(|k, _| q0[6 + k])];
+    let e = &cfg.start_pose_error_rad;
+    let q_start = [
+        biped_model::LegJoints::from_fn(|k, _| q0[k] + e[k]),
+        biped_model::LegJoints::from_fn(|k, _| q0[6 + k] + e[6 + k]),
+    ];
     let height = -lowest_sole_corner_in_ukks(robot, &q_start)
         + match cfg.base {
             Base::Floating => cfg.start_clearance_m,

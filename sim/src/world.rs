@@ -180,6 +180,21 @@ pub struct WorldConfig {
     pub ground: Option<GroundConfig>,
     /// What [`PhysicsWorld::step`] reports as a blow-up.
     pub limits: BlowUpLimits,
+    /// Gravity in the world frame (m/s^2). Default [`gravity_in_world`]; a
+    /// tilted floor is modelled as gravity tilted against the flat z = 0 ground
+    /// ([`gravity_for_floor_tilt`]).
+    pub gravity_m_per_s2: Vector3<f64>,
+}
+
+/// Gravity for a floor tilted by `tilt_rad` about the horizontal axis
+/// perpendicular to `direction_rad` (the floor's downhill direction, world
+/// yaw from +x), expressed in a frame attached to the floor (z = its normal):
+/// the floor stays the z = 0 plane, and gravity gets a component
+/// `g sin(tilt)` pointing downhill. Measurements "from the vertical" (torso
+/// and sole tilt) are then from the floor's normal.
+pub fn gravity_for_floor_tilt(tilt_rad: f64, direction_rad: f64) -> Vector3<f64> {
+    let (s, c) = tilt_rad.sin_cos();
+    GRAVITY_M_PER_S2 * Vector3::new(s * direction_rad.cos(), s * direction_rad.sin(), -c)
 }
 
 impl Default for WorldConfig {
@@ -195,6 +210,7 @@ impl Default for WorldConfig {
             contact_recycling: false,
             ground: Some(GroundConfig::default()),
             limits: BlowUpLimits::default(),
+            gravity_m_per_s2: gravity_in_world(),
         }
     }
 }
@@ -339,7 +355,7 @@ impl PhysicsWorld {
     pub fn new(config: WorldConfig) -> Result<Self, SimError> {
         config.validate()?;
         let mut rapier = rapier3d::pipeline::PhysicsWorld::new();
-        rapier.gravity = vector_from_na(&gravity_in_world());
+        rapier.gravity = vector_from_na(&config.gravity_m_per_s2);
         rapier.integration_parameters = config.integration_parameters();
 
         let mut labels = HashMap::new();

@@ -180,8 +180,30 @@ struct SlopeRun {
 /// A 1 kg, 100 x 100 x 50 mm box released at rest on a slope of `angle_rad`
 /// with Coulomb friction `friction`, simulated for `seconds`.
 fn box_on_slope(kind: BoxKind, angle_rad: f64, friction: f64, seconds: f64) -> SlopeRun {
-    let world_from_ground = incline(angle_rad);
-    let mut world = world_with_ground(GroundConfig { friction, world_from_ground, ..GroundConfig::default() });
+    box_on_slope_by(Incline::Ground, kind, angle_rad, friction, seconds)
+}
+
+/// How a slope is made.
+#[derive(Clone, Copy, PartialEq, Debug)]
+enum Incline {
+    /// The ground turned about world y.
+    Ground,
+    /// The ground flat, gravity tilted towards +x: the simulation's floor tilt
+    /// (`SimConfig::floor_tilt_rad`, `gravity_for_floor_tilt`).
+    Gravity,
+}
+
+fn box_on_slope_by(incline_by: Incline, kind: BoxKind, angle_rad: f64, friction: f64, seconds: f64) -> SlopeRun {
+    let (world_from_ground, gravity_m_per_s2) = match incline_by {
+        Incline::Ground => (incline(angle_rad), biped_sim::gravity_in_world()),
+        Incline::Gravity => (Isometry3::identity(), biped_sim::gravity_for_floor_tilt(angle_rad, 0.0)),
+    };
+    let mut world = PhysicsWorld::new(WorldConfig {
+        ground: Some(GroundConfig { friction, world_from_ground, ..GroundConfig::default() }),
+        gravity_m_per_s2,
+        ..WorldConfig::default()
+    })
+    .expect("valid config");
     let half = [0.05, 0.05, 0.025];
     let world_from_box = world_from_ground * Isometry3::translation(0.0, 0.0, half[2]);
     let mut contact_bodies = Vec::new();
@@ -761,4 +783,30 @@ fn multibody_root_with_offset_com_drifts_but_centred_does_not() {
     assert!(offset > 0.05, "the offset root's COM drifted only {offset} m: has rapier fixed the root integration?");
     // 10 micrometres: f32 rounding.
     assert!(centred < 1e-5, "the centred root's COM drifted {centred} m");
+}
+
+/// The floor tilt as the simulation models it: gravity tilted against the flat
+/// ground. The multibody box must slide as on the turned ground (and as the
+/// closed form, `box_slides_above_the_friction_angle`), and stick below atan(mu).
+#[test]
+fn tilted_gravity_is_an_incline() {
+    let mu: f64 = 0.5;
+    let g = biped_sim::gravity_for_floor_tilt(0.3, 1.0);
+    assert_relative_eq!(g.norm(), G, max_relative = 1e-12);
+    assert_relative_eq!(g.xy().norm(), G * 0.3f64.sin(), max_relative = 1e-12);
+    let above = mu.atan() + 3f64.to_radians();
+    let by_gravity = box_on_slope_by(Incline::Gravity, BoxKind::Multibody, above, mu, 1.0);
+    let by_ground = box_on_slope(BoxKind::Multibody, above, mu, 1.0);
+    let expected = 0.5 * G * (above.sin() - mu * above.cos());
+    println!(
+        "{:.2} deg: slid {:.2} mm (tilted gravity), {:.2} mm (turned ground), closed form {:.2} mm",
+        above.to_degrees(),
+        by_gravity.downhill_m * 1e3,
+        by_ground.downhill_m * 1e3,
+        expected * 1e3
+    );
+    // 3 %, as box_slides_above_the_friction_angle.
+    assert_relative_eq!(by_gravity.downhill_m, expected, max_relative = 0.03);
+    let stuck = box_on_slope_by(Incline::Gravity, BoxKind::Multibody, mu.atan() - 3f64.to_radians(), mu, 1.0);
+    assert!(stuck.downhill_m.abs() < 1e-3, "slid {} mm below the friction angle", stuck.downhill_m * 1e3);
 }
