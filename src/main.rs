@@ -12,6 +12,7 @@
 mod model_cmd;
 mod plan_cmd;
 mod record_cmd;
+mod robustness_cmd;
 mod servo_cmd;
 mod sim_cmd;
 mod sweep_cmd;
@@ -150,6 +151,10 @@ enum Command {
     /// Plan and simulate every combination of a parameter grid; sweep.csv, sweep.json and maps in --out.
     #[command(after_help = sweep_cmd::AFTER_HELP)]
     Sweep(sweep_cmd::SweepCmd),
+    /// Walk the plan with N perturbed robots drawn from the scenario's [uncertainty]:
+    /// P(fall) with its interval, the parameters that matter, the worst sample.
+    #[command(after_help = robustness_cmd::AFTER_HELP)]
+    Robustness(robustness_cmd::RobustnessCmd),
     /// Print the URDF generated from the thesis tables (the source of assets/fellmann_biped.urdf).
     Urdf,
     /// One DX-117 configuration's characteristic, without physics: drive and torque against
@@ -240,6 +245,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             sim_cmd::simulate(&gait, &physics, &sim_cmd::SimOptions { out, json, record })
         }
         Some(Command::Sweep(cmd)) => sweep_cmd::sweep(&cmd),
+        Some(Command::Robustness(cmd)) => robustness_cmd::robustness(&cmd),
         Some(Command::Servo(cmd)) => servo_cmd::servo(&cmd),
         Some(Command::Model { robot }) => model_cmd::model(&robot),
         Some(Command::Fk { leg, deg, robot }) => model_cmd::fk(&leg, &deg, &robot),

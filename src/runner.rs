@@ -138,5 +138,16 @@ pub fn simulate_physics(
     replay: Option<&ServoStream>,
 ) -> Result<SimRun, biped_sim::SimError> {
     let stream = servo_stream(plan, physics, replay)?;
-    biped_sim::simulate::simulate_with_stream(robot, plan, &sim_config(physics), stream.as_ref())
+    match &physics.perturbation {
+        None => biped_sim::simulate::simulate_with_stream(robot, plan, &sim_config(physics), stream.as_ref()),
+        // The plan is the nominal robot's; the physics runs the perturbed one.
+        Some(p) => {
+            let (physical, cfg) =
+                p.apply(robot, sim_config(physics)).map_err(|e| biped_sim::SimError::InvalidRobot {
+                    link: e.to_string(),
+                    reason: "the [perturbation] cannot be applied to this robot",
+                })?;
+            biped_sim::simulate_physical(robot, &physical, plan, &cfg, stream.as_ref())
+        }
+    }
 }

@@ -265,6 +265,13 @@ pub struct ScenarioToml {
     /// Expected outcome.
     #[serde(default)]
     pub expect: ExpectToml,
+    /// What is not known about the physical robot: a distribution per parameter
+    /// (`biped robustness` draws from it; see [`crate::uncertainty_toml`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<std::collections::BTreeMap<String, crate::uncertainty_toml::DistToml>>,
+    /// One draw of it: the physical robot's values, applied to the physics only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub perturbation: Option<std::collections::BTreeMap<String, toml::Value>>,
 }
 
 /// A push on the torso, SI, world frame.
@@ -317,6 +324,8 @@ pub struct PhysicsSpec {
     pub disturbances: Vec<DisturbanceSpec>,
     /// The joint actuators (`[servo]`).
     pub servo: crate::servo_toml::ServoSpec,
+    /// The physical robot's deviation from the planned one (`[perturbation]`).
+    pub perturbation: Option<crate::uncertainty_toml::Perturbation>,
 }
 
 impl PhysicsToml {
@@ -419,6 +428,7 @@ impl PhysicsToml {
             friction_regions,
             disturbances: out,
             servo: crate::servo_toml::ServoSpec::default(),
+            perturbation: None,
         })
     }
 }
@@ -446,6 +456,8 @@ pub struct Scenario {
     pub physics_toml: PhysicsToml,
     /// The servo table as given.
     pub servo_toml: crate::servo_toml::ServoToml,
+    /// The `[uncertainty]` table validated (empty without one).
+    pub uncertainty: crate::uncertainty_toml::Uncertainty,
 }
 
 impl ScenarioToml {
@@ -610,6 +622,14 @@ impl Scenario {
                 expected: "PD gains only with the ideal servo: add [servo] model = \"ideal\" (the DX-117's stiffness is its compliance slope)".into(),
             });
         }
+        if let Some(t) = &file.perturbation {
+            physics.perturbation =
+                Some(crate::uncertainty_toml::resolve_perturbation(origin, t, &physics.servo.model)?);
+        }
+        let uncertainty = match &file.uncertainty {
+            Some(t) => crate::uncertainty_toml::resolve_uncertainty(origin, t, &physics.servo.model)?,
+            None => Default::default(),
+        };
         let urdf = file.urdf.as_ref().map(|u| base_dir.map(|b| b.join(u)).unwrap_or_else(|| u.clone()));
         Ok(Scenario {
             name,
@@ -622,6 +642,7 @@ impl Scenario {
             gait_toml: file.gait.clone(),
             physics_toml: file.physics.clone(),
             servo_toml: file.servo.clone(),
+            uncertainty,
         })
     }
 }

@@ -190,10 +190,63 @@ fn scenario_with(
     })
 }
 
+/// The criteria a run is judged by; each overrides the scenario's. They do
+/// not change the experiment (the scenario's `[expect]` is still checked), and
+/// with `--rejudge` they re-judge a stored run without stepping again.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct JudgeArgs {
+    /// Also write the stored run, every physics step before any verdict, as
+    /// trace.csv in --out (about 2.3 kB per simulated ms: 22 MB for the thesis walk).
+    #[arg(long, conflicts_with = "rejudge")]
+    pub trace: bool,
+    /// Judge the stored run DIR/trace.csv (written by an earlier `simulate --trace --out DIR`
+    /// of the same scenario and flags) instead of stepping the physics again.
+    #[arg(long, value_name = "DIR")]
+    pub rejudge: Option<PathBuf>,
+    /// Torso tilt counted as a fall, deg [default: the scenario's `fall_tilt_deg`, else 45].
+    /// With --rejudge at most the tilt the run was stepped with (the stepping stops there).
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    pub fall_tilt_deg: Option<f64>,
+    /// A foot is in contact above this ground force, N [default: 0.3].
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    pub contact_threshold_n: Option<f64>,
+    /// Support mismatches shorter than this are touch-down timing, ms [default: 50].
+    #[arg(long, value_name = "MS", allow_hyphen_values = true)]
+    pub support_debounce_ms: Option<f64>,
+}
+
+impl JudgeArgs {
+    /// `criteria` with the flags applied; bad values are bad input naming the flag.
+    pub fn apply(&self, mut criteria: biped_sim::Criteria) -> Result<biped_sim::Criteria> {
+        let bad = |flag: &str, v: f64, expected: &str| anyhow::anyhow!("--{flag} {v}: expected {expected}");
+        if let Some(d) = self.fall_tilt_deg {
+            if !(d > 0.0 && d <= 90.0) {
+                return Err(bad("fall-tilt-deg", d, "an angle in (0, 90] deg"));
+            }
+            criteria.fall_tilt_rad = d.to_radians();
+        }
+        if let Some(n) = self.contact_threshold_n {
+            if !(n.is_finite() && n >= 0.0) {
+                return Err(bad("contact-threshold-n", n, "a finite force >= 0 N"));
+            }
+            criteria.contact_threshold_n = n;
+        }
+        if let Some(ms) = self.support_debounce_ms {
+            if !(ms.is_finite() && (0.0..=10_000.0).contains(&ms)) {
+                return Err(bad("support-debounce-ms", ms, "a duration in [0, 10000] ms"));
+            }
+            criteria.support_debounce_s = ms * 1e-3;
+        }
+        Ok(criteria)
+    }
+}
+
 /// Options of `biped simulate`.
 pub struct SimOptions {
     /// Output folder.
     pub out: PathBuf,
+    /// The judging criteria and `--rejudge`.
+    pub judge: JudgeArgs,
     /// Print report.json instead of the table.
     pub json: bool,
     /// The Rerun recording to write, if any.
@@ -235,7 +288,32 @@ pub fn simulate(gait: &GaitArgs, physics: &PhysicsArgs, opts: &SimOptions) -> Re
     let rrd = opts.record.target(&opts.out, "sim.rrd")?;
     let robot = biped::runner::robot_for(&scenario)?;
     let replay = physics.servo.stream()?;
-    let (plan, run) = biped::runner::run_scenario_replay(&robot, &scenario, replay.as_ref())?;
+    let plan = biped_gait::plan(&robot, &scenario.plan).map_err(|e| anyhow::anyhow!("{}: {e}", scenario.source))?;
+    let (trace, cfg) = match &opts.judge.rejudge {
+        Some(dir) => {
+            let path = dir.join("trace.csv");
+            let file =
+                std::fs::File::open(&path).with_context(|| format!("cannot read the stored run {}", path.display()))?;
+            let trace = biped_sim::trace::read_trace(std::io::BufReader::new(file), &path.display().to_string())?;
+            (trace, biped::runner::sim_config(&scenario.physics))
+        }
+        None => {
+            let (trace, cfg) = biped::runner::step_physics(&robot, &plan, &scenario.physics, replay.as_ref())
+                .map_err(|e| anyhow::anyhow!("{}: {e}", scenario.source))?;
+            if opts.judge.trace {
+                let mut bytes = Vec::new();
+                let path = opts.out.join("trace.csv");
+                biped_sim::trace::write_trace(&trace, &mut bytes, &path.display().to_string())?;
+                biped::sweep::write_atomic(&path, &bytes)?;
+            }
+            (trace, cfg)
+        }
+    };
+    let criteria = opts.judge.apply(cfg.criteria())?;
+    let run = biped_sim::rejudge(&robot, &plan, &trace, &criteria).map_err(|e| match &opts.judge.rejudge {
+        Some(dir) => anyhow::anyhow!("{}: {e}", dir.join("trace.csv").display()),
+        None => anyhow::anyhow!("{}: {e}", scenario.source),
+    })?;
     run.write_csv(opts.out.join("sim.csv"))?;
     let checks = expect::check(&scenario.expect, &outcome(&plan, Some(&run.report)));
     let report = report_json(&scenario, &run, &checks);

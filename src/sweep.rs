@@ -786,37 +786,11 @@ fn complete_lines(bytes: &[u8]) -> &[u8] {
 /// truncated last line (an interrupted write) is dropped; a file with no complete
 /// line (killed while its header was written) has no rows.
 pub fn read_rows(path: &Path, grid: &Grid) -> Result<Vec<(usize, Vec<String>)>, SweepError> {
-    let bytes = std::fs::read(path).map_err(|e| io_err(path, e))?;
-    let complete = complete_lines(&bytes);
-    if complete.is_empty() {
-        return Ok(Vec::new());
-    }
-    if let Err(e) = std::str::from_utf8(complete) {
-        let line = 1 + complete[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count();
-        return Err(data_err(path, format!("line {line}: not UTF-8 text (not a row of this sweep)")));
-    }
-    let mut rdr = csv::ReaderBuilder::new().has_headers(true).from_reader(complete);
     let want = header(grid);
-    let got: Vec<String> =
-        rdr.headers().map_err(|e| data_err(path, format!("line 1: {e}")))?.iter().map(String::from).collect();
-    if got != want {
-        return Err(SweepError::Mismatch(format!(
-            "{}: columns {:?} do not match the sweep's {:?}",
-            path.display(),
-            got,
-            want
-        )));
-    }
     let class_col = want.iter().position(|h| h == "class").expect("the header has a class column");
     let mut out = Vec::new();
-    for rec in rdr.records() {
-        let rec = rec.map_err(|e| data_err(path, csv_problem(&e)))?;
-        let line = rec.position().map_or(0, |p| p.line());
+    for (line, v, rec) in read_numbered_rows(path, &want, grid.len(), "variant")? {
         let bad = |what: String| data_err(path, format!("line {line}: {what} (not a row of this sweep)"));
-        let v: usize = rec[0].parse().map_err(|_| bad(format!("bad variant number `{}`", &rec[0])))?;
-        if v >= grid.len() {
-            return Err(bad(format!("variant {v}, but the grid has {}", grid.len())));
-        }
         for (k, (axis, want_v)) in grid.axes.iter().zip(grid.variant(v)).enumerate() {
             if rec[1 + k] != *tidy(want_v).to_string() {
                 return Err(bad(format!("{} = `{}`, but variant {v} has {}", axis.key, &rec[1 + k], tidy(want_v))));
@@ -825,7 +799,53 @@ pub fn read_rows(path: &Path, grid: &Grid) -> Result<Vec<(usize, Vec<String>)>, 
         if Class::from_name(&rec[class_col]).is_none() {
             return Err(bad(format!("unknown class `{}`", &rec[class_col])));
         }
-        out.push((v, rec.iter().map(String::from).collect()));
+        out.push((v, rec));
+    }
+    Ok(out)
+}
+
+/// Reads a rows file whose header is `want` and whose first column numbers the
+/// row (`what`: `variant`, `sample`) below `count`: (line, number, fields). Checks
+/// the text, the header and the numbers and names the line of a bad one; a
+/// truncated last line (an interrupted write) is dropped, a file with no complete
+/// line (killed while its header was written) has no rows. [`read_rows`] and the
+/// robustness runs' rows use it.
+pub fn read_numbered_rows(
+    path: &Path,
+    want: &[String],
+    count: usize,
+    what: &str,
+) -> Result<Vec<(u64, usize, Vec<String>)>, SweepError> {
+    let bytes = std::fs::read(path).map_err(|e| io_err(path, e))?;
+    let complete = complete_lines(&bytes);
+    if complete.is_empty() {
+        return Ok(Vec::new());
+    }
+    if let Err(e) = std::str::from_utf8(complete) {
+        let line = 1 + complete[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count();
+        return Err(data_err(path, format!("line {line}: not UTF-8 text (not a row of this run)")));
+    }
+    let mut rdr = csv::ReaderBuilder::new().has_headers(true).from_reader(complete);
+    let got: Vec<String> =
+        rdr.headers().map_err(|e| data_err(path, format!("line 1: {e}")))?.iter().map(String::from).collect();
+    if got != want {
+        return Err(SweepError::Mismatch(format!(
+            "{}: columns {:?} do not match the run's {:?}",
+            path.display(),
+            got,
+            want
+        )));
+    }
+    let mut out = Vec::new();
+    for rec in rdr.records() {
+        let rec = rec.map_err(|e| data_err(path, csv_problem(&e)))?;
+        let line = rec.position().map_or(0, |p| p.line());
+        let bad = |what: String| data_err(path, format!("line {line}: {what} (not a row of this run)"));
+        let v: usize = rec[0].parse().map_err(|_| bad(format!("bad {what} number `{}`", &rec[0])))?;
+        if v >= count {
+            return Err(bad(format!("{what} {v}, but the run has {count}")));
+        }
+        out.push((line, v, rec.iter().map(String::from).collect()));
     }
     Ok(out)
 }
@@ -869,7 +889,12 @@ impl RowWriter {
 /// so a kill during the repair loses nothing. `fsync`: fsync every row (the default;
 /// `BIPED_SWEEP_FSYNC=0` turns it off, see the README's *Reliability*).
 pub fn open_rows(out: &Path, grid: &Grid, fsync: bool) -> Result<RowWriter, SweepError> {
-    let path = out.join(files::ROWS);
+    open_rows_with_header(&out.join(files::ROWS), &header(grid), fsync)
+}
+
+/// [`open_rows`] for any rows file: `path` with the CSV header `header`.
+pub fn open_rows_with_header(path: &Path, header: &[String], fsync: bool) -> Result<RowWriter, SweepError> {
+    let path = path.to_path_buf();
     let bytes = match std::fs::read(&path) {
         Ok(b) => Some(b),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
@@ -878,7 +903,7 @@ pub fn open_rows(out: &Path, grid: &Grid, fsync: bool) -> Result<RowWriter, Swee
     match bytes.as_deref().map(complete_lines) {
         None | Some([]) => {
             let mut head = csv::WriterBuilder::new().has_headers(false).from_writer(Vec::new());
-            head.write_record(header(grid)).map_err(|e| io_err(&path, e))?;
+            head.write_record(header).map_err(|e| io_err(&path, e))?;
             let head = head.into_inner().map_err(|e| io_err(&path, e.error()))?;
             write_atomic(&path, &head)?;
         }

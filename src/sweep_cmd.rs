@@ -227,7 +227,7 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
 }
 
 /// `BIPED_SWEEP_FSYNC`: unset or `1` fsyncs every row (the default), `0` does not.
-fn fsync_from_env() -> Result<bool> {
+pub(crate) fn fsync_from_env() -> Result<bool> {
     match std::env::var("BIPED_SWEEP_FSYNC").as_deref() {
         Err(_) | Ok("1") => Ok(true),
         Ok("0") => Ok(false),
@@ -238,7 +238,7 @@ fn fsync_from_env() -> Result<bool> {
 /// A flag that the first Ctrl-C sets (the sweep then stops between rows); a second
 /// Ctrl-C ends the process at once (exit 130): rows written so far are whole, the
 /// variants running are lost and rerun on resume.
-fn stop_on_ctrl_c() -> &'static AtomicBool {
+pub(crate) fn stop_on_ctrl_c() -> &'static AtomicBool {
     static STOP: AtomicBool = AtomicBool::new(false);
     let installed = ctrlc::set_handler(|| {
         if STOP.swap(true, Ordering::SeqCst) {
@@ -255,7 +255,7 @@ fn stop_on_ctrl_c() -> &'static AtomicBool {
 }
 
 /// The machine's cores (1 if it cannot tell).
-fn cores() -> usize {
+pub(crate) fn cores() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
@@ -346,7 +346,7 @@ fn report(spec: &SweepSpec, rows: &[Vec<String>], out: &Path, plots: &PlotArgs) 
         };
         for (x, y) in maps {
             let name = format!("map_{x}_{y}.png");
-            sweep_plots::class_map(grid, rows, &x, &y, &out.join(&name))?;
+            sweep_plots::class_map(spec, rows, &x, &y, &out.join(&name))?;
             written.push(name);
         }
         let name = "margin_vs_outcome.png".to_string();

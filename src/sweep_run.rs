@@ -57,11 +57,37 @@ where
     let out = out.folder();
     let grid: &Grid = &spec.grid;
     let done = sweep::prepare(out, spec)?;
-    let todo: Vec<usize> = (0..grid.len()).filter(|i| shard.owns(*i) && !done.contains(i)).collect();
-    let owned = (0..grid.len()).filter(|i| shard.owns(*i)).count();
+    let writer = sweep::open_rows(out, grid, opts.fsync)?;
+    run_rows(grid.len(), &done, shard, opts, writer, &out.join(sweep::files::ROWS), "variants", |i| {
+        let result = runner(&grid.apply(base, i), i);
+        (sweep::row(grid, i, &result), result.class().name().to_string())
+    })
+}
+
+/// The engine of [`run`], for any numbered rows (sweep variants, robustness
+/// samples): rows `0..count` that `shard` owns and that are not in `done` are
+/// computed by `work` (the row's fields and a word for the progress line) on
+/// `opts.jobs` threads and appended to `writer` (the rows file at `rows`) as
+/// they finish; `what` names them in progress lines (`variants`, `samples`).
+#[allow(clippy::too_many_arguments)] // reason: one call per kind of run; a struct of them would be used once each
+pub fn run_rows<W>(
+    count: usize,
+    done: &std::collections::BTreeSet<usize>,
+    shard: Shard,
+    opts: RunOptions<'_>,
+    writer: sweep::RowWriter,
+    rows: &std::path::Path,
+    what: &'static str,
+    work: W,
+) -> Result<RunStats, SweepError>
+where
+    W: Fn(usize) -> (Vec<String>, String) + Sync,
+{
+    let todo: Vec<usize> = (0..count).filter(|i| shard.owns(*i) && !done.contains(i)).collect();
+    let owned = (0..count).filter(|i| shard.owns(*i)).count();
     let stats = RunStats { owned, skipped: owned - todo.len(), ran: todo.len() };
-    let writer = Mutex::new(sweep::open_rows(out, grid, opts.fsync)?);
-    let progress = Progress::new(todo.len(), stats.skipped);
+    let writer = Mutex::new(writer);
+    let progress = Progress::new(todo.len(), stats.skipped, what);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.jobs.max(1))
         .build()
@@ -74,16 +100,14 @@ where
             if stopped() || failure.lock().expect("no panics while holding").is_some() {
                 return;
             }
-            let scenario = grid.apply(base, i);
-            let result = runner(&scenario, i);
-            let record = sweep::row(grid, i, &result);
+            let (record, word) = work(i);
             let appended = writer.lock().expect("no panics while holding").append(&record);
             if let Err(e) = appended {
                 failure.lock().expect("no panics while holding").get_or_insert(e);
                 return;
             }
             written.fetch_add(1, Ordering::SeqCst);
-            progress.tick(i, &result);
+            progress.tick(i, &word);
         });
     });
     progress.finish();
@@ -92,16 +116,13 @@ where
     }
     let written = written.into_inner();
     if written < todo.len() {
-        return Err(SweepError::Interrupted {
-            done: stats.skipped + written,
-            owned,
-            rows: out.join(sweep::files::ROWS).display().to_string(),
-        });
+        return Err(SweepError::Interrupted { done: stats.skipped + written, owned, rows: rows.display().to_string() });
     }
     Ok(stats)
 }
 
 struct Progress {
+    what: &'static str,
     bar: Option<ProgressBar>,
     total: usize,
     done: AtomicUsize,
@@ -110,29 +131,36 @@ struct Progress {
 }
 
 impl Progress {
-    fn new(total: usize, skipped: usize) -> Progress {
+    fn new(total: usize, skipped: usize, what: &'static str) -> Progress {
         let bar = std::io::stderr().is_terminal().then(|| {
             let b = ProgressBar::new(total as u64);
             b.set_style(
-                ProgressStyle::with_template(
-                    "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} variants, ETA {eta} {msg}",
-                )
+                ProgressStyle::with_template(&format!(
+                    "{{spinner}} [{{elapsed_precise}}] {{bar:40}} {{pos}}/{{len}} {what}, ETA {{eta}} {{msg}}"
+                ))
                 .expect("valid template"),
             );
             b
         });
         if skipped > 0 {
-            note(format_args!("sweep: resuming, {skipped} variants already done"));
+            note(format_args!("resuming, {skipped} {what} already done"));
         }
-        Progress { bar, total, done: AtomicUsize::new(0), start: Instant::now(), last_line: Mutex::new(Instant::now()) }
+        Progress {
+            what,
+            bar,
+            total,
+            done: AtomicUsize::new(0),
+            start: Instant::now(),
+            last_line: Mutex::new(Instant::now()),
+        }
     }
 
-    fn tick(&self, variant: usize, r: &VariantResult) {
+    fn tick(&self, variant: usize, word: &str) {
         let n = self.done.fetch_add(1, Ordering::SeqCst) + 1;
         match &self.bar {
             Some(b) => {
                 b.inc(1);
-                b.set_message(format!("(last: #{variant} {})", r.class().name()));
+                b.set_message(format!("(last: #{variant} {word})"));
             }
             None => {
                 let mut last = self.last_line.lock().expect("no panics while holding");
@@ -140,10 +168,7 @@ impl Progress {
                     *last = Instant::now();
                     let el = self.start.elapsed().as_secs_f64();
                     let eta = el / n as f64 * (self.total - n) as f64;
-                    note(format_args!(
-                        "sweep: {n}/{} variants done, {:.0} s elapsed, ETA {:.0} s",
-                        self.total, el, eta
-                    ));
+                    note(format_args!("{n}/{} {} done, {:.0} s elapsed, ETA {:.0} s", self.total, self.what, el, eta));
                 }
             }
         }

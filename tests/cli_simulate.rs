@@ -152,3 +152,52 @@ fn bad_input_is_exit_code_2_with_the_field_named() {
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
 }
+
+/// `--trace` stores the run; `--rejudge` judges it again without stepping: the
+/// same criteria give the same report and samples, another debounce another
+/// verdict, and bad uses are refused naming what is wrong.
+#[test]
+fn a_stored_run_is_rejudged_without_stepping() {
+    let out = dir("traced");
+    let o = biped(&[&["simulate"], &short()[..], &["--trace", "--json", "--out", out.to_str().unwrap()]].concat());
+    assert!(o.status.success(), "{}", text(&o));
+    let first = report(&out);
+    assert!(out.join("trace.csv").is_file());
+    let again = dir("rejudged");
+    let args = |extra: &[&'static str]| -> Vec<String> {
+        [
+            &["simulate"],
+            &short()[..],
+            &["--rejudge", out.to_str().unwrap(), "--out", again.to_str().unwrap(), "--json"],
+            extra,
+        ]
+        .concat()
+        .into_iter()
+        .map(String::from)
+        .collect()
+    };
+    let run = |a: Vec<String>| biped(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    let o = run(args(&[]));
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(
+        without_timing(first.clone()),
+        without_timing(report(&again)),
+        "re-judged with the same criteria, the report changed"
+    );
+    assert_eq!(std::fs::read(out.join("sim.csv")).unwrap(), std::fs::read(again.join("sim.csv")).unwrap());
+    // A debounce of 0 ms counts every touch-down timing as a support mismatch:
+    // more mismatch time than the 50 ms default (which drops episodes shorter than it).
+    let o = run(args(&["--support-debounce-ms", "0"]));
+    assert!(o.status.code() == Some(0) || o.status.code() == Some(4), "{}", text(&o));
+    let strict = report(&again);
+    let t = |r: &Value| r["tip_time_s"].as_f64().unwrap() + r["scuff_time_s"].as_f64().unwrap();
+    assert!(t(&strict) > t(&first), "debounce 0: {} s of mismatch vs {} s", t(&strict), t(&first));
+    // Another gait than the stored run's: refused, exit 2, naming the file.
+    let o = run(args(&["--interp", "bspline"]));
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("trace.csv"), "{}", text(&o));
+    // No stored run: exit 2, naming the file.
+    let o = biped(&[&["simulate"], &short()[..], &["--rejudge", again.join("nowhere").to_str().unwrap()]].concat());
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("nowhere"), "{}", text(&o));
+}

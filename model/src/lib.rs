@@ -44,6 +44,7 @@
 mod error;
 mod ik;
 mod kinematics;
+pub mod perturb;
 mod robot;
 pub mod thesis;
 pub mod urdf_gen;

@@ -544,6 +544,11 @@ impl Robot {
         &self.legs
     }
 
+    /// Both legs, mutable: for [`crate::perturb`], which changes mass properties only.
+    pub(crate) fn legs_mut(&mut self) -> &mut [Leg; 2] {
+        &mut self.legs
+    }
+
     /// Total mass, kg.
     pub fn total_mass(&self) -> f64 {
         self.torso.mass + self.legs.iter().map(Leg::mass).sum::<f64>()

@@ -85,7 +85,7 @@ impl ServoHinge {
 }
 
 /// Per-joint servo statistics over the walk and hold (report).
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct JointServoReport {
     /// The joint's URDF name.
     pub joint: String,

@@ -20,7 +20,7 @@ pub const DEFAULT_KP_NM_PER_RAD: f64 = 352.0;
 pub const DEFAULT_KD_NM_S_PER_RAD: f64 = 0.34;
 
 /// Gains of the joint servos (the same for all twelve).
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MotorGains {
     /// Stiffness (N m/rad).
     pub kp_nm_per_rad: f64,
@@ -195,7 +195,7 @@ fn check(ok: bool, field: &'static str, value: f64, expected: &'static str) -> R
     if ok { Ok(()) } else { Err(SimError::InvalidConfig { field, value, expected }) }
 }
 
-fn finite_non_negative(field: &'static str, value: f64) -> Result<(), SimError> {
+pub(crate) fn finite_non_negative(field: &'static str, value: f64) -> Result<(), SimError> {
     check(value.is_finite() && value >= 0.0, field, value, "a finite value >= 0")
 }
 
@@ -270,14 +270,7 @@ impl SimConfig {
             self.start_clearance_m,
             "0..=50 mm",
         )?;
-        check(
-            self.fall_tilt_rad.is_finite() && self.fall_tilt_rad > 0.0 && self.fall_tilt_rad <= std::f64::consts::PI,
-            "fall_tilt_rad",
-            self.fall_tilt_rad,
-            "0 < tilt <= pi",
-        )?;
-        finite_non_negative("contact_threshold_n", self.contact_threshold_n)?;
-        finite_non_negative("support_debounce_s", self.support_debounce_s)?;
+        self.criteria().validate()?;
         check(
             self.torso_mass_scale.is_finite() && self.torso_mass_scale > 0.0,
             "torso_mass_scale",
@@ -330,6 +323,16 @@ impl SimConfig {
             },
             limits: self.limits.clone(),
             gravity_m_per_s2: crate::world::gravity_for_floor_tilt(self.floor_tilt_rad, self.floor_tilt_direction_rad),
+        }
+    }
+
+    /// The thresholds the monitors judge a run by ([`crate::monitors`]).
+    pub fn criteria(&self) -> crate::monitors::Criteria {
+        crate::monitors::Criteria {
+            fall_tilt_rad: self.fall_tilt_rad,
+            contact_threshold_n: self.contact_threshold_n,
+            support_debounce_s: self.support_debounce_s,
+            balance: crate::balance::BalanceConfig::default(),
         }
     }
 

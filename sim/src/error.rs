@@ -130,4 +130,15 @@ pub enum SimError {
         /// The operating system's or the encoder's message.
         message: String,
     },
+
+    /// A stored run (trace) that cannot be read or judged.
+    #[error("run trace {file}, line {line}: {reason}")]
+    InvalidTrace {
+        /// The file (or `"run"` for a run in memory).
+        file: String,
+        /// The 1-based line (the metadata is line 1; 0 = the run as a whole).
+        line: u64,
+        /// What is wrong, naming the column or field and the value.
+        reason: String,
+    },
 }

@@ -281,6 +281,7 @@ pub mod convert;
 mod error;
 pub mod joint;
 mod output;
+pub mod physical;
 pub mod robot;
 pub mod servo;
 pub mod simulate;
@@ -295,6 +296,7 @@ pub use joint::{BACKLASH_BODY_MASS_KG, DX117_STALL_TORQUE_NM, JointDynamics, PdM
 pub use robot::{Base, BuildOptions, SimRobot, build_robot};
 pub use servo::stream::{ServoCommand, ServoStream};
 pub use servo::{ControlTable, Dx117, ServoModel};
+pub use physical::simulate_physical;
 pub use simulate::{FootState, PerFoot, Phase, SettleReport, SimReport, SimRun, SimSample, simulate};
 pub use trajectory::JointTrajectory;
 pub use world::{

@@ -113,3 +113,37 @@ fn same_run_twice_is_identical() {
     assert!(first.csv_bytes() == second.csv_bytes(), "the CSVs differ");
     assert_eq!(first.samples.len(), 401 + 50 + 25, "settle 1 s + walk 8 s + hold 0.5 s every 20 ms");
 }
+
+/// The stored run: written as `trace.csv`, read back and judged again, it gives
+/// the same report and samples as the run in memory (the file's floats round-trip),
+/// and stricter criteria re-judge it without stepping.
+#[test]
+fn a_stored_run_rejudges_to_the_same_report() {
+    let (robot, plan) = thesis();
+    let cfg = SimConfig::ideal();
+    let (run, trace) = biped_sim::simulate_traced(robot, plan, &cfg, None).expect("valid input");
+    let mut bytes = Vec::new();
+    biped_sim::trace::write_trace(&trace, &mut bytes, "memory").unwrap();
+    let back = biped_sim::trace::read_trace(std::io::Cursor::new(&bytes), "memory").unwrap();
+    assert_eq!(back.meta, trace.meta, "the trace's metadata does not round-trip");
+    assert_eq!(back.steps.len(), trace.steps.len());
+    if let Some(n) = (0..trace.steps.len()).find(|&n| back.steps[n] != trace.steps[n]) {
+        panic!("step {n} does not round-trip:\n{:?}\n{:?}", back.steps[n], trace.steps[n]);
+    }
+    let again = biped_sim::rejudge(robot, plan, &back, &cfg.criteria()).unwrap();
+    assert_eq!(again.report, run.report);
+    assert!(again.csv_bytes() == run.csv_bytes(), "the re-judged samples differ");
+    // A fall criterion of 1 deg: the walk rocks the torso further (max_tilt_deg > 1), so it "falls".
+    assert!(run.report.max_tilt_deg > 1.0, "the walk tilts {} deg", run.report.max_tilt_deg);
+    let strict = biped_sim::Criteria { fall_tilt_rad: 1f64.to_radians(), ..cfg.criteria() };
+    let judged = biped_sim::rejudge(robot, plan, &back, &strict).unwrap();
+    assert!(judged.report.fell, "a 1 deg fall criterion on a walk that tilts {} deg", run.report.max_tilt_deg);
+    // A looser one than the stepping stopped at cannot be answered from the run.
+    let loose = biped_sim::Criteria { fall_tilt_rad: 60f64.to_radians(), ..cfg.criteria() };
+    let err = biped_sim::rejudge(robot, plan, &back, &loose).unwrap_err().to_string();
+    assert!(err.contains("fall_tilt_rad"), "{err}");
+    // Another gait: refused.
+    let other = biped_gait::plan(robot, &PlanConfig { dt_s: 0.04, ..PlanConfig::thesis() }).unwrap();
+    let err = biped_sim::rejudge(robot, &other, &back, &cfg.criteria()).unwrap_err().to_string();
+    assert!(err.contains("executed plan"), "{err}");
+}

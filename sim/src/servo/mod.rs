@@ -96,7 +96,7 @@ pub fn slope_bin(register: u8) -> u8 {
 }
 
 /// The control table registers the owner sets (protocol 1), as raw register values.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ControlTable {
     /// CW compliance margin (position units, 0..=254): the dead band for `e < 0`.
     pub cw_margin: u8,
@@ -120,7 +120,7 @@ impl ControlTable {
 
 /// A DX-117 as configured by its owner, plus what the datasheet lacks.
 /// All values output-side, SI unless the name says otherwise.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Dx117 {
     /// Supply voltage (V).
     pub supply_v: f64,
@@ -401,7 +401,7 @@ impl Dx117State {
 }
 
 /// Which actuator model the joints have.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(tag = "model", rename_all = "snake_case")]
 pub enum ServoModel {
     /// The idealised PD servo: stiffness on the tracking error, damping on the

@@ -1,0 +1,106 @@
+//! Support mismatches: a foot whose contact differs from the plan's for longer
+//! than the debounce — a planned stance foot off the ground (tipping) or a
+//! planned swing foot on it (scuffing).
+
+/// A support mismatch episode of one foot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mismatch {
+    /// When it began (walk time, s).
+    pub start_s: f64,
+    /// Planned down, actually up (tipping) or the reverse (scuffing).
+    pub tipping: bool,
+}
+
+/// One foot's support mismatch episodes: open while its contact differs from
+/// the plan's, confirmed once longer than the debounce.
+#[derive(Default)]
+pub struct MismatchTracker {
+    open: Option<Mismatch>,
+    confirmed: bool,
+}
+
+impl MismatchTracker {
+    /// Updates with the planned and the actual contact at `t_s`. Returns the
+    /// episode that just got confirmed, and the one that just ended with its
+    /// duration (if it was confirmed).
+    pub fn update(
+        &mut self,
+        t_s: f64,
+        planned_down: bool,
+        in_contact: bool,
+        debounce_s: f64,
+    ) -> (Option<Mismatch>, Option<(Mismatch, f64)>) {
+        let now = (planned_down != in_contact).then_some(planned_down);
+        match (self.open, now) {
+            (Some(m), Some(tipping)) if m.tipping == tipping => {
+                if !self.confirmed && t_s - m.start_s > debounce_s {
+                    self.confirmed = true;
+                    return (Some(m), None);
+                }
+                (None, None)
+            }
+            (old, now) => {
+                let ended = old.filter(|_| self.confirmed).map(|m| (m, t_s - m.start_s));
+                self.open = now.map(|tipping| Mismatch { start_s: t_s, tipping });
+                self.confirmed = false;
+                (None, ended)
+            }
+        }
+    }
+
+    /// The open episode's duration at the end of the run, if confirmed.
+    pub fn finish(&self, t_s: f64) -> Option<(Mismatch, f64)> {
+        self.open.filter(|_| self.confirmed).map(|m| (m, t_s - m.start_s))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn mismatches_count_only_beyond_the_debounce() {
+        let debounce = 0.05;
+        let mut m = MismatchTracker::default();
+        // Planned down, lifted for 30 ms: not confirmed, not counted.
+        assert_eq!(m.update(0.00, true, false, debounce), (None, None));
+        assert_eq!(m.update(0.03, true, false, debounce), (None, None));
+        assert_eq!(m.update(0.031, true, true, debounce), (None, None));
+        // Lifted for 80 ms: confirmed after 50 ms, counted when it ends.
+        m.update(0.10, true, false, debounce);
+        let (confirmed, _) = m.update(0.16, true, false, debounce);
+        assert_eq!(confirmed, Some(Mismatch { start_s: 0.10, tipping: true }));
+        let (_, ended) = m.update(0.18, true, true, debounce);
+        let (episode, duration) = ended.unwrap();
+        assert!(episode.tipping);
+        assert_relative_eq!(duration, 0.08, epsilon = 1e-12);
+        // A planned swing foot on the ground is scuffing, still open at the end.
+        m.update(0.20, false, true, debounce);
+        m.update(0.30, false, true, debounce);
+        let (episode, duration) = m.finish(0.40).unwrap();
+        assert!(!episode.tipping);
+        assert_relative_eq!(duration, 0.20, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn a_lift_of_40_ms_is_timing_one_of_60_ms_is_tipping() {
+        let (debounce, dt) = (0.05, 0.001);
+        for (lift_ms, confirmed) in [(40u32, false), (60, true)] {
+            let mut m = MismatchTracker::default();
+            let mut got = None;
+            for k in 0..200u32 {
+                let t = f64::from(k) * dt;
+                let lifted = (100..100 + lift_ms).contains(&k);
+                if let (Some(c), _) = m.update(t, true, !lifted, debounce) {
+                    got = Some(c);
+                }
+            }
+            assert_eq!(got.is_some(), confirmed, "a {lift_ms} ms lift");
+            if let Some(c) = got {
+                assert_relative_eq!(c.start_s, 0.100, epsilon = 1e-12);
+                assert!(c.tipping);
+            }
+        }
+    }
+}

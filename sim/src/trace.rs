@@ -1,0 +1,375 @@
+//! A stored run: what an engine measured after every physics step, before any
+//! verdict. The stepping ([`crate::step`], rapier; or another engine writing
+//! the same file) produces a [`Trace`]; the monitors ([`crate::monitors`])
+//! judge it. A threshold can therefore change without stepping again
+//! (`biped simulate --rejudge DIR`).
+//!
+//! Frames: every pose is in the world (Z up, the flat ground at z = 0).
+//! `torso` is `world_from_ukks` (the torso frame UKKS), a foot's pose is
+//! `world_from_foot` (the sole link: the force-sensor point on the sole).
+//!
+//! # File format (`trace.csv`)
+//!
+//! Line 1 is `# ` followed by the [`TraceMeta`] as one line of JSON; line 2 is
+//! the CSV header, then one row per step, `steps[0]` being the state before the
+//! first step. SI units (m, rad, N, N m, s); floats are written in their
+//! shortest round-trip form, so a run read back judges exactly as in memory.
+//! Columns ([`columns`]): `t_s`, the torso pose `torso_{x,y,z,qw,qx,qy,qz}`,
+//! the whole-robot COM `com_{x,y,z}`, the whole-robot centre of pressure
+//! `cop_{x,y,z}` (empty when nothing touches), then per foot `l`/`r`:
+//! `foot_l_{x,y,z,qw,qx,qy,qz}`, `fn_l_n` (normal force), `ft_l_n` (friction
+//! force magnitude), `cop_l_{x,y,z}` and `contacts_l` (the contact points,
+//! `x y z` triples separated by `;`); then per joint `j` 0..12 (left leg then
+//! right, thesis order): `q_j`, `qd_j`, `target_j`, `goal_j`, `setpoint_j`,
+//! `tau_j`, `sat_j` (0/1); and `touching` (a non-sole link on the ground, or
+//! empty).
+
+use std::io::{BufRead, Write};
+
+use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion};
+
+use crate::SimError;
+use crate::actuation::JointServoReport;
+use crate::servo::ServoModel;
+use crate::trajectory::Joints12;
+
+/// One foot after one step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FootMeasure {
+    /// The foot frame (sole link) in the world.
+    pub world_from_foot: Isometry3<f64>,
+    /// Total normal force from the ground (N).
+    pub normal_force_n: f64,
+    /// Magnitude of the total friction force (N).
+    pub tangential_force_n: f64,
+    /// Centre of pressure of its ground contacts (world, m), if loaded.
+    pub cop_in_world: Option<Point3<f64>>,
+    /// Its contact points with the ground (world, m): drawing only, no verdict uses them.
+    pub contact_points_in_world: Vec<Point3<f64>>,
+}
+
+/// The robot after one step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TraceStep {
+    /// Torso (UKKS) in the world.
+    pub torso: Isometry3<f64>,
+    /// Whole-robot centre of mass (world, m).
+    pub com_in_world: Point3<f64>,
+    /// Centre of pressure of all the feet's ground contacts (world, m).
+    pub cop_in_world: Option<Point3<f64>>,
+    /// Left and right foot.
+    pub feet: [FootMeasure; 2],
+    /// Joint angles (rad).
+    pub q_rad: Joints12,
+    /// Joint velocities (rad/s).
+    pub qd_rad_per_s: Joints12,
+    /// The plan's joint angles at this step (rad): tracking is judged against these.
+    pub q_target_rad: Joints12,
+    /// The goal each servo holds (rad as a joint angle).
+    pub q_goal_rad: Joints12,
+    /// Each servo's internal set point (rad as a joint angle).
+    pub q_set_point_rad: Joints12,
+    /// Servo torques on the joints (N m).
+    pub torque_nm: Joints12,
+    /// Each servo's drive at its limit in the step.
+    pub saturated: [bool; 12],
+    /// A non-sole link touching the ground, by name.
+    pub touching: Option<String>,
+}
+
+/// What a run is, besides its steps.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct TraceMeta {
+    /// The engine that stepped it (`rapier`, `mujoco`).
+    pub engine: String,
+    /// Physics step (s).
+    pub dt_s: f64,
+    /// Walk time of `steps[0]` (s): negative, the settle's length before the plan's start.
+    pub t_begin_s: f64,
+    /// Steps of the settle, the walk and the hold the protocol asked for.
+    pub settle_steps: u64,
+    /// Steps of the walk.
+    pub walk_steps: u64,
+    /// Steps of the hold.
+    pub hold_steps: u64,
+    /// The torso was fixed in the air (no ground: only tracking and torque mean anything).
+    pub fixed_torso: bool,
+    /// Simulated robot mass (kg).
+    pub mass_kg: f64,
+    /// The stepping stopped at a torso tilt beyond this (rad) or a non-sole
+    /// link on the ground: a fall criterion looser than this cannot be judged.
+    pub stop_tilt_rad: f64,
+    /// The physics blew up: walk time (s) and message.
+    pub failure: Option<(f64, String)>,
+    /// URDF joint names in the order of the joint columns.
+    pub joint_names: Vec<String>,
+    /// The actuator model, as stepped.
+    pub servo: ServoModel,
+    /// Per joint: the servo's envelope statistics over the walk and hold, as the stepping counted them.
+    pub servo_joints: Vec<JointServoReport>,
+    /// Solver iterations (substeps) per step.
+    pub solver_iterations: usize,
+    /// Wall-clock time of the stepping (s): the only non-deterministic field.
+    pub wall_time_s: f64,
+    /// A fingerprint of the plan the run executed ([`plan_fingerprint`]): a
+    /// stored run is judged only against the same plan.
+    pub plan_fingerprint: String,
+}
+
+/// A stored run: its metadata and the state after every step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trace {
+    /// Engine, protocol, what the stepping knew.
+    pub meta: TraceMeta,
+    /// `steps[n]`: the state after `n` steps (`steps[0]`: the start).
+    pub steps: Vec<TraceStep>,
+}
+
+impl Trace {
+    /// Walk time after `n` steps (s).
+    pub fn time_of(&self, n: usize) -> f64 {
+        self.meta.t_begin_s + n as f64 * self.meta.dt_s
+    }
+}
+
+/// A fingerprint of a plan: FNV-1a over its sample times and joint angles (bit
+/// patterns), hex. Not cryptographic; it catches judging a run against another gait.
+pub fn plan_fingerprint(plan: &biped_gait::Plan) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |x: f64| {
+        for b in x.to_bits().to_le_bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    };
+    for s in &plan.samples {
+        eat(s.t_s);
+        for leg in &s.legs {
+            for &q in leg.q.iter() {
+                eat(q);
+            }
+        }
+    }
+    format!("{h:016x}")
+}
+
+const FOOT: [&str; 2] = ["l", "r"];
+const JOINT_FIELDS: [&str; 7] = ["q", "qd", "target", "goal", "setpoint", "tau", "sat"];
+
+/// The CSV header of a trace file.
+pub fn columns() -> Vec<String> {
+    let mut c: Vec<String> = vec!["t_s".into()];
+    let pose = |p: &str| ["x", "y", "z", "qw", "qx", "qy", "qz"].map(|a| format!("{p}_{a}"));
+    c.extend(pose("torso"));
+    c.extend(["com_x", "com_y", "com_z", "cop_x", "cop_y", "cop_z"].map(String::from));
+    for f in FOOT {
+        c.extend(pose(&format!("foot_{f}")));
+        c.push(format!("fn_{f}_n"));
+        c.push(format!("ft_{f}_n"));
+        c.extend(["x", "y", "z"].map(|a| format!("cop_{f}_{a}")));
+        c.push(format!("contacts_{f}"));
+    }
+    for j in 0..12 {
+        c.extend(JOINT_FIELDS.map(|f| format!("{f}_{j}")));
+    }
+    c.push("touching".into());
+    c
+}
+
+fn io_error(path: &str, e: impl std::fmt::Display) -> SimError {
+    SimError::Io { path: path.to_string(), message: e.to_string() }
+}
+
+/// Writes `trace` to `out` in the format of the module docs.
+pub fn write_trace(trace: &Trace, mut out: impl Write, path: &str) -> Result<(), SimError> {
+    let meta = serde_json::to_string(&trace.meta).map_err(|e| io_error(path, e))?;
+    writeln!(out, "# {meta}").map_err(|e| io_error(path, e))?;
+    let mut w = csv::Writer::from_writer(out);
+    w.write_record(columns()).map_err(|e| io_error(path, e))?;
+    let mut row: Vec<String> = Vec::with_capacity(columns().len());
+    let opt = |p: Option<Point3<f64>>| -> [String; 3] {
+        p.map_or_else(|| [String::new(), String::new(), String::new()], |p| [p.x, p.y, p.z].map(|v| v.to_string()))
+    };
+    let pose = |iso: &Isometry3<f64>| -> [String; 7] {
+        let t = iso.translation.vector;
+        let q = iso.rotation.quaternion();
+        [t.x, t.y, t.z, q.w, q.i, q.j, q.k].map(|v| v.to_string())
+    };
+    for (n, s) in trace.steps.iter().enumerate() {
+        row.clear();
+        row.push(trace.time_of(n).to_string());
+        row.extend(pose(&s.torso));
+        row.extend([s.com_in_world.x, s.com_in_world.y, s.com_in_world.z].map(|v| v.to_string()));
+        row.extend(opt(s.cop_in_world));
+        for f in &s.feet {
+            row.extend(pose(&f.world_from_foot));
+            row.push(f.normal_force_n.to_string());
+            row.push(f.tangential_force_n.to_string());
+            row.extend(opt(f.cop_in_world));
+            row.push(
+                f.contact_points_in_world
+                    .iter()
+                    .map(|p| format!("{} {} {}", p.x, p.y, p.z))
+                    .collect::<Vec<_>>()
+                    .join(";"),
+            );
+        }
+        for j in 0..12 {
+            row.extend(
+                [
+                    s.q_rad[j],
+                    s.qd_rad_per_s[j],
+                    s.q_target_rad[j],
+                    s.q_goal_rad[j],
+                    s.q_set_point_rad[j],
+                    s.torque_nm[j],
+                ]
+                .map(|v| v.to_string()),
+            );
+            row.push(u8::from(s.saturated[j]).to_string());
+        }
+        row.push(s.touching.clone().unwrap_or_default());
+        w.write_record(&row).map_err(|e| io_error(path, e))?;
+    }
+    w.flush().map_err(|e| io_error(path, e))?;
+    Ok(())
+}
+
+/// Reads a trace written by [`write_trace`] (or by another engine in the same
+/// format). `file` names it in errors.
+pub fn read_trace(mut input: impl BufRead, file: &str) -> Result<Trace, SimError> {
+    let bad = |line: u64, reason: String| SimError::InvalidTrace { file: file.to_string(), line, reason };
+    let mut first = String::new();
+    input.read_line(&mut first).map_err(|e| bad(1, e.to_string()))?;
+    let json = first
+        .trim_end()
+        .strip_prefix("# ")
+        .ok_or_else(|| bad(1, "expected `# ` and the run's metadata as JSON on the first line".into()))?;
+    let meta: TraceMeta = serde_json::from_str(json).map_err(|e| bad(1, format!("metadata: {e}")))?;
+    if !(meta.dt_s.is_finite() && meta.dt_s > 0.0) {
+        return Err(bad(1, format!("dt_s = {}: expected a positive step", meta.dt_s)));
+    }
+    if meta.joint_names.len() != 12 {
+        return Err(bad(1, format!("joint_names has {} names: expected 12", meta.joint_names.len())));
+    }
+    let mut r = csv::ReaderBuilder::new().has_headers(true).from_reader(input);
+    let header = r.headers().map_err(|e| bad(2, e.to_string()))?.clone();
+    let expected = columns();
+    if header.len() != expected.len() || header.iter().zip(&expected).any(|(a, b)| a != b) {
+        let first_bad =
+            header.iter().zip(&expected).position(|(a, b)| a != b).unwrap_or(header.len().min(expected.len()));
+        return Err(bad(
+            2,
+            format!(
+                "header: column {} is `{}`, expected `{}` ({} columns, expected {})",
+                first_bad + 1,
+                header.get(first_bad).unwrap_or(""),
+                expected.get(first_bad).map_or("", String::as_str),
+                header.len(),
+                expected.len()
+            ),
+        ));
+    }
+    let mut steps = Vec::new();
+    for (k, rec) in r.records().enumerate() {
+        let line = k as u64 + 3;
+        let rec = rec.map_err(|e| bad(line, e.to_string()))?;
+        let cells: Vec<&str> = rec.iter().collect();
+        let f = |c: usize| -> Result<f64, SimError> {
+            let v: f64 = cells[c]
+                .parse()
+                .map_err(|_| bad(line, format!("{} = `{}`: expected a number", expected[c], cells[c])))?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(bad(line, format!("{} = {v}: expected a finite number", expected[c])))
+            }
+        };
+        let opt_point = |c: usize| -> Result<Option<Point3<f64>>, SimError> {
+            if cells[c].is_empty() && cells[c + 1].is_empty() && cells[c + 2].is_empty() {
+                Ok(None)
+            } else {
+                Ok(Some(Point3::new(f(c)?, f(c + 1)?, f(c + 2)?)))
+            }
+        };
+        let pose = |c: usize| -> Result<Isometry3<f64>, SimError> {
+            let q = Quaternion::new(f(c + 3)?, f(c + 4)?, f(c + 5)?, f(c + 6)?);
+            if (q.norm() - 1.0).abs() > 1e-6 {
+                return Err(bad(
+                    line,
+                    format!("{}..{}: quaternion of norm {}, expected 1", expected[c + 3], expected[c + 6], q.norm()),
+                ));
+            }
+            Ok(Isometry3::from_parts(Translation3::new(f(c)?, f(c + 1)?, f(c + 2)?), UnitQuaternion::new_unchecked(q)))
+        };
+        let mut c = 1;
+        let torso = pose(c)?;
+        c += 7;
+        let com_in_world = Point3::new(f(c)?, f(c + 1)?, f(c + 2)?);
+        let cop_in_world = opt_point(c + 3)?;
+        c += 6;
+        let mut feet = Vec::with_capacity(2);
+        for _ in FOOT {
+            let world_from_foot = pose(c)?;
+            let normal_force_n = f(c + 7)?;
+            let tangential_force_n = f(c + 8)?;
+            let cop = opt_point(c + 9)?;
+            let points = cells[c + 12]
+                .split(';')
+                .filter(|p| !p.trim().is_empty())
+                .map(|p| {
+                    let v: Vec<f64> = p.split_whitespace().filter_map(|x| x.parse().ok()).collect();
+                    if v.len() == 3 {
+                        Ok(Point3::new(v[0], v[1], v[2]))
+                    } else {
+                        Err(bad(
+                            line,
+                            format!("{} = `{p}`: expected `x y z` triples separated by `;`", expected[c + 12]),
+                        ))
+                    }
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            feet.push(FootMeasure {
+                world_from_foot,
+                normal_force_n,
+                tangential_force_n,
+                cop_in_world: cop,
+                contact_points_in_world: points,
+            });
+            c += 13;
+        }
+        let mut j12 = [[0.0; 12]; 6];
+        let mut saturated = [false; 12];
+        for j in 0..12 {
+            for (k, arr) in j12.iter_mut().enumerate() {
+                arr[j] = f(c + k)?;
+            }
+            saturated[j] = match cells[c + 6] {
+                "0" => false,
+                "1" => true,
+                v => return Err(bad(line, format!("{} = `{v}`: expected 0 or 1", expected[c + 6]))),
+            };
+            c += 7;
+        }
+        let touching = (!cells[c].is_empty()).then(|| cells[c].to_string());
+        let [q_rad, qd_rad_per_s, q_target_rad, q_goal_rad, q_set_point_rad, torque_nm] = j12;
+        steps.push(TraceStep {
+            torso,
+            com_in_world,
+            cop_in_world,
+            feet: feet.try_into().expect("two feet"),
+            q_rad,
+            qd_rad_per_s,
+            q_target_rad,
+            q_goal_rad,
+            q_set_point_rad,
+            torque_nm,
+            saturated,
+            touching,
+        });
+    }
+    if steps.is_empty() {
+        return Err(bad(0, "no steps: expected at least the start state".into()));
+    }
+    Ok(Trace { meta, steps })
+}

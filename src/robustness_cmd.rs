@@ -1,0 +1,232 @@
+//! `biped robustness SCENARIO --samples N`: N perturbed robots walk the plan
+//! made for the nominal one; and `biped robustness merge`.
+
+use anyhow::{Context, Result, bail};
+use biped::robustness::{self, RobustnessSpec, files};
+use biped::sweep::{self, Shard};
+use biped::sweep_run;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// The text after `biped robustness --help`.
+pub const AFTER_HELP: &str = "\
+The scenario's [uncertainty] table (or --uncertainty FILE's, e.g. scenarios/uncertainty/thesis-robot.toml)
+gives a distribution per parameter; sample i draws from a generator seeded by (seed, i), so the rows
+are the same for any --jobs, shard split or resume. The plan is made once, for the nominal robot.
+
+Output in --out: rows.csv (one row per sample, its parameters and outcome; appended and fsynced as
+samples finish, sorted at the end), robustness.json (P(fall), P(prediction held), P(balance lost) with
+95 % Wilson intervals, quantiles, the sensitivity ranking, the worst sample), worst.toml (the worst
+sample as a scenario: `biped simulate worst.toml [--rrd FILE]` replays it) and PNGs.
+
+Run again with the same --out to resume. Shards: `--shard K/N` runs samples i with i % N == K and
+writes only rows.csv; `biped robustness merge DIR... --out DIR` joins them into the files a single run
+writes.
+
+Exit codes: 0 done; 2 bad input (scenario, [uncertainty], a folder of another run, damaged rows.csv);
+3 the plan has violations (nothing to simulate); 6 I/O or environment (the folder locked by another
+run, a file the system refuses); 130 interrupted by Ctrl-C (resume with the same command).";
+
+/// `biped robustness [run flags] | biped robustness merge …`.
+#[derive(clap::Args, Debug)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub struct RobustnessCmd {
+    #[command(subcommand)]
+    action: Option<Action>,
+    #[command(flatten)]
+    run: RunArgs,
+}
+
+#[derive(clap::Subcommand, Debug)]
+enum Action {
+    /// Join the outputs of shards of one run into rows.csv, robustness.json, worst.toml and the PNGs.
+    Merge {
+        /// The shards' output folders.
+        #[arg(required = true, value_name = "DIR")]
+        dirs: Vec<PathBuf>,
+        /// Where to write the joined files.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Skip the PNG pictures.
+        #[arg(long)]
+        no_plots: bool,
+    },
+}
+
+#[derive(clap::Args, Debug)]
+struct RunArgs {
+    /// The scenario (TOML) whose robot is uncertain.
+    #[arg(value_name = "SCENARIO", required = true)]
+    scenario: Option<PathBuf>,
+    /// Take the [uncertainty] table from this file instead of the scenario's.
+    #[arg(long, value_name = "FILE")]
+    uncertainty: Option<PathBuf>,
+    /// Number of perturbed robots.
+    #[arg(long, value_name = "N", required = true)]
+    samples: Option<usize>,
+    /// Seed of the draws.
+    #[arg(long, default_value_t = 0, value_name = "S")]
+    seed: u64,
+    /// Threads [default: all cores].
+    #[arg(long, value_name = "J")]
+    jobs: Option<usize>,
+    /// Run only shard K of N (K from 0): samples i with i % N == K.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
+    /// Output folder.
+    #[arg(long, default_value = "out/robustness", value_name = "DIR")]
+    out: PathBuf,
+    /// Skip the PNG pictures.
+    #[arg(long)]
+    no_plots: bool,
+}
+
+/// `biped robustness`.
+pub fn robustness(cmd: &RobustnessCmd) -> Result<ExitCode> {
+    match &cmd.action {
+        Some(Action::Merge { dirs, out, no_plots }) => {
+            for d in dirs {
+                sweep::check_not_locked(d)?;
+            }
+            let _lock = sweep::lock_folder(out)?;
+            let finished = robustness::finalize(dirs, out)?;
+            report(&finished, out, *no_plots)?;
+            Ok(ExitCode::SUCCESS)
+        }
+        None => run(&cmd.run),
+    }
+}
+
+fn read(path: &Path, what: &str) -> Result<String> {
+    std::fs::read_to_string(path).with_context(|| format!("cannot read {what} {}", path.display()))
+}
+
+fn run(args: &RunArgs) -> Result<ExitCode> {
+    let scenario = args.scenario.as_ref().expect("clap requires SCENARIO");
+    let samples = args.samples.expect("clap requires --samples");
+    if samples == 0 || samples > 10_000_000 {
+        bail!("--samples {samples}: expected 1 to 10000000 samples");
+    }
+    let jobs = match args.jobs {
+        Some(0) => bail!("--jobs 0: expected at least 1 thread"),
+        Some(n) if n > 1024 => bail!("--jobs {n}: expected at most 1024 threads"),
+        Some(n) => n,
+        None => crate::sweep_cmd::cores(),
+    };
+    let shard = match &args.shard {
+        Some(s) => Shard::parse(s)?,
+        None => Shard::ALL,
+    };
+    let spec = RobustnessSpec {
+        scenario_source: scenario.display().to_string(),
+        scenario_toml: read(scenario, "scenario")?,
+        scenario_dir: scenario.parent().map(Path::to_path_buf),
+        uncertainty_source: args.uncertainty.as_ref().map(|p| p.display().to_string()),
+        uncertainty_toml: args.uncertainty.as_ref().map(|p| read(p, "uncertainty file")).transpose()?,
+        seed: args.seed,
+        samples,
+    };
+    let setup = match robustness::setup(spec)? {
+        Ok(s) => s,
+        Err(infeasible) => {
+            eprintln!("error: {infeasible}");
+            return Ok(ExitCode::from(crate::EXIT_INFEASIBLE));
+        }
+    };
+    crate::sim_cmd::check_walk_duration(&setup.scenario)?;
+    let u = &setup.scenario.uncertainty;
+    eprintln!(
+        "robustness: {samples} samples of {} (shard {}/{}), {} uncertain parameters in {} keys, seed {}, {jobs} threads, out {}",
+        setup.spec.scenario_source,
+        shard.index,
+        shard.count,
+        u.columns().len(),
+        u.params.len(),
+        args.seed,
+        args.out.display()
+    );
+    let lock = sweep::lock_folder(&args.out)?;
+    let out = lock.folder();
+    let done = robustness::prepare(out, &setup)?;
+    let writer = robustness::open_rows(out, &setup, crate::sweep_cmd::fsync_from_env()?)?;
+    let opts = sweep_run::RunOptions { jobs, fsync: true, stop: Some(crate::sweep_cmd::stop_on_ctrl_c()) };
+    let start = Instant::now();
+    let stats = sweep_run::run_rows(samples, &done, shard, opts, writer, &out.join(files::ROWS), "samples", |i| {
+        robustness::run_sample(&setup, i)
+    })?;
+    let wall = start.elapsed().as_secs_f64();
+    eprintln!(
+        "robustness: ran {} samples in {wall:.1} s ({:.2} s per sample, {:.1} samples/min), {} already done",
+        stats.ran,
+        if stats.ran > 0 { wall / stats.ran as f64 } else { 0.0 },
+        if wall > 0.0 { stats.ran as f64 / wall * 60.0 } else { 0.0 },
+        stats.skipped
+    );
+    if shard.count > 1 {
+        println!(
+            "shard {}/{} done: {} samples in {}/{}; join the shards with `biped robustness merge DIR... --out DIR`",
+            shard.index,
+            shard.count,
+            stats.owned,
+            args.out.display(),
+            files::ROWS
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    let finished = robustness::finalize(std::slice::from_ref(&args.out), &args.out)?;
+    drop(lock);
+    report(&finished, &args.out, args.no_plots)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn pct(p: &serde_json::Value) -> String {
+    let f = |k: &str| p[k].as_f64().map_or("-".to_string(), |x| format!("{:.1} %", 100.0 * x));
+    format!("{} ({} of {}; 95 % interval {} - {})", f("estimate"), p["count"], p["n"], f("lo"), f("hi"))
+}
+
+/// Pictures and the printed summary.
+fn report(f: &robustness::Finished, out: &Path, no_plots: bool) -> Result<()> {
+    let mut written = vec![files::ROWS.to_string(), files::JSON.to_string()];
+    if out.join(files::WORST).exists() {
+        written.push(files::WORST.to_string());
+    }
+    if !no_plots {
+        written.extend(robustness::plots::write_all(f, out)?);
+    }
+    let s = &f.summary;
+    println!(
+        "robustness of {} over {} samples (seed {})",
+        s["scenario"].as_str().unwrap_or(""),
+        s["samples"],
+        s["seed"]
+    );
+    println!("  classes              {}", s["classes"]);
+    println!("  P(fall)              {}", pct(&s["p_fall"]));
+    println!("  P(prediction held)   {}", pct(&s["p_prediction_held"]));
+    println!("  P(balance lost)      {}", pct(&s["p_balance_lost"]));
+    println!("  most sensitive (|Spearman rho| with the simulated margin):");
+    for r in s["sensitivity"]["ranking"].as_array().into_iter().flatten().take(5) {
+        println!(
+            "    {:<36} rho {:>6}   P(fall) lowest quarter {}, highest {}",
+            r["parameter"].as_str().unwrap_or(""),
+            r["spearman_rho_margin"].as_f64().map_or("-".into(), |x| format!("{x:.2}")),
+            r["p_fall_lowest_quarter"]["estimate"].as_f64().map_or("-".into(), |x| format!("{:.0} %", 100.0 * x)),
+            r["p_fall_highest_quarter"]["estimate"].as_f64().map_or("-".into(), |x| format!("{:.0} %", 100.0 * x)),
+        );
+    }
+    if let Some(w) = s["worst"].as_object() {
+        println!(
+            "  worst sample         #{} ({}): replay with `biped simulate {}`",
+            w["sample"],
+            if w["fell"] == true {
+                format!("fell at {:.3} s", w["fall_time_s"].as_f64().unwrap_or(0.0))
+            } else {
+                "upright".into()
+            },
+            out.join(files::WORST).display()
+        );
+    }
+    println!("  wrote {} in {}", written.join(", "), out.display());
+    Ok(())
+}
