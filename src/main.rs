@@ -146,6 +146,8 @@ enum Command {
         #[arg(long)]
         json: bool,
         #[command(flatten)]
+        judge: sim_cmd::JudgeArgs,
+        #[command(flatten)]
         record: record_cmd::RecordArgs,
     },
     /// Plan and simulate every combination of a parameter grid; sweep.csv, sweep.json and maps in --out.
@@ -239,10 +241,15 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         None => sim_cmd::simulate(
             &plan_cmd::GaitArgs::default(),
             &sim_cmd::PhysicsArgs::default(),
-            &sim_cmd::SimOptions { out: PathBuf::from("out/sim"), json: false, record: Default::default() },
+            &sim_cmd::SimOptions {
+                out: PathBuf::from("out/sim"),
+                judge: Default::default(),
+                json: false,
+                record: Default::default(),
+            },
         ),
-        Some(Command::Simulate { gait, physics, out, json, record }) => {
-            sim_cmd::simulate(&gait, &physics, &sim_cmd::SimOptions { out, json, record })
+        Some(Command::Simulate { gait, physics, out, json, judge, record }) => {
+            sim_cmd::simulate(&gait, &physics, &sim_cmd::SimOptions { out, judge, json, record })
         }
         Some(Command::Sweep(cmd)) => sweep_cmd::sweep(&cmd),
         Some(Command::Robustness(cmd)) => robustness_cmd::robustness(&cmd),

@@ -129,6 +129,29 @@ pub fn servo_stream(
     Ok(Some(stream))
 }
 
+/// Steps `plan` with a scenario's physics and servos (the perturbed robot
+/// when the scenario has a `[perturbation]`): the stored run, not yet judged,
+/// and the configuration it was stepped with (whose [`SimConfig::criteria`]
+/// judge it as [`simulate_physics`] does).
+pub fn step_physics(
+    robot: &Robot,
+    plan: &Plan,
+    physics: &PhysicsSpec,
+    replay: Option<&ServoStream>,
+) -> Result<(biped_sim::Trace, SimConfig)> {
+    let stream = servo_stream(plan, physics, replay)?;
+    let cfg = sim_config(physics);
+    let (physical, cfg) = match &physics.perturbation {
+        None => (None, cfg),
+        Some(p) => {
+            let (physical, cfg) = p.apply(robot, cfg)?;
+            (Some(physical), cfg)
+        }
+    };
+    let trace = biped_sim::step::step_rapier(physical.as_ref().unwrap_or(robot), plan, &cfg, stream.as_ref())?;
+    Ok((trace, cfg))
+}
+
 /// Simulates `plan` with a scenario's physics and servos (commanded by
 /// `replay`, or by the plan's own stream).
 pub fn simulate_physics(

@@ -280,11 +280,15 @@ pub mod contact;
 pub mod convert;
 mod error;
 pub mod joint;
+pub mod monitors;
 mod output;
 pub mod physical;
+pub mod report;
 pub mod robot;
 pub mod servo;
 pub mod simulate;
+pub mod step;
+pub mod trace;
 pub mod trajectory;
 pub mod world;
 
@@ -293,11 +297,15 @@ pub use config::{DEFAULT_KD_NM_S_PER_RAD, DEFAULT_KP_NM_PER_RAD, Disturbance, Mo
 pub use contact::{ContactPoint, center_of_pressure, total_force_in_world};
 pub use error::SimError;
 pub use joint::{BACKLASH_BODY_MASS_KG, DX117_STALL_TORQUE_NM, JointDynamics, PdMotor, RevoluteSpec};
+pub use monitors::Criteria;
+pub use physical::simulate_physical;
 pub use robot::{Base, BuildOptions, SimRobot, build_robot};
 pub use servo::stream::{ServoCommand, ServoStream};
 pub use servo::{ControlTable, Dx117, ServoModel};
-pub use physical::simulate_physical;
-pub use simulate::{FootState, PerFoot, Phase, SettleReport, SimReport, SimRun, SimSample, simulate};
+pub use simulate::{
+    FootState, PerFoot, Phase, SettleReport, SimReport, SimRun, SimSample, rejudge, simulate, simulate_traced,
+};
+pub use trace::Trace;
 pub use trajectory::JointTrajectory;
 pub use world::{
     BlowUpLimits, GRAVITY_M_PER_S2, Ground, GroundConfig, GroundRegion, PhysicsWorld, WorldConfig,
