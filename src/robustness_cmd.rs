@@ -205,12 +205,12 @@ fn report(f: &robustness::Finished, out: &Path, no_plots: bool) -> Result<()> {
     println!("  P(fall)              {}", pct(&s["p_fall"]));
     println!("  P(prediction held)   {}", pct(&s["p_prediction_held"]));
     println!("  P(balance lost)      {}", pct(&s["p_balance_lost"]));
-    println!("  most sensitive (|Spearman rho| with the simulated margin):");
+    println!("  most sensitive (|Spearman rho| with the outcome: falls, fall time, simulated margin):");
     for r in s["sensitivity"]["ranking"].as_array().into_iter().flatten().take(5) {
         println!(
             "    {:<36} rho {:>6}   P(fall) lowest quarter {}, highest {}",
             r["parameter"].as_str().unwrap_or(""),
-            r["spearman_rho_margin"].as_f64().map_or("-".into(), |x| format!("{x:.2}")),
+            r["spearman_rho"].as_f64().map_or("-".into(), |x| format!("{x:.2}")),
             r["p_fall_lowest_quarter"]["estimate"].as_f64().map_or("-".into(), |x| format!("{:.0} %", 100.0 * x)),
             r["p_fall_highest_quarter"]["estimate"].as_f64().map_or("-".into(), |x| format!("{:.0} %", 100.0 * x)),
         );

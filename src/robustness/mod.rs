@@ -485,7 +485,11 @@ fn dist_json(d: &Dist) -> Value {
 pub struct Sensitivity {
     /// The column (`friction`, `backlash_deg.l_knee`).
     pub parameter: String,
-    /// Spearman's rank correlation with the simulated margin (`None`: the parameter does not vary).
+    /// Spearman's rank correlation with the outcome in the worst-sample order
+    /// ([`severity`]; `None`: the parameter does not vary). Negative: larger
+    /// values make it worse.
+    pub spearman_rho: Option<f64>,
+    /// Spearman's rank correlation with the simulated margin alone.
     pub spearman_rho_margin: Option<f64>,
     /// Spearman's rank correlation with the fall (0/1) (`None`: either does not vary).
     pub spearman_rho_fall: Option<f64>,
@@ -493,25 +497,35 @@ pub struct Sensitivity {
     pub p_fall_lowest_quarter: Proportion,
     /// P(fall) among the samples in the parameter's highest quarter.
     pub p_fall_highest_quarter: Proportion,
-    /// What the ranking sorts by: |rho| with the margin (0 when undefined).
+    /// What the ranking sorts by: |spearman_rho| (0 when undefined).
     pub score: f64,
+}
+
+/// How good a sample's outcome is, as a number whose order is the
+/// worst-sample order ([`worst`]): every fall below every upright sample, an
+/// earlier fall below a later one, an upright sample by its simulated margin
+/// (mm; none counts as the lowest). Only its order is used.
+pub fn severity(o: &RowOutcome) -> f64 {
+    if o.fell { -1e9 + o.fall_time_s.unwrap_or(0.0) } else { o.margin_mm.unwrap_or(-1e8) }
 }
 
 /// The method, in words, for the summary.
 pub const SENSITIVITY_METHOD: &str = "Parameters ranked by |Spearman rank correlation| between the parameter's \
-     value and the simulated minimum static margin (the distance of the simulated COG inside the polygon of the \
-     feet in contact, negative outside; a sample without one counts as the lowest). Why: the margin is measured in \
-     every sample, falls or not, so the ranking works at P(fall) = 0 or 1, where a split by outcome is empty; a rank \
-     correlation needs no model of the relation and is not moved by outliers (a fall's margin is far below any \
-     upright one). Beside it, P(fall) in the lowest and highest quarter of each parameter (Wilson 95 %) says what a \
-     strong correlation means for falling. A parameter that does not vary has no correlation, scores 0 and ranks last; \
-     with n samples, |rho| below about 2/sqrt(n) is noise.";
+     value and the outcome in the worst-sample order: every fall below every upright sample, an earlier fall below \
+     a later one, upright samples by their simulated minimum static margin (the simulated COG's distance inside the \
+     polygon of the feet in contact, negative outside). Why: it is defined in every sample, so the ranking works \
+     at P(fall) = 0 or 1, where a split by outcome is empty, and a fall counts as worse than any margin; a rank \
+     correlation needs no model of the relation and no scale for mixing fall times with margins. Beside it: the rank \
+     correlation with the margin alone and with the fall (0/1), and P(fall) in the lowest and highest quarter of \
+     each parameter (Wilson 95 %). A parameter that does not vary has no correlation, scores 0 and ranks last; with \
+     n samples, |rho| below about 2/sqrt(n) is noise.";
 
 /// The ranking over every parameter column, strongest first.
 pub fn sensitivity(u: &Uncertainty, rows: &[Vec<String>]) -> Vec<Sensitivity> {
     let kept: Vec<&Vec<String>> = rows.iter().filter(|r| outcome(u, r).verdict).collect();
     let margin: Vec<f64> = kept.iter().map(|r| outcome(u, r).margin_mm.unwrap_or(f64::NEG_INFINITY)).collect();
     let fell: Vec<f64> = kept.iter().map(|r| f64::from(u8::from(outcome(u, r).fell))).collect();
+    let severity: Vec<f64> = kept.iter().map(|r| severity(&outcome(u, r))).collect();
     let mut out: Vec<Sensitivity> = u
         .columns()
         .iter()
@@ -524,10 +538,11 @@ pub fn sensitivity(u: &Uncertainty, rows: &[Vec<String>]) -> Vec<Sensitivity> {
                 Proportion::new(sel.iter().filter(|&&j| fell[j] > 0.5).count(), sel.len())
             };
             let (p25, p75) = (q.p25.unwrap_or(f64::NAN), q.p75.unwrap_or(f64::NAN));
-            let rho = spearman(&x, &margin);
+            let rho = spearman(&x, &severity);
             Sensitivity {
                 parameter: name.clone(),
-                spearman_rho_margin: rho,
+                spearman_rho: rho,
+                spearman_rho_margin: spearman(&x, &margin),
                 spearman_rho_fall: spearman(&x, &fell),
                 p_fall_lowest_quarter: split(&|v| v <= p25),
                 p_fall_highest_quarter: split(&|v| v >= p75),

@@ -132,7 +132,7 @@ fn bars(ranking: &[Sensitivity], f: &Finished, path: &Path) -> Result<()> {
     let n = shown.len().max(1) as f64;
     let names: Vec<String> = shown.iter().map(|s| s.parameter.clone()).collect();
     let mut chart = ChartBuilder::on(&root)
-        .caption(format!("Sensitivity (Spearman rho with the simulated margin): {}", title(f)), (FONT, 20))
+        .caption(format!("Sensitivity (Spearman rho with the outcome): {}", title(f)), (FONT, 20))
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(330)
@@ -141,7 +141,7 @@ fn bars(ranking: &[Sensitivity], f: &Finished, path: &Path) -> Result<()> {
     chart
         .configure_mesh()
         .disable_y_mesh()
-        .x_desc("rank correlation with the simulated minimum margin (|rho| < 2/sqrt(n) is noise)")
+        .x_desc("rank correlation with the outcome (fall < later fall < margin; |rho| < 2/sqrt(n) is noise)")
         .y_labels(shown.len().max(1))
         .y_label_formatter(&move |v| {
             let k = v.round();
@@ -157,7 +157,7 @@ fn bars(ranking: &[Sensitivity], f: &Finished, path: &Path) -> Result<()> {
         .map_err(pe)?;
     for (j, s) in shown.iter().enumerate() {
         let y = n - 1.0 - j as f64;
-        let rho = s.spearman_rho_margin.unwrap_or(0.0);
+        let rho = s.spearman_rho.unwrap_or(0.0);
         let colour = if rho >= 0.0 { RGBColor(31, 119, 180) } else { RGBColor(255, 127, 14) };
         chart.draw_series([Rectangle::new([(0.0, y - 0.35), (rho, y + 0.35)], colour.filled())]).map_err(pe)?;
     }
@@ -192,7 +192,7 @@ fn scatter(points: &[(f64, bool, usize)], top: &Sensitivity, f: &Finished, path:
             format!(
                 "Margin vs {} (rho {}): {}",
                 top.parameter,
-                top.spearman_rho_margin.map_or("-".into(), |r| format!("{r:.2}")),
+                top.spearman_rho.map_or("-".into(), |r| format!("{r:.2}")),
                 title(f)
             ),
             (FONT, 20),

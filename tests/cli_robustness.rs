@@ -1,0 +1,306 @@
+//! `biped robustness` as a user runs it: the same rows for any thread count,
+//! shard split or resume; zero-width bounds are the nominal run; the ranking
+//! finds the parameter that decides the outcome; the worst sample replays;
+//! bad input names its key.
+
+use biped::robustness::{self, RobustnessSpec};
+use biped::runner::simulate_physics;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn biped(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_biped")).args(args).output().expect("run biped")
+}
+
+fn text(o: &Output) -> String {
+    format!("stdout:\n{}\nstderr:\n{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+}
+
+fn ok(o: &Output) {
+    assert_eq!(o.status.code(), Some(0), "{}", text(o));
+}
+
+fn dir(name: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli_robustness").join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn write(name: &str, body: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli_robustness");
+    std::fs::create_dir_all(&d).unwrap();
+    let p = d.join(name);
+    std::fs::write(&p, body).unwrap();
+    p
+}
+
+fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+/// One short step (2 s), short settle and hold: a sample costs well under a second.
+const SHORT: &str = "[gait]\nsteps = 1\nstep_duration_s = 2.0\n[physics]\nsettle_s = 0.3\nafter_s = 0.2\n";
+
+/// The DX-117 servo (the default) and every kind of key: masses, centres of
+/// mass, inertia, servo parameters, floor tilt, start pose, a push.
+fn dx117_uncertain() -> PathBuf {
+    write(
+        "dx117.toml",
+        &format!(
+            "name = \"robustness-test\"\n{SHORT}\n[uncertainty]\n\
+             torso_mass_scale = {{ dist = \"normal\", mean = 1.0, sd = 0.05, min = 0.9, max = 1.1 }}\n\
+             link_mass_scale = {{ min = 0.95, max = 1.05 }}\n\
+             inertia_scale = {{ min = 0.7, max = 1.3 }}\n\
+             com_offset_mm = {{ min = -3, max = 3 }}\n\
+             friction = {{ min = 0.5, max = 1.0 }}\n\
+             compliance_slope = {{ dist = \"choice\", values = [2, 32] }}\n\
+             backlash_deg = {{ min = 0.1, max = 0.6 }}\n\
+             armature_kg_m2 = {{ min = 0.006, max = 0.018 }}\n\
+             friction_nm = {{ min = 0.045, max = 0.135 }}\n\
+             latency_ms = {{ min = 0, max = 4 }}\n\
+             floor_tilt_deg = {{ min = 0, max = 0.5 }}\n\
+             start_pose_error_deg = {{ min = -0.6, max = 0.6 }}\n\
+             push_impulse_n_s = {{ min = 0, max = 0.3 }}\n\
+             push_t_s = {{ min = 0, max = 2 }}\n"
+        ),
+    )
+}
+
+fn run(scenario: &Path, out: &Path, extra: &[&str]) -> Output {
+    let mut args =
+        vec!["robustness", scenario.to_str().unwrap(), "--samples", "6", "--out", out.to_str().unwrap(), "--no-plots"];
+    args.extend(extra);
+    biped(&args)
+}
+
+const FILES: [&str; 3] = ["rows.csv", "robustness.json", "worst.toml"];
+
+#[test]
+fn the_same_rows_for_any_jobs_shards_and_resume_and_other_rows_for_another_seed() {
+    let s = dx117_uncertain();
+    let (a, b) = (dir("jobs1"), dir("jobs2"));
+    ok(&run(&s, &a, &["--seed", "3", "--jobs", "1"]));
+    ok(&run(&s, &b, &["--seed", "3", "--jobs", "2"]));
+    // Two shards, merged.
+    let (s0, s1, m) = (dir("shard0"), dir("shard1"), dir("merged"));
+    ok(&run(&s, &s0, &["--seed", "3", "--shard", "0/2"]));
+    ok(&run(&s, &s1, &["--seed", "3", "--shard", "1/2"]));
+    assert!(!s0.join("robustness.json").exists(), "a shard writes only its rows");
+    let merge = biped(&[
+        "robustness",
+        "merge",
+        s0.to_str().unwrap(),
+        s1.to_str().unwrap(),
+        "--out",
+        m.to_str().unwrap(),
+        "--no-plots",
+    ]);
+    ok(&merge);
+    // A resumed run: three rows kept and a torn fourth, as a kill leaves them.
+    let c = dir("resumed");
+    ok(&run(&s, &c, &["--seed", "3", "--jobs", "2"]));
+    let rows = read(&c.join("rows.csv"));
+    let lines: Vec<&str> = rows.lines().collect();
+    let torn = format!("{}\n{}\n{}\n{}\n{}", lines[0], lines[4], lines[2], lines[6], &lines[1][..lines[1].len() / 2]);
+    std::fs::write(c.join("rows.csv"), torn).unwrap();
+    std::fs::remove_file(c.join("robustness.json")).unwrap();
+    let resumed = run(&s, &c, &["--seed", "3", "--jobs", "2"]);
+    ok(&resumed);
+    assert!(
+        String::from_utf8_lossy(&resumed.stderr).contains("resuming, 3 samples already done"),
+        "{}",
+        text(&resumed)
+    );
+    for f in FILES {
+        let want = read(&a.join(f));
+        for other in [&b, &m, &c] {
+            assert_eq!(read(&other.join(f)), want, "{f} of {} differs from --jobs 1's", other.display());
+        }
+    }
+    // The rows hold six samples with their parameters, and a verdict each.
+    let summary: Value = serde_json::from_str(&read(&a.join("robustness.json"))).unwrap();
+    assert_eq!(summary["samples"], 6);
+    assert_eq!(summary["classes"]["error"], 0, "{summary}");
+    assert_eq!(summary["classes"]["numerical_failure"], 0, "{summary}");
+    assert_eq!(summary["p_fall"]["n"], 6);
+    let header = read(&a.join("rows.csv")).lines().next().unwrap().to_string();
+    for col in [
+        "sample",
+        "backlash_deg.l_knee",
+        "com_offset_mm.torso.x",
+        "floor_tilt_direction_deg",
+        "push_direction_deg",
+        "fell",
+    ] {
+        assert!(header.split(',').any(|h| h == col), "no column {col} in {header}");
+    }
+    // Another seed: other parameters.
+    let d = dir("seed4");
+    ok(&run(&s, &d, &["--seed", "4", "--jobs", "2"]));
+    let (r3, r4) = (read(&a.join("rows.csv")), read(&d.join("rows.csv")));
+    for (x, y) in r3.lines().zip(r4.lines()).skip(1) {
+        assert_ne!(x, y, "seed 3 and seed 4 gave the same row");
+    }
+    // The worst sample replays as a plain scenario to the same outcome (its [expect]).
+    let replay = biped(&["simulate", a.join("worst.toml").to_str().unwrap(), "--out", dir("replay").to_str().unwrap()]);
+    ok(&replay);
+    // A rows file from another seed is not this run's: bad input, naming the line.
+    let e = dir("foreign");
+    ok(&run(&s, &e, &["--seed", "3", "--jobs", "2"]));
+    std::fs::copy(d.join("rows.csv"), e.join("rows.csv")).unwrap();
+    let o = run(&s, &e, &["--seed", "3"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("line 2: the parameters are not sample"), "{}", text(&o));
+}
+
+/// Every key's bounds at the nominal value: the perturbed run must be the
+/// nominal one, bit for bit (the report and every recorded sample).
+#[test]
+fn zero_width_bounds_reproduce_the_nominal_run_exactly() {
+    let nominal_keys = "[uncertainty]\n\
+        torso_mass_scale = { min = 1, max = 1 }\n\
+        link_mass_scale = { min = 1, max = 1 }\n\
+        inertia_scale = { dist = \"normal\", mean = 1, sd = 0.2, min = 1, max = 1 }\n\
+        com_offset_mm = { min = 0, max = 0 }\n\
+        friction = { min = 0.8, max = 0.8 }\n\
+        compliance_slope = { dist = \"choice\", values = [32] }\n\
+        backlash_deg = { min = 0.33, max = 0.33 }\n\
+        armature_kg_m2 = { min = 0.012, max = 0.012 }\n\
+        friction_nm = { min = 0.09, max = 0.09 }\n\
+        latency_ms = { min = 0, max = 0 }\n\
+        floor_tilt_deg = { min = 0, max = 0 }\n\
+        start_pose_error_deg = { min = 0, max = 0 }\n";
+    let text = format!("{SHORT}{nominal_keys}");
+    let spec = RobustnessSpec {
+        scenario_source: "zero-width.toml".into(),
+        scenario_toml: text,
+        scenario_dir: None,
+        uncertainty_source: None,
+        uncertainty_toml: None,
+        seed: 11,
+        samples: 2,
+    };
+    let setup = robustness::setup(spec).unwrap().unwrap();
+    let nominal = simulate_physics(&setup.robot, &setup.plan, &setup.scenario.physics, None).unwrap();
+    assert!(setup.scenario.physics.perturbation.is_none());
+    let clean = |r: &biped_sim::SimReport| {
+        let mut v = serde_json::to_value(r).unwrap();
+        for k in ["wall_time_s", "steps_per_wall_s", "realtime_factor"] {
+            v.as_object_mut().unwrap().remove(k);
+        }
+        v
+    };
+    let dir = dir("zero-width");
+    std::fs::create_dir_all(&dir).unwrap();
+    nominal.write_csv(dir.join("nominal.csv")).unwrap();
+    for i in 0..2 {
+        let table = robustness::perturbation_of(&setup, i);
+        // The floor's direction is drawn (uniform 0-360 deg) even at zero tilt.
+        assert_ne!(table["floor_tilt_direction_deg"].as_float(), Some(0.0));
+        let p =
+            biped::uncertainty_toml::resolve_perturbation("t", &table, &setup.scenario.physics.servo.model).unwrap();
+        let mut physics = setup.scenario.physics.clone();
+        physics.perturbation = Some(p);
+        let run = simulate_physics(&setup.robot, &setup.plan, &physics, None).unwrap();
+        assert_eq!(clean(&run.report), clean(&nominal.report), "sample {i}");
+        run.write_csv(dir.join("perturbed.csv")).unwrap();
+        assert_eq!(read(&dir.join("perturbed.csv")), read(&dir.join("nominal.csv")), "sample {i}: sim.csv differs");
+    }
+}
+
+/// The ideal servo on one 2 s step walks at every friction; below about 0.1 the
+/// feet slide (35 mm at 0.01, 1.2-1.7 mm at 0.8; `biped simulate` of this file
+/// at fixed friction) and the simulated margin changes by ~12 mm. Friction over
+/// 0.01-0.8 decides the outcome; the other keys are small or nothing.
+#[test]
+fn the_deciding_parameter_ranks_first_and_a_fixed_one_last() {
+    let s = write(
+        "slide.toml",
+        &format!(
+            "{SHORT}[servo]\nmodel = \"ideal\"\n[uncertainty]\n\
+             friction = {{ min = 0.01, max = 0.8 }}\n\
+             torso_mass_scale = {{ min = 0.98, max = 1.02 }}\n\
+             push_impulse_n_s = {{ min = 0.0, max = 0.05 }}\n\
+             push_t_s = {{ min = 0.5, max = 1.5 }}\n\
+             floor_tilt_deg = {{ min = 0.0, max = 0.0 }}\n"
+        ),
+    );
+    let out = dir("slide");
+    let o = biped(&["robustness", s.to_str().unwrap(), "--samples", "30", "--out", out.to_str().unwrap()]);
+    ok(&o);
+    let summary: Value = serde_json::from_str(&read(&out.join("robustness.json"))).unwrap();
+    let ranking = summary["sensitivity"]["ranking"].as_array().unwrap();
+    let names: Vec<&str> = ranking.iter().map(|r| r["parameter"].as_str().unwrap()).collect();
+    assert_eq!(names[0], "friction", "{names:?}");
+    assert_eq!(*names.last().unwrap(), "floor_tilt_deg", "{names:?}");
+    assert!(ranking.last().unwrap()["spearman_rho"].is_null());
+    // The pictures are written.
+    for png in ["outcome_histogram.png", "sensitivity.png", "margin_vs_top_parameter.png"] {
+        assert!(std::fs::metadata(out.join(png)).unwrap().len() > 1000, "{png}");
+    }
+}
+
+#[test]
+fn bad_uncertainty_is_bad_input_naming_file_and_key() {
+    let out = dir("bad");
+    for (body, needle) in [
+        ("[uncertainty]\nfrixion = { min = 0.1, max = 0.2 }\n", "uncertainty.frixion"),
+        ("[uncertainty]\nfriction = { min = 0.9, max = 0.2 }\n", "uncertainty.friction.max = 0.2"),
+        ("[uncertainty]\ntorso_mass_scale = { min = 0, max = 1.2 }\n", "uncertainty.torso_mass_scale.min = 0"),
+        (
+            "[servo]\nmodel = \"ideal\"\n[uncertainty]\nbacklash_deg = { min = 0, max = 1 }\n",
+            "uncertainty.backlash_deg",
+        ),
+        ("[uncertainty]\n", "nothing to vary"),
+        (
+            "[perturbation]\nfriction = [0.1]\n[uncertainty]\nfriction = { min = 0.1, max = 0.2 }\n",
+            "perturbation.friction",
+        ),
+    ] {
+        let p = write("bad.toml", &format!("{SHORT}{body}"));
+        let o = biped(&["robustness", p.to_str().unwrap(), "--samples", "2", "--out", out.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "`{body}`: {}", text(&o));
+        assert!(err.contains(needle) && err.contains("bad.toml"), "`{body}`: expected `{needle}` in {err}");
+    }
+    // --uncertainty names its own file.
+    let plain = write("plain.toml", SHORT);
+    let u =
+        write("u.toml", "[uncertainty]\nfriction = { dist = \"normal\", mean = 2, sd = 0.1, min = 0.1, max = 1 }\n");
+    let o = biped(&[
+        "robustness",
+        plain.to_str().unwrap(),
+        "--uncertainty",
+        u.to_str().unwrap(),
+        "--samples",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("u.toml") && err.contains("uncertainty.friction.mean = 2"), "{err}");
+    let o = biped(&["robustness", plain.to_str().unwrap(), "--samples", "0", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+}
+
+/// The shipped uncertainty file parses, and applies to another scenario with --uncertainty.
+#[test]
+fn the_shipped_uncertainty_is_valid() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/uncertainty/thesis-robot.toml");
+    let spec = RobustnessSpec {
+        scenario_source: "scenarios/thesis-walk-stiff-slow.toml".into(),
+        scenario_toml: read(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/thesis-walk-stiff-slow.toml")),
+        scenario_dir: None,
+        uncertainty_source: Some(path.display().to_string()),
+        uncertainty_toml: Some(read(&path)),
+        seed: 0,
+        samples: 1,
+    };
+    let setup = robustness::setup(spec).unwrap().unwrap();
+    let keys: Vec<&str> = setup.scenario.uncertainty.params.iter().map(|(k, _)| k.name).collect();
+    for k in ["torso_mass_scale", "com_offset_mm", "backlash_deg", "floor_tilt_deg", "floor_tilt_direction_deg"] {
+        assert!(keys.contains(&k), "{k} not in {keys:?}");
+    }
+}
