@@ -17,6 +17,8 @@ mod servo_cmd;
 mod sim_cmd;
 mod sweep_cmd;
 
+use biped_model::{Knee, Side};
+use clap::builder::TypedValueParser as _;
 use clap::{Parser, Subcommand};
 use std::io::Write as _;
 use std::path::PathBuf;
@@ -81,9 +83,9 @@ enum Command {
     },
     /// Forward kinematics of one leg: foot pose in BBKS (mm, deg) and every joint frame origin.
     Fk {
-        /// Which leg: left or right.
-        #[arg(long)]
-        leg: String,
+        /// Which leg.
+        #[arg(long, value_parser = leg_parser())]
+        leg: Side,
         /// Joint angles delta1..delta6 in degrees, comma-separated (hip roll .. ankle roll).
         #[arg(long, allow_hyphen_values = true, value_name = "Q1,..,Q6")]
         deg: String,
@@ -92,9 +94,9 @@ enum Command {
     },
     /// Inverse kinematics of one foot pose given in BBKS (mm, deg).
     Ik {
-        /// Which leg: left or right.
-        #[arg(long)]
-        leg: String,
+        /// Which leg.
+        #[arg(long, value_parser = leg_parser())]
+        leg: Side,
         /// Target foot pose x,y,z (mm), roll,pitch,yaw (deg), in the leg's BBKS.
         #[arg(long, allow_hyphen_values = true, value_name = "X,Y,Z,R,P,Y")]
         target: String,
@@ -102,8 +104,8 @@ enum Command {
         #[arg(long, allow_hyphen_values = true, value_name = "Q1,..,Q6")]
         seed_deg: Option<String>,
         /// Knee branch: backward (bird-like, the thesis's original pattern) or forward (human-like).
-        #[arg(long, default_value = "backward")]
-        knee: String,
+        #[arg(long, default_value = "backward", value_parser = knee_parser())]
+        knee: Knee,
         #[command(flatten)]
         robot: RobotArgs,
     },
@@ -162,6 +164,18 @@ enum Command {
     /// One DX-117 configuration's characteristic, without physics: drive and torque against
     /// position error, torque against speed (PNG); `--error-deg E --speed-rad-s W` for one point.
     Servo(servo_cmd::ServoCmd),
+}
+
+/// `--leg`: `left` or `right` (`l`, `r` too), parsed into the model's [`Side`].
+fn leg_parser() -> impl clap::builder::TypedValueParser<Value = Side> {
+    clap::builder::PossibleValuesParser::new(["left", "right", "l", "r"])
+        .map(|s| s.parse::<Side>().expect("one of the listed values"))
+}
+
+/// `--knee`: `backward` or `forward`, parsed into the model's [`Knee`].
+fn knee_parser() -> impl clap::builder::TypedValueParser<Value = Knee> {
+    clap::builder::PossibleValuesParser::new(["backward", "forward"])
+        .map(|s| s.parse::<Knee>().expect("one of the listed values"))
 }
 
 fn main() -> ExitCode {
@@ -255,9 +269,9 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::Robustness(cmd)) => robustness_cmd::robustness(&cmd),
         Some(Command::Servo(cmd)) => servo_cmd::servo(&cmd),
         Some(Command::Model { robot }) => model_cmd::model(&robot),
-        Some(Command::Fk { leg, deg, robot }) => model_cmd::fk(&leg, &deg, &robot),
+        Some(Command::Fk { leg, deg, robot }) => model_cmd::fk(leg, &deg, &robot),
         Some(Command::Ik { leg, target, seed_deg, knee, robot }) => {
-            model_cmd::ik(&leg, &target, seed_deg.as_deref(), &knee, &robot)
+            model_cmd::ik(leg, &target, seed_deg.as_deref(), knee, &robot)
         }
         Some(Command::Plan { gait, out, export_servo, servo_ids, no_plots, json, record }) => plan_cmd::plan(
             &gait,

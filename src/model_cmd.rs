@@ -35,10 +35,6 @@ fn parse_list(flag: &str, text: &str, n: usize, unit: &str) -> Result<Vec<f64>> 
     Ok(values)
 }
 
-fn parse_side(text: &str) -> Result<Side> {
-    text.parse::<Side>().map_err(|e| anyhow::anyhow!("--leg: {e}"))
-}
-
 fn joints_from_deg(v: &[f64]) -> LegJoints {
     LegJoints::from_iterator(v.iter().map(|d| d.to_radians()))
 }
@@ -56,7 +52,7 @@ pub fn model(args: &RobotArgs) -> Result<ExitCode> {
     let mut ranges = Vec::new();
     for leg in robot.legs() {
         links.extend(leg.links.iter().map(|l| (l.name.clone(), l.mass)));
-        let foot = leg.foot_in_bbks(&zero);
+        let foot = leg.bbks_from_foot(&zero);
         let foot_bbks = Point3::from(foot.translation.vector);
         let foot_ukks = leg.ukks_from_bbks * foot_bbks;
         feet.push((leg.side, foot_bbks, foot_ukks));
@@ -119,8 +115,7 @@ pub fn model(args: &RobotArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-pub fn fk(leg: &str, deg: &str, args: &RobotArgs) -> Result<ExitCode> {
-    let side = parse_side(leg)?;
+pub fn fk(side: Side, deg: &str, args: &RobotArgs) -> Result<ExitCode> {
     let q = joints_from_deg(&parse_list("deg", deg, 6, "degrees")?);
     let robot = load_robot(args)?;
     let leg = robot.leg(side);
@@ -163,10 +158,8 @@ pub fn fk(leg: &str, deg: &str, args: &RobotArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-pub fn ik(leg: &str, target: &str, seed_deg: Option<&str>, knee: &str, args: &RobotArgs) -> Result<ExitCode> {
-    let side = parse_side(leg)?;
+pub fn ik(side: Side, target: &str, seed_deg: Option<&str>, knee: Knee, args: &RobotArgs) -> Result<ExitCode> {
     let t = parse_list("target", target, 6, "x,y,z in mm, roll,pitch,yaw in deg")?;
-    let knee: Knee = knee.parse().map_err(|e| anyhow::anyhow!("--knee: {e}"))?;
     let robot = load_robot(args)?;
     let leg = robot.leg(side);
     let seed = match seed_deg {

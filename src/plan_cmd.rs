@@ -4,7 +4,7 @@ use crate::EXIT_INFEASIBLE;
 use anyhow::{Context, Result, bail};
 use biped::plan_out;
 use biped::plots;
-use biped::scenario::{GaitToml, KneeToml, Scenario};
+use biped::scenario::{GaitToml, Scenario};
 use biped_gait::{Interpolation, Plan};
 use biped_model::Robot;
 use std::path::{Path, PathBuf};
@@ -41,7 +41,7 @@ pub struct GaitArgs {
     pub dt_ms: Option<f64>,
     /// Knee branch: backward (the thesis's original pattern) or forward (its modified pattern) [default: backward].
     #[arg(long)]
-    pub knee: Option<KneeToml>,
+    pub knee: Option<biped_model::Knee>,
 }
 
 impl GaitArgs {

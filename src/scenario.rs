@@ -86,39 +86,9 @@ pub struct GaitToml {
     /// Sample spacing of the trajectory check, ms.
     pub dt_ms: Option<f64>,
     /// Knee branch: backward (thesis original) or forward (modified pattern).
-    pub knee: Option<KneeToml>,
+    pub knee: Option<Knee>,
     /// Custom phase times, s: 4 * steps + 1 strictly increasing values.
     pub phase_times_s: Option<Vec<f64>>,
-}
-
-/// The knee branch as written in a file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum KneeToml {
-    /// Bird-like.
-    Backward,
-    /// Human-like.
-    Forward,
-}
-
-impl std::str::FromStr for KneeToml {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "backward" => Ok(KneeToml::Backward),
-            "forward" => Ok(KneeToml::Forward),
-            other => Err(format!("unknown knee branch `{other}`: expected `backward` or `forward`")),
-        }
-    }
-}
-
-impl From<KneeToml> for Knee {
-    fn from(k: KneeToml) -> Knee {
-        match k {
-            KneeToml::Backward => Knee::Backward,
-            KneeToml::Forward => Knee::Forward,
-        }
-    }
 }
 
 impl GaitToml {
@@ -598,7 +568,7 @@ impl Scenario {
             phase_times_s: g.phase_times_s.clone(),
             interp: g.interp.unwrap_or(Interpolation::Cubic),
             dt_s: dt_ms * 1e-3,
-            knee: g.knee.map(Knee::from).unwrap_or(Knee::Backward),
+            knee: g.knee.unwrap_or(Knee::Backward),
             ik: IkConfig::default(),
         };
         plan.validate().map_err(|e| ScenarioError::Invalid {

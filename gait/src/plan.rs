@@ -105,7 +105,7 @@ impl Sample {
 
     /// The leg sample of one side.
     pub fn leg(&self, side: Side) -> &LegSample {
-        &self.legs[side_index(side)]
+        &self.legs[side.index()]
     }
 }
 
@@ -196,13 +196,6 @@ fn joint_velocities(
     }
     // The factors are kept for the joint accelerations of the planned ZMP.
     lu.solve(twist).filter(|qd| qd.iter().all(|v| v.is_finite())).map(|qd| (qd, lu)).ok_or(pivot_ratio)
-}
-
-fn side_index(side: Side) -> usize {
-    match side {
-        Side::Left => 0,
-        Side::Right => 1,
-    }
 }
 
 impl Plan {
@@ -296,7 +289,7 @@ pub fn plan(robot: &Robot, cfg: &PlanConfig) -> Result<Plan, GaitError> {
         let mut frames = [None, None];
         let mut lus = [None, None];
         for side in Side::BOTH {
-            let s = side_index(side);
+            let s = side.index();
             let leg = robot.leg(side);
             let target_in_bbks = if side == Side::Left { feet.left[i] } else { feet.right[i] };
             let target_vel = match side {

@@ -24,7 +24,7 @@ fn thesis_plan_solves_every_sample_and_fk_reproduces_the_targets() {
             for s in &p.samples {
                 for side in Side::BOTH {
                     let l = s.leg(side);
-                    let foot = robot.leg(side).foot_in_bbks(&l.q);
+                    let foot = robot.leg(side).bbks_from_foot(&l.q);
                     let err = (foot.translation.vector - l.target_in_bbks.coords).norm();
                     assert!(err < 1e-6, "{interp} {knee} t = {}: {side} foot {err} m from its target", s.t_s);
                     // Feet stay parallel to the ground (section 6).

@@ -52,17 +52,13 @@ fn the_dynamic_gap_scales_with_one_over_the_step_duration_squared() {
 
 #[test]
 fn the_thesis_walk_stays_dynamically_stable_and_the_hurried_one_does_not() {
-    // Characterisation (values from this code, `cargo test -p biped-gait
-    // --test zmp_thesis -- --nocapture`): the thesis walk (cubic, 2 s) has its
-    // planned ZMP at least 15.3 mm inside the polygon (the COG: 17.6 mm) and
-    // at most 8.8 mm from the COG; at 0.5 s per step (the hurried-walk
-    // scenario) the ZMP leaves the polygon by 108 mm while the static check
-    // still passes with 17.9 mm.
-    let (static_min, zmp_min, gap, ok, _) = figures(2.0, Interpolation::Cubic);
-    assert!(static_min > 0.0 && ok);
-    assert!((zmp_min * 1e3 - 15.34).abs() < 0.05, "zmp min {} mm", zmp_min * 1e3);
-    assert!((gap * 1e3 - 8.78).abs() < 0.05, "gap {} mm", gap * 1e3);
+    // The thesis walk (cubic, 2 s) keeps its planned ZMP inside the polygon;
+    // at 0.5 s per step (the hurried-walk scenario) the ZMP leaves it while the
+    // static check still passes. The values (15.3 mm, 8.8 mm from the COG;
+    // -108 mm at 0.5 s) are characterisations, pinned in the root crate's
+    // tests/characterisation/plans.json.
+    let (static_min, zmp_min, _, ok, _) = figures(2.0, Interpolation::Cubic);
+    assert!(static_min > 0.0 && ok && zmp_min > 0.0);
     let (static_min, zmp_min, _, ok, _) = figures(0.5, Interpolation::Cubic);
-    assert!(static_min > 0.0 && !ok);
-    assert!((zmp_min * 1e3 + 108.11).abs() < 0.05, "zmp min {} mm", zmp_min * 1e3);
+    assert!(static_min > 0.0 && !ok && zmp_min < 0.0);
 }

@@ -18,7 +18,7 @@ const URDF: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/fellmann_bipe
 /// A walking-like path per leg: lowered by 40 mm, swaying 50 mm sideways and
 /// stepping 30 mm, sampled densely (20 ms at the thesis's 2 s steps).
 fn path(robot: &Robot, side: Side, n: usize) -> Vec<Isometry3<f64>> {
-    let p0 = robot.leg(side).foot_in_bbks(&LegJoints::zeros()).translation.vector;
+    let p0 = robot.leg(side).bbks_from_foot(&LegJoints::zeros()).translation.vector;
     (0..n)
         .map(|i| {
             let s = i as f64 / n as f64 * std::f64::consts::TAU;
@@ -52,7 +52,7 @@ fn bench(c: &mut Criterion) {
         assert_eq!(arm.dof(), 6);
         arm.set_joint_positions(q.as_slice()).unwrap();
         arm.update_transforms();
-        let ours = robot.leg(*side).ukks_from_bbks * robot.leg(*side).foot_in_bbks(&q);
+        let ours = robot.leg(*side).ukks_from_bbks * robot.leg(*side).bbks_from_foot(&q);
         let theirs = arm.end_transform();
         let d = (ours.translation.vector.x - theirs.translation.vector.x).abs()
             + (ours.translation.vector.z - theirs.translation.vector.z).abs();

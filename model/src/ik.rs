@@ -52,8 +52,9 @@ pub struct IkSolution {
     pub orientation_error_rad: f64,
 }
 
-/// Which way the knee bends (5.3.1).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+/// Which way the knee bends (5.3.1). In files and flags: `backward`, `forward`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Knee {
     /// Knee behind the hip-ankle line, bird-like: what a Newton solve from the
     /// zero pose gives when the leg is shortened (the thesis's original pattern).

@@ -91,23 +91,20 @@ impl Leg {
         LegFrames { bbks_from_joint, bbks_from_foot: acc * self.ankle_from_foot }
     }
 
-    /// BBKS from the foot frame.
-    pub fn foot_in_bbks(&self, q: &LegJoints) -> Isometry3<f64> {
+    /// The foot frame in BBKS: the transform BBKS <- foot.
+    pub fn bbks_from_foot(&self, q: &LegJoints) -> Isometry3<f64> {
         self.frames(q).bbks_from_foot
+    }
+
+    /// The old name of [`Leg::bbks_from_foot`], kept until every caller is renamed.
+    #[doc(hidden)]
+    pub fn foot_in_bbks(&self, q: &LegJoints) -> Isometry3<f64> {
+        self.bbks_from_foot(q)
     }
 
     /// The foot pose in BBKS as position + roll/pitch/yaw (3.21-3.23).
     pub fn foot_pose(&self, q: &LegJoints) -> FootPose {
-        FootPose::from_isometry(&self.foot_in_bbks(q))
-    }
-
-    /// Every frame in UKKS (the torso frame) instead of BBKS.
-    pub fn frames_in_ukks(&self, q: &LegJoints) -> LegFrames {
-        let f = self.frames(q);
-        LegFrames {
-            bbks_from_joint: f.bbks_from_joint.map(|t| self.ukks_from_bbks * t),
-            bbks_from_foot: self.ukks_from_bbks * f.bbks_from_foot,
-        }
+        FootPose::from_isometry(&self.bbks_from_foot(q))
     }
 
     /// The geometric Jacobian of the foot frame origin in BBKS from frames already

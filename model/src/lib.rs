@@ -36,7 +36,7 @@
 //! ```
 //! use biped_model::{Robot, Side, LegJoints};
 //! let robot = Robot::thesis();
-//! let bbks_from_foot = robot.leg(Side::Left).foot_in_bbks(&LegJoints::zeros());
+//! let bbks_from_foot = robot.leg(Side::Left).bbks_from_foot(&LegJoints::zeros());
 //! // Zero pose foot point (eqs. 5.3-5.5): (-7.7, -9.5, -266.5) mm.
 //! assert!((bbks_from_foot.translation.z + 0.2665).abs() < 1e-12);
 //! ```
@@ -73,6 +73,14 @@ pub enum Side {
 impl Side {
     /// Both sides, left first.
     pub const BOTH: [Side; 2] = [Side::Left, Side::Right];
+
+    /// The index of this side in per-side arrays: left 0, right 1 (the order of [`Side::BOTH`]).
+    pub fn index(self) -> usize {
+        match self {
+            Side::Left => 0,
+            Side::Right => 1,
+        }
+    }
 
     /// The joint-name prefix: `l` or `r`.
     pub fn prefix(self) -> &'static str {

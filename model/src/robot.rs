@@ -581,7 +581,7 @@ impl Robot {
     /// The four sole corners of a leg in UKKS (on the sole's bottom face).
     pub fn sole_corners_in_ukks(&self, side: Side, q: &LegJoints) -> [Point3<f64>; 4] {
         let leg = self.leg(side);
-        let ukks_from_foot = leg.ukks_from_bbks * leg.foot_in_bbks(q);
+        let ukks_from_foot = leg.ukks_from_bbks * leg.bbks_from_foot(q);
         leg.sole_corners.map(|c| ukks_from_foot * Point3::new(c.x, c.y, leg.sole_z))
     }
 }

@@ -129,8 +129,11 @@ pub const UPPER_BODY_COM: [f64; 3] = [-5.5616935 * MM, -0.26180284 * MM, 111.412
 pub const FOOT_CORNERS: [[f64; 2]; 4] =
     [[98.5 * MM, -27.0 * MM], [98.5 * MM, 27.0 * MM], [-28.5 * MM, 27.0 * MM], [-28.5 * MM, -27.0 * MM]];
 
-/// Stall torque of a Dynamixel DX-117, N m: the default actuator effort limit.
-pub const DX117_STALL_TORQUE: f64 = 3.6;
+/// Stall torque of a Dynamixel DX-117 (N m), as the thesis gives it: the URDF's
+/// actuator effort limit and the idealised servo's torque clamp. (The servo
+/// model of the sim crate uses the datasheet's 3.7 N m at 18.5 V, scaled to
+/// the supply voltage.)
+pub const DX117_STALL_TORQUE_NM: f64 = 3.6;
 
 /// Table 4.1: allowed deflection of each joint's motor from the middle of its range,
 /// degrees, as (`+` deflection, `-` deflection), per side, joints 1..6.

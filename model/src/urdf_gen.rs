@@ -218,7 +218,7 @@ fn write_leg(out: &mut String, side: Side) {
             r#"    <limit lower="{}" upper="{}" effort="{}" velocity="{}"/>"#,
             fmt_f(lo),
             fmt_f(hi),
-            fmt_f(thesis::DX117_STALL_TORQUE),
+            fmt_f(thesis::DX117_STALL_TORQUE_NM),
             fmt_f(VELOCITY_LIMIT)
         );
         let _ = writeln!(out, "  </joint>");

@@ -18,13 +18,13 @@ fn analytic_jacobian_equals_finite_differences() {
         for case in 0..200 {
             let q = LegJoints::from_fn(|_, _| rng.random_range(-1.5..1.5));
             let jac = leg.jacobian(&q);
-            let base = leg.foot_in_bbks(&q);
+            let base = leg.bbks_from_foot(&q);
             for k in 0..6 {
                 let mut qp = q;
                 let mut qm = q;
                 qp[k] += h;
                 qm[k] -= h;
-                let (fp, fm) = (leg.foot_in_bbks(&qp), leg.foot_in_bbks(&qm));
+                let (fp, fm) = (leg.bbks_from_foot(&qp), leg.bbks_from_foot(&qm));
                 let v = (fp.translation.vector - fm.translation.vector) / (2.0 * h);
                 // Angular part: rotation vector of R(q+h) R(q-h)^T over 2h.
                 let w = (fp.rotation * fm.rotation.inverse()).scaled_axis() / (2.0 * h);
@@ -67,7 +67,7 @@ fn fk_of_ik_is_the_target_on_a_grid_of_reachable_poses() {
                     .ik_knee(&iso, &seed, knee, &IkConfig { check_limits: false, ..cfg })
                     .unwrap_or_else(|e| panic!("{side} {knee} knee, target {target:?}: {e}"));
                 assert_eq!(leg.knee_branch(&sol.q), knee, "{side}: target {target:?}");
-                let got = leg.foot_in_bbks(&sol.q);
+                let got = leg.bbks_from_foot(&sol.q);
                 let dp = (got.translation.vector - iso.translation.vector).norm();
                 let dr = (got.rotation * iso.rotation.inverse()).angle();
                 assert!(dp < 1e-9 && dr < 1e-9, "{side} {knee}: FK(IK) off by {dp} m / {dr} rad for {target:?}");
@@ -106,7 +106,7 @@ fn zero_pose_newton_shortening_bends_the_knee_backward() {
     let robot = Robot::thesis();
     for side in Side::BOTH {
         let leg = robot.leg(side);
-        let p0 = leg.foot_in_bbks(&LegJoints::zeros()).translation.vector;
+        let p0 = leg.bbks_from_foot(&LegJoints::zeros()).translation.vector;
         let target = FootPose::flat(Point3::from(p0 + Vector3::new(0.0, 0.0, 0.04)));
         let sol = leg.ik(&target.to_isometry(), &LegJoints::zeros(), &IkConfig::default()).unwrap();
         assert_eq!(leg.knee_branch(&sol.q), Knee::Backward, "{side}: {:?}", sol.q);
@@ -136,7 +136,7 @@ fn pose_past_a_joint_limit_names_the_joint() {
         let leg = robot.leg(side);
         // Knee bent backwards to 100 deg (range ends at 86 deg): reachable, but past the limit.
         let q = LegJoints::new(0.0, 0.0, -0.8, 100f64.to_radians(), -0.9, 0.0);
-        let target = leg.foot_in_bbks(&q);
+        let target = leg.bbks_from_foot(&q);
         let seed = LegJoints::new(0.0, 0.0, -0.7, 90f64.to_radians(), -0.8, 0.0);
         match leg.ik(&target, &seed, &IkConfig::default()) {
             Err(IkFailure::JointLimit { joint, index, value_rad, upper_rad, .. }) => {
@@ -148,7 +148,7 @@ fn pose_past_a_joint_limit_names_the_joint() {
         }
         // Foot yawed by 160 deg (knees bent, so the leg can reach): only the hip yaw
         // (range +/-150 deg) can turn it that far.
-        let p = leg.foot_in_bbks(&LegJoints::zeros()).translation.vector + Vector3::new(0.0, 0.0, 0.04);
+        let p = leg.bbks_from_foot(&LegJoints::zeros()).translation.vector + Vector3::new(0.0, 0.0, 0.04);
         let yawed = FootPose { position: Point3::from(p), roll: 0.0, pitch: 0.0, yaw: 160f64.to_radians() };
         let seed = LegJoints::new(0.0, 150f64.to_radians(), 0.0, 0.0, 0.0, 0.0);
         match leg.ik(&yawed.to_isometry(), &seed, &IkConfig::default()) {
@@ -172,8 +172,8 @@ fn joint_velocities_reproduce_the_foot_twist() {
     let w = Vector3::new(0.0, 0.0, 0.0);
     let qd = leg.joint_velocities(&q, &v, &w).unwrap();
     let dt = 1e-6;
-    let a = leg.foot_in_bbks(&(q - qd * dt));
-    let b = leg.foot_in_bbks(&(q + qd * dt));
+    let a = leg.bbks_from_foot(&(q - qd * dt));
+    let b = leg.bbks_from_foot(&(q + qd * dt));
     let vel = (b.translation.vector - a.translation.vector) / (2.0 * dt);
     assert!((vel - v).amax() < 1e-8, "FK velocity {vel:?} vs twist {v:?}");
     let rot = (b.rotation * a.rotation.inverse()).scaled_axis() / (2.0 * dt);

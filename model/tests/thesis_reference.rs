@@ -60,7 +60,7 @@ fn random_q(rng: &mut StdRng) -> [f64; 6] {
 fn zero_pose_foot_points_match_eqs_5_3_to_5_5() {
     let robot = Robot::thesis();
     for (side, y) in [(Side::Left, -9.5e-3), (Side::Right, 9.5e-3)] {
-        let p = robot.leg(side).foot_in_bbks(&LegJoints::zeros()).translation.vector;
+        let p = robot.leg(side).bbks_from_foot(&LegJoints::zeros()).translation.vector;
         assert!((p - Vector3::new(-7.7e-3, y, -266.5e-3)).amax() < 1e-9, "{side} foot at {p:?}");
     }
 }

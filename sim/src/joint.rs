@@ -19,8 +19,8 @@ use crate::convert::{pose_from_isometry, vector_from_na};
 use crate::{PhysicsWorld, SimError};
 
 /// Stall torque of the thesis robot's Dynamixel DX-117 servos (N m), the
-/// default actuator torque limit.
-pub const DX117_STALL_TORQUE_NM: f64 = 3.6;
+/// default actuator torque limit: the model crate's constant (declared once).
+pub use biped_model::thesis::DX117_STALL_TORQUE_NM;
 
 /// Index of the revolute angle in `MultibodyJoint::coords()` (the free
 /// angular axis is the joint frame's local x, coordinate 3 of `[x y z rx ry rz]`).

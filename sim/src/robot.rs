@@ -105,7 +105,7 @@ impl SimRobot {
 
     /// A joint's angle (rad): the motor side's hinge plus its free play, if any.
     pub fn joint_angle_rad(&self, world: &PhysicsWorld, side: Side, k: usize) -> Result<f64, SimError> {
-        let s = side_index(side);
+        let s = side.index();
         let play = match self.play[s][k] {
             Some(p) => world.joint_angle_rad(p)?,
             None => 0.0,
@@ -115,7 +115,7 @@ impl SimRobot {
 
     /// A joint's angular velocity (rad/s): the motor side's plus its free play's.
     pub fn joint_velocity_rad_per_s(&self, world: &PhysicsWorld, side: Side, k: usize) -> Result<f64, SimError> {
-        let s = side_index(side);
+        let s = side.index();
         let play = match self.play[s][k] {
             Some(p) => world.joint_velocity_rad_per_s(p)?,
             None => 0.0,
@@ -125,15 +125,7 @@ impl SimRobot {
 
     /// The foot body of a leg.
     pub fn foot(&self, side: Side) -> RigidBodyHandle {
-        self.links[side_index(side)][5]
-    }
-}
-
-/// 0 for left, 1 for right.
-pub(crate) fn side_index(side: Side) -> usize {
-    match side {
-        Side::Left => 0,
-        Side::Right => 1,
+        self.links[side.index()][5]
     }
 }
 
@@ -209,7 +201,7 @@ pub fn build_robot(world: &mut PhysicsWorld, robot: &Robot, options: &BuildOptio
     let mut play = [[None; 6]; 2];
     let mut soles = Vec::with_capacity(2);
     for side in Side::BOTH {
-        let s = side_index(side);
+        let s = side.index();
         let leg = robot.leg(side);
         let mut parent = torso;
         for k in 0..6 {
@@ -298,7 +290,7 @@ pub fn build_robot(world: &mut PhysicsWorld, robot: &Robot, options: &BuildOptio
 pub fn lowest_sole_corner_in_ukks(robot: &Robot, q: &[LegJoints; 2]) -> f64 {
     Side::BOTH
         .iter()
-        .flat_map(|&side| robot.sole_corners_in_ukks(side, &q[side_index(side)]))
+        .flat_map(|&side| robot.sole_corners_in_ukks(side, &q[side.index()]))
         .map(|p: Point3<f64>| p.z)
         .fold(f64::INFINITY, f64::min)
 }

@@ -37,9 +37,20 @@ fn servos_track_the_thesis_trajectory_within_one_degree_rms() {
     assert_eq!(r.mode, "fixed_torso");
     assert!(!r.numerical_failure, "{:?}", r.numerical_failure_message);
     assert!(!r.fell && r.completed);
-    // The goal: below 1 deg RMS.
+    // The goal: below 1 deg RMS. And the bound a PD law gives: with the plan's
+    // velocity fed forward the damping term is small, so the error is about
+    // torque / kp; the largest error cannot much exceed the largest torque / kp
+    // (25 % for the damping and inertia terms). Measured: 0.194 deg against 0.199.
+    let kp = biped_sim::DEFAULT_KP_NM_PER_RAD;
+    let bound_deg = 1.25 * (r.max_torque_nm / kp).to_degrees();
     assert!(r.rms_tracking_error_deg < 1.0, "RMS tracking error {} deg", r.rms_tracking_error_deg);
     assert!(per_joint.iter().all(|&e| e < 1.0), "per joint RMS {per_joint:?}");
+    assert!(
+        r.max_tracking_error_deg <= bound_deg,
+        "max tracking error {} deg beyond 1.25 max torque / kp = {bound_deg} deg",
+        r.max_tracking_error_deg
+    );
+    assert!(r.rms_tracking_error_deg <= bound_deg);
     // In the air nothing touches anything: no contact, no fall, no verdict.
     assert!(run.samples.iter().all(|s| !s.feet[0].contact && !s.feet[1].contact));
     assert!(!r.prediction_held && r.first_disagreement_s.is_none());

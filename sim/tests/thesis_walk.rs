@@ -65,7 +65,8 @@ fn thesis_walk_static_prediction_fails_by_rocking_not_by_falling() {
     // stale.
     let r = &default_run().report;
     assert!(r.predicted_statically_stable);
-    assert!((r.predicted_min_margin_mm - 17.6).abs() < 0.1, "plan margin {}", r.predicted_min_margin_mm);
+    // (Its value, 17.6 mm, is a characterisation: tests/characterisation/plans.json.)
+    assert!(r.predicted_min_margin_mm > 0.0, "plan margin {}", r.predicted_min_margin_mm);
     assert!(!r.prediction_held);
     let tip = r.first_tip_s.expect("a planned stance foot lifts");
     assert!(tip < 0.05, "first tipping at {tip} s");
@@ -94,7 +95,10 @@ fn halving_the_timestep_keeps_the_outcome() {
     );
     assert!(!fine.numerical_failure && !coarse.numerical_failure);
     assert_eq!(fine.fell, coarse.fell, "the outcome depends on the timestep");
-    assert!(change.abs() < 0.10, "distance changed by {:.1} %", change * 100.0);
+    // The crate docs say "by about 1 %" (measured: -1.03 %). 2 % is that claim
+    // with room for the contact solver's step-to-step noise; it was set after
+    // the measurement, so it guards the order of magnitude, not a derived bound.
+    assert!(change.abs() < 0.02, "distance changed by {:.2} %", change * 100.0);
 }
 
 #[test]

@@ -34,7 +34,7 @@ pub fn plan_world_from_ukks(robot: &Robot, plan: &Plan) -> Vec<Isometry3<f64>> {
     let Some(first) = plan.samples.first() else { return Vec::new() };
     let sole_bottom_z = |side: Side| {
         let leg = robot.leg(side);
-        (leg.ukks_from_bbks * leg.foot_in_bbks(&first.leg(side).q) * Point3::new(0.0, 0.0, leg.sole_z)).z
+        (leg.ukks_from_bbks * leg.bbks_from_foot(&first.leg(side).q) * Point3::new(0.0, 0.0, leg.sole_z)).z
     };
     let down: Vec<Side> = Side::BOTH
         .into_iter()
@@ -230,7 +230,7 @@ mod tests {
                     continue;
                 }
                 let sole =
-                    w[i] * leg.ukks_from_bbks * leg.foot_in_bbks(&s.leg(side).q) * Point3::new(0.0, 0.0, leg.sole_z);
+                    w[i] * leg.ukks_from_bbks * leg.bbks_from_foot(&s.leg(side).q) * Point3::new(0.0, 0.0, leg.sole_z);
                 assert!(sole.z.abs() < 1e-3, "{side} stance sole {:.4} m off the ground at t = {}", sole.z, s.t_s);
                 let f = *fixed.get_or_insert(sole);
                 assert!((sole - f).norm() < 1e-9, "{side} stance foot slid at t = {}", s.t_s);

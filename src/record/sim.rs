@@ -210,10 +210,7 @@ fn style_sim_series(rec: &Recorder, robot: &Robot) -> Result<(), RecordError> {
     rec.style_series(paths::torso_deg(Layer::Sim, "roll"), "roll simulated", Layer::Sim.colour())?;
     rec.style_series(paths::torso_deg(Layer::Sim, "pitch"), "pitch simulated", [255, 152, 0, 255])?;
     for side in Side::BOTH {
-        let colour = FOOT_COLOURS[match side {
-            Side::Left => 0,
-            Side::Right => 1,
-        }];
+        let colour = FOOT_COLOURS[side.index()];
         for root in [paths::SLIP_MM, paths::NORMAL_FORCE_N] {
             rec.style_series(paths::per_foot(root, side), &format!("{side} foot"), colour)?;
         }

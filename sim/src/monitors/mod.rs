@@ -24,7 +24,6 @@ use nalgebra::{Isometry3, Point2, Point3, Vector3};
 use crate::SimError;
 use crate::balance::BalanceConfig;
 use crate::report::{FootState, PerFoot, Phase, SettleReport, SimReport, SimRun, SimSample};
-use crate::robot::side_index;
 use crate::trace::{Trace, TraceStep, plan_fingerprint};
 use slip::SlipTracker;
 use support::{Mismatch, MismatchTracker};
@@ -84,7 +83,7 @@ fn tilt_of(iso: &Isometry3<f64>) -> f64 {
 /// its sole corners from the robot's geometry; slip fields zero (the slip
 /// monitor fills them).
 fn foot_state(robot: &Robot, side: Side, step: &TraceStep, criteria: &Criteria) -> FootState {
-    let f = &step.feet[side_index(side)];
+    let f = &step.feet[side.index()];
     let leg = robot.leg(side);
     FootState {
         contact: f.normal_force_n > criteria.contact_threshold_n,
@@ -337,7 +336,7 @@ pub fn judge(robot: &Robot, plan: &Plan, trace: &Trace, criteria: &Criteria) -> 
             let planned = [support.left_down(), support.right_down()];
             stats.max_tilt_rad = stats.max_tilt_rad.max(torso_tilt_rad);
             for side in Side::BOTH {
-                let s = side_index(side);
+                let s = side.index();
                 if planned[s] {
                     stats.max_stance_tilt_rad[s] = stats.max_stance_tilt_rad[s].max(feet[s].tilt_rad);
                 }
