@@ -15,6 +15,7 @@ mod record_cmd;
 mod robustness_cmd;
 mod servo_cmd;
 mod sim_cmd;
+mod crosscheck_cmd;
 mod sweep_cmd;
 
 use biped_model::{Knee, Side};
@@ -31,6 +32,9 @@ pub const EXIT_INFEASIBLE: u8 = 3;
 /// Exit code: an I/O or environment failure (permission, disk full, read-only
 /// folder, an output folder locked by another run), not the input's fault.
 pub const EXIT_ENVIRONMENT: u8 = 6;
+/// Exit code: `crosscheck` needs the optional MuJoCo engine (the Python package
+/// `mujoco`), which is not installed; the message gives the pinned pip line.
+pub const EXIT_MUJOCO_MISSING: u8 = 7;
 /// Exit code: a sweep stopped by Ctrl-C between rows (128 + SIGINT, as shells report it).
 pub const EXIT_INTERRUPTED: u8 = 130;
 /// Exit code: stdout or stderr was closed by its reader (128 + SIGPIPE, as a Unix
@@ -46,6 +50,7 @@ const EXIT_CODES_HELP: &str = "Exit codes:\n  \
       5    simulate: the simulation blew up (numerical failure)\n  \
       6    I/O or environment: a file or folder the system refuses (permission, disk full, read-only),\n       \
            an output folder locked by another sweep, --spawn without a Rerun viewer (after writing the file)\n  \
+      7    crosscheck: MuJoCo (the Python package mujoco 4.1.0) is not installed: python3 -m pip install mujoco==4.1.0\n  \
       130  sweep: interrupted by Ctrl-C between rows (run the same command again to resume)\n  \
       141  stdout or stderr closed by its reader (broken pipe, e.g. `biped urdf | head -1`)\n\n\
       Without a command, `biped` simulates the thesis walk (scenarios/thesis-walk.toml) and prints the summary.";
@@ -155,6 +160,9 @@ enum Command {
     /// Plan and simulate every combination of a parameter grid; sweep.csv, sweep.json and maps in --out.
     #[command(after_help = sweep_cmd::AFTER_HELP)]
     Sweep(sweep_cmd::SweepCmd),
+    /// The scenario's walk in rapier and in MuJoCo, judged by the same monitors, side by side.
+    #[command(after_help = crosscheck_cmd::AFTER_HELP)]
+    Crosscheck(crosscheck_cmd::CrosscheckCmd),
     /// Walk the plan with N perturbed robots drawn from the scenario's [uncertainty]:
     /// P(fall) with its interval, the parameters that matter, the worst sample.
     #[command(after_help = robustness_cmd::AFTER_HELP)]
@@ -212,6 +220,14 @@ fn exit_code(e: &anyhow::Error) -> u8 {
                 return EXIT_ENVIRONMENT;
             }
         }
+        if let Some(c) = cause.downcast_ref::<biped::crosscheck::CrosscheckError>() {
+            if matches!(c, biped::crosscheck::CrosscheckError::MujocoMissing { .. }) {
+                return EXIT_MUJOCO_MISSING;
+            }
+            if c.is_environment() {
+                return EXIT_ENVIRONMENT;
+            }
+        }
         if let Some(io) = cause.downcast_ref::<std::io::Error>()
             && !matches!(
                 io.kind(),
@@ -266,6 +282,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             sim_cmd::simulate(&gait, &physics, &sim_cmd::SimOptions { out, judge, json, record })
         }
         Some(Command::Sweep(cmd)) => sweep_cmd::sweep(&cmd),
+        Some(Command::Crosscheck(cmd)) => crosscheck_cmd::crosscheck(&cmd),
         Some(Command::Robustness(cmd)) => robustness_cmd::robustness(&cmd),
         Some(Command::Servo(cmd)) => servo_cmd::servo(&cmd),
         Some(Command::Model { robot }) => model_cmd::model(&robot),

@@ -1,0 +1,262 @@
+//! The robot as MuJoCo MJCF, generated from the same [`Robot`] the planner and
+//! rapier use (no second copy of the robot by hand), and built as
+//! [`biped_sim::build_robot`] builds it in rapier:
+//!
+//! * the torso is a body with a **free joint** (MuJoCo's URDF import fixes a
+//!   URDF root to the world), its frame UKKS, its inertial at the torso's
+//!   centre of mass (mass and inertia times `torso_mass_scale`);
+//! * each leg is a chain of six bodies, one per URDF link, body frame = URDF
+//!   link frame, placed by the joint origin (`parent_from_joint`), with a hinge
+//!   about the URDF axis: the servo's motor side, carrying its armature,
+//!   implicit damping (back-EMF plus viscous gear friction) and Coulomb
+//!   friction (`frictionloss`), and its limits when the scenario has joint
+//!   limits;
+//! * **backlash** (MuJoCo has no free-play joint): as in rapier
+//!   (`insert_servo_hinge`), the motor-side hinge moves a small body
+//!   ([`biped_sim::BACKLASH_BODY_MASS_KG`], inertia 1e-9 kg m^2, named
+//!   `<link>_backlash`) and a second hinge about the same axis, limited to
+//!   `+-b/2`, joins it to the link;
+//! * the sole link is a jointless child body of the foot at `ankle_from_foot`
+//!   (its frame is the foot frame, whose pose the trace records), holding the
+//!   sole box and the sole's mass if it has one;
+//! * every collision element of the URDF is a geom; the robot's geoms touch
+//!   the ground only (contype 1 / conaffinity 0 against the ground's 0 / 1),
+//!   never each other, as in rapier. The soles touch the ground through
+//!   explicit `<pair>`s whose friction is the lower of the sole's and the
+//!   ground's coefficient (rapier's `Min` combine rule; MuJoCo's default
+//!   takes the larger of two geoms' frictions); the other geoms get the
+//!   ground's coefficient. A contact of any non-sole geom is a fall.
+//! * one general actuator per motor-side hinge: the runner re-aims it every
+//!   step (gain, bias, control), see `tools/mujoco/walk.py`.
+//!
+//! MuJoCo settings (explicit here, documented in the README): timestep = the
+//! rapier step, `implicitfast` integrator, elliptic friction cones, condim 3
+//! (no torsional or rolling friction: rapier has none), MuJoCo's default
+//! solver (Newton), `solref`/`solimp` defaults.
+
+use std::fmt::Write as _;
+
+use biped_model::{LinkInertial, Robot, Shape, Side};
+use nalgebra::{Isometry3, Matrix3, Point3};
+
+/// The ground as pieces `(x_min, x_max, friction)` (world x), as
+/// [`biped_sim::GroundConfig::pieces`] gives them: one infinite piece = a plane.
+pub type GroundPieces = Vec<(f64, f64, f64)>;
+
+/// Everything the MJCF depends on besides the robot.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MjcfOptions {
+    /// Time step (s).
+    pub dt_s: f64,
+    /// Gravity in the world (m/s^2).
+    pub gravity_m_per_s2: [f64; 3],
+    /// The ground's pieces.
+    pub ground: GroundPieces,
+    /// Friction of the left and right sole, `None` = the ground's.
+    pub sole_friction: [Option<f64>; 2],
+    /// Scale of the torso's mass and inertia.
+    pub torso_mass_scale: f64,
+    /// Joint limits as stops on the motor-side hinges.
+    pub joint_limits: bool,
+    /// Per joint (left leg then right, thesis order): armature (kg m^2),
+    /// damping (N m s/rad), Coulomb friction (N m), backlash (rad).
+    pub dynamics: [[f64; 4]; 12],
+}
+
+/// Names the runner needs to find things in the model.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct MjcfNames {
+    /// The torso body (free joint `root`).
+    pub torso_body: String,
+    /// Per joint: the motor-side hinge, the play hinge if any, the actuator.
+    pub joints: Vec<(String, Option<String>, String)>,
+    /// Per foot: the geoms whose ground contacts are the foot's (sole and foot
+    /// link), the sole body (the foot frame).
+    pub feet: Vec<(Vec<String>, String)>,
+    /// Geoms whose ground contact is a fall, with their link's name.
+    pub fall_geoms: Vec<(String, String)>,
+    /// The ground's geoms.
+    pub ground_geoms: Vec<String>,
+    /// Bodies counted in the whole-robot centre of mass (all but the backlash bodies).
+    pub com_bodies: Vec<String>,
+}
+
+fn v3(v: &[f64]) -> String {
+    format!("{} {} {}", v[0], v[1], v[2])
+}
+
+/// `pos="..." quat="..."` of a pose (MuJoCo quaternions are w x y z).
+fn pose_attrs(iso: &Isometry3<f64>) -> String {
+    let t = iso.translation.vector;
+    let q = iso.rotation.quaternion();
+    format!(r#"pos="{}" quat="{} {} {} {}""#, v3(t.as_slice()), q.w, q.i, q.j, q.k)
+}
+
+fn inertial(mass: f64, com: &Point3<f64>, inertia: &Matrix3<f64>) -> String {
+    let i = inertia;
+    format!(
+        r#"<inertial pos="{}" mass="{mass}" fullinertia="{} {} {} {} {} {}"/>"#,
+        v3(com.coords.as_slice()),
+        i[(0, 0)],
+        i[(1, 1)],
+        i[(2, 2)],
+        i[(0, 1)],
+        i[(0, 2)],
+        i[(1, 2)]
+    )
+}
+
+/// A geom element for a collision shape; `extra` is appended to its attributes.
+fn geom(name: &str, shape: &Shape, link_from_shape: &Isometry3<f64>, extra: &str) -> String {
+    let (kind, size) = match *shape {
+        Shape::Box { size } => ("box", v3((size / 2.0).as_slice())),
+        Shape::Cylinder { radius, length } => ("cylinder", format!("{radius} {}", length / 2.0)),
+        Shape::Sphere { radius } => ("sphere", format!("{radius}")),
+    };
+    format!(r#"<geom name="{name}" type="{kind}" size="{size}" {} {extra}/>"#, pose_attrs(link_from_shape))
+}
+
+/// Geoms of a link's collision elements (`<link>_col<i>`), robot-to-ground only.
+fn link_geoms(link: &LinkInertial, out: &mut String, names: &mut MjcfNames) -> Vec<String> {
+    let mut own = Vec::new();
+    for (i, g) in link.collisions.iter().enumerate() {
+        let name = format!("{}_col{i}", link.name);
+        // friction 0 on the robot side: MuJoCo takes the larger of the two, the ground's.
+        out.push_str(&geom(&name, &g.shape, &g.link_from_shape, r#"contype="1" conaffinity="0" friction="0 0 0""#));
+        out.push('\n');
+        names.fall_geoms.push((name.clone(), link.name.clone()));
+        own.push(name);
+    }
+    own
+}
+
+/// The MJCF of `robot` with these options, and the names the runner needs.
+pub fn mjcf(robot: &Robot, o: &MjcfOptions) -> (String, MjcfNames) {
+    let mut names = MjcfNames {
+        torso_body: robot.torso.name.clone(),
+        joints: Vec::new(),
+        feet: Vec::new(),
+        fall_geoms: Vec::new(),
+        ground_geoms: Vec::new(),
+        com_bodies: Vec::new(),
+    };
+    let mut x = String::new();
+    let _ = writeln!(x, r#"<mujoco model="{}">"#, robot.name);
+    let _ = writeln!(x, r#"  <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>"#);
+    let _ = writeln!(
+        x,
+        r#"  <option timestep="{}" gravity="{}" integrator="implicitfast" cone="elliptic"/>"#,
+        o.dt_s,
+        v3(&o.gravity_m_per_s2)
+    );
+    let _ = writeln!(x, r#"  <default><geom condim="3"/></default>"#);
+    x.push_str("  <worldbody>\n");
+    // The ground: a plane, or boxes tiling |x| <= 50 m as rapier's regions do (top at z = 0).
+    let infinite = o.ground.len() == 1 && o.ground[0].0.is_infinite();
+    for (i, &(x0, x1, mu)) in o.ground.iter().enumerate() {
+        let name = format!("ground{i}");
+        if infinite {
+            let _ = writeln!(
+                x,
+                r#"    <geom name="{name}" type="plane" size="0 0 1" contype="0" conaffinity="1" friction="{mu} {mu} 0"/>"#
+            );
+        } else {
+            let e = biped_sim::world::GROUND_EXTENT_M;
+            let _ = writeln!(
+                x,
+                r#"    <geom name="{name}" type="box" pos="{} 0 -0.5" size="{} {e} 0.5" contype="0" conaffinity="1" friction="{mu} {mu} 0"/>"#,
+                0.5 * (x0 + x1),
+                0.5 * (x1 - x0)
+            );
+        }
+        names.ground_geoms.push(name);
+    }
+    let torso = &robot.torso;
+    let _ = writeln!(x, r#"    <body name="{}">"#, torso.name);
+    x.push_str("      <freejoint name=\"root\"/>\n");
+    x.push_str(&inertial(torso.mass * o.torso_mass_scale, &torso.com, &(torso.inertia * o.torso_mass_scale)));
+    x.push('\n');
+    link_geoms(torso, &mut x, &mut names);
+    names.com_bodies.push(torso.name.clone());
+    let mut actuators = String::new();
+    let mut pairs = String::new();
+    for side in Side::BOTH {
+        let s = side.index();
+        let leg = robot.leg(side);
+        let mut close = 0;
+        for k in 0..6 {
+            let i = 6 * s + k;
+            let (j, link) = (&leg.joints[k], &leg.links[k]);
+            let [armature, damping, friction, backlash] = o.dynamics[i];
+            let axis = v3(j.axis.as_slice());
+            let range = if o.joint_limits { format!(r#" range="{} {}""#, j.lower, j.upper) } else { String::new() };
+            let motor = format!(
+                r#"<joint name="{}" type="hinge" axis="{axis}"{range} armature="{armature}" damping="{damping}" frictionloss="{friction}"/>"#,
+                j.name
+            );
+            let mut play = None;
+            if backlash > 0.0 {
+                let m = biped_sim::BACKLASH_BODY_MASS_KG;
+                let _ = writeln!(x, r#"<body name="{}_backlash" {}>"#, link.name, pose_attrs(&j.parent_from_joint));
+                let _ = writeln!(x, r#"<inertial pos="0 0 0" mass="{m}" diaginertia="1e-9 1e-9 1e-9"/>"#);
+                x.push_str(&motor);
+                x.push('\n');
+                let _ = writeln!(x, r#"<body name="{}">"#, link.name);
+                let name = format!("{}_play", j.name);
+                let _ = writeln!(
+                    x,
+                    r#"<joint name="{name}" type="hinge" axis="{axis}" range="{} {}"/>"#,
+                    -0.5 * backlash,
+                    0.5 * backlash
+                );
+                play = Some(name);
+                close += 2;
+            } else {
+                let _ = writeln!(x, r#"<body name="{}" {}>"#, link.name, pose_attrs(&j.parent_from_joint));
+                x.push_str(&motor);
+                x.push('\n');
+                close += 1;
+            }
+            x.push_str(&inertial(link.mass, &link.com, &link.inertia));
+            x.push('\n');
+            names.com_bodies.push(link.name.clone());
+            let mut own = link_geoms(link, &mut x, &mut names);
+            let act = format!("{}_servo", j.name);
+            let _ = writeln!(
+                actuators,
+                r#"    <general name="{act}" joint="{}" gaintype="fixed" biastype="affine" gainprm="0" biasprm="0 0 0"/>"#,
+                j.name
+            );
+            names.joints.push((j.name.clone(), play, act));
+            if k == 5 {
+                let sole = &leg.sole;
+                let _ = writeln!(x, r#"<body name="{}" {}>"#, sole.name, pose_attrs(&leg.ankle_from_foot));
+                if sole.mass > 0.0 {
+                    x.push_str(&inertial(sole.mass, &sole.com, &sole.inertia));
+                    x.push('\n');
+                }
+                names.com_bodies.push(sole.name.clone());
+                let g = &sole.collisions[0];
+                let sole_geom = format!("{}_sole", sole.name);
+                x.push_str(&geom(&sole_geom, &g.shape, &g.link_from_shape, r#"contype="0" conaffinity="0""#));
+                x.push('\n');
+                x.push_str("</body>\n");
+                for (gi, &(_, _, mu)) in o.ground.iter().enumerate() {
+                    let mu = o.sole_friction[s].map_or(mu, |m| m.min(mu));
+                    let _ = writeln!(
+                        pairs,
+                        r#"    <pair geom1="ground{gi}" geom2="{sole_geom}" condim="3" friction="{mu} {mu} 0 0 0"/>"#
+                    );
+                }
+                own.insert(0, sole_geom);
+                names.feet.push((own, sole.name.clone()));
+            }
+        }
+        for _ in 0..close {
+            x.push_str("</body>\n");
+        }
+    }
+    x.push_str("    </body>\n  </worldbody>\n");
+    let _ = write!(x, "  <contact>\n{pairs}  </contact>\n  <actuator>\n{actuators}  </actuator>\n</mujoco>\n");
+    (x, names)
+}

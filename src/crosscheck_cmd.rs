@@ -1,0 +1,130 @@
+//! `biped crosscheck SCENARIO`: the scenario's walk in rapier and in MuJoCo,
+//! judged by the same monitors, side by side ([`biped::crosscheck`]).
+
+use anyhow::{Context, Result};
+use biped::crosscheck::{self, compare};
+use biped::expect;
+use biped::runner::outcome;
+use biped_sim::SimRun;
+use serde_json::json;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use crate::sim_cmd::{EXIT_EXPECTATION, EXIT_NUMERICAL};
+
+/// The text after `biped crosscheck --help`.
+pub const AFTER_HELP: &str = "\
+Files in --out: rapier/report.json and sim.csv; mujoco/model.xml (the MJCF generated from the robot),
+mujoco/input.json (servo law, command stream, targets, pushes, protocol), mujoco/walk.py (the runner:
+`python3 walk.py input.json` repeats the MuJoCo run), mujoco/trace.csv (every step, the format of
+`simulate --trace`), mujoco/report.json and sim.csv (judged by the same monitors as rapier's);
+crosscheck.json (both values of every headline field, contact agreement, roll/pitch RMS difference,
+the agreement criteria).
+
+MuJoCo is the Python package `mujoco` 4.1.0, run by $PYTHON (default python3):
+  python3 -m pip install mujoco==4.1.0
+
+Exit codes: 0 the engines agree by the README's criteria; 2 bad input; 4 they disagree;
+5 either engine blew up (numerical failure); 6 I/O or environment (the runner failed);
+7 MuJoCo is not installed (the message gives the pip line).";
+
+/// `biped crosscheck`.
+#[derive(clap::Args, Debug)]
+pub struct CrosscheckCmd {
+    /// Scenario file (TOML).
+    pub scenario: PathBuf,
+    /// Output folder [default: out/crosscheck/<scenario name>].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print crosscheck.json instead of the side-by-side table.
+    #[arg(long)]
+    pub json: bool,
+    /// A controlled experiment: change a MuJoCo setting (solref=0.005,1; solimp=..; cone=pyramidal;
+    /// noslip_iterations=N; impratio=R; integrator=euler|implicit|implicitfast; drive=explicit;
+    /// substeps=K). Never for a verdict: the README's table uses none.
+    #[arg(long, value_name = "KEY=VALUE")]
+    pub mujoco_set: Vec<String>,
+}
+
+fn write_json(path: &Path, v: &serde_json::Value) -> Result<()> {
+    std::fs::write(path, serde_json::to_string_pretty(v)? + "\n")
+        .with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// `report.json` of one engine, with the scenario's `[expect]` checked against it.
+fn write_report(scenario: &biped::scenario::Scenario, plan: &biped_gait::Plan, run: &SimRun, dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let checks = expect::check(&scenario.expect, &outcome(plan, Some(&run.report)));
+    run.write_csv(dir.join("sim.csv"))?;
+    write_json(&dir.join("report.json"), &crate::sim_cmd::report_json(scenario, run, &checks))
+}
+
+/// Runs `biped crosscheck`.
+pub fn crosscheck(cmd: &CrosscheckCmd) -> Result<ExitCode> {
+    let gait = crate::plan_cmd::GaitArgs { scenario: Some(cmd.scenario.clone()), ..Default::default() };
+    let scenario = crate::sim_cmd::scenario(&gait, &crate::sim_cmd::PhysicsArgs::default())?;
+    crate::sim_cmd::check_walk_duration(&scenario)?;
+    let experiment = crosscheck::parse_experiment(&cmd.mujoco_set).map_err(|e| anyhow::anyhow!(e))?;
+    // MuJoCo first: without it nothing else is worth computing.
+    crosscheck::check_mujoco(&crosscheck::python())?;
+    let out = cmd.out.clone().unwrap_or_else(|| PathBuf::from("out/crosscheck").join(&scenario.name));
+    std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+    let robot = biped::runner::robot_for(&scenario)?;
+    let plan = biped_gait::plan(&robot, &scenario.plan).map_err(|e| anyhow::anyhow!("{}: {e}", scenario.source))?;
+
+    let (trace_r, cfg) = biped::runner::step_physics(&robot, &plan, &scenario.physics, None)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", scenario.source))?;
+    let run_r = biped_sim::rejudge(&robot, &plan, &trace_r, &cfg.criteria())?;
+    drop(trace_r);
+
+    // The same physical robot, configuration and stream as rapier's.
+    let stream = biped::runner::servo_stream(&plan, &scenario.physics, None)?;
+    let physical = match &scenario.physics.perturbation {
+        None => None,
+        Some(p) => Some(p.apply(&robot, biped::runner::sim_config(&scenario.physics))?.0),
+    };
+    let (trace_m, timing) = crosscheck::run_mujoco(
+        physical.as_ref().unwrap_or(&robot),
+        &plan,
+        &cfg,
+        stream.as_ref(),
+        &experiment,
+        &out.join("mujoco"),
+    )?;
+    let run_m = biped_sim::rejudge(&robot, &plan, &trace_m, &cfg.criteria())
+        .map_err(|e| anyhow::anyhow!("{}: {e}", out.join("mujoco/trace.csv").display()))?;
+
+    write_report(&scenario, &plan, &run_r, &out.join("rapier"))?;
+    write_report(&scenario, &plan, &run_m, &out.join("mujoco"))?;
+    let c = compare::compare(&run_r, &run_m);
+    let doc = json!({
+        "scenario": {"name": scenario.name, "source": scenario.source, "description": scenario.description},
+        "comparison": c,
+        "mujoco_timing": timing,
+        "mujoco_set": experiment,
+        "mujoco_settings": "timestep = rapier dt, integrator implicitfast, elliptic cones, condim 3, Newton solver, solref/solimp defaults",
+    });
+    write_json(&out.join("crosscheck.json"), &doc)?;
+    if cmd.json {
+        println!("{}", serde_json::to_string_pretty(&doc)?);
+    } else {
+        println!("crosscheck `{}` ({})", scenario.name, scenario.source);
+        if !scenario.description.is_empty() {
+            println!("  {}", scenario.description);
+        }
+        println!("  gait: {}", biped::plan_out::gait_line(&plan));
+        println!(
+            "  MuJoCo {}: {} steps in {:.2} s wall ({:.2} s in mj_step)\n",
+            timing.mujoco_version, timing.steps, timing.loop_wall_s, timing.mj_step_wall_s
+        );
+        print!("{}", compare::summary(&c));
+        println!("\n  wrote {}/crosscheck.json, rapier/ and mujoco/", out.display());
+    }
+    Ok(if c.numerical_failure.rapier || c.numerical_failure.mujoco {
+        ExitCode::from(EXIT_NUMERICAL)
+    } else if !c.agree {
+        ExitCode::from(EXIT_EXPECTATION)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
