@@ -32,7 +32,7 @@ pub fn sim_config(p: &PhysicsSpec) -> SimConfig {
     if let Some(s) = p.settle_s {
         c.settle_s = s;
     }
-    if let Some(s) = p.after_s {
+    if let Some(s) = p.hold_s {
         c.hold_s = s;
     }
     c.servo = p.servo.model.clone();

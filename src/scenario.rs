@@ -156,14 +156,20 @@ pub struct PhysicsToml {
     pub friction_left_foot: Option<f64>,
     /// Friction under the right foot (overrides `friction`).
     pub friction_right_foot: Option<f64>,
-    /// Physics time step, ms.
-    pub dt_ms: Option<f64>,
+    /// Physics time step, ms (`[gait]`'s `dt_ms` is the plan's sample spacing).
+    pub sim_dt_ms: Option<f64>,
     /// Solver iterations (substeps) per step.
     pub solver_iterations: Option<i64>,
     /// Standing still in the first configuration before the walk, s.
     pub settle_s: Option<f64>,
-    /// Simulated time after the plan ends (standing in the last configuration), s.
-    pub after_s: Option<f64>,
+    /// Simulated time after the plan ends (holding the last configuration), s.
+    pub hold_s: Option<f64>,
+    /// The old name of `sim_dt_ms`: refused with a message naming the new one.
+    #[serde(default, skip_serializing)]
+    pub dt_ms: Option<toml::Value>,
+    /// The old name of `hold_s`: refused with a message naming the new one.
+    #[serde(default, skip_serializing)]
+    pub after_s: Option<toml::Value>,
     /// PD stiffness, N m/rad.
     pub kp_nm_per_rad: Option<f64>,
     /// PD damping, N m s/rad.
@@ -278,8 +284,8 @@ pub struct PhysicsSpec {
     pub solver_iterations: Option<usize>,
     /// Settle time, s.
     pub settle_s: Option<f64>,
-    /// Time after the walk, s.
-    pub after_s: Option<f64>,
+    /// Time the last configuration is held after the walk, s.
+    pub hold_s: Option<f64>,
     /// PD stiffness, N m/rad.
     pub kp_nm_per_rad: Option<f64>,
     /// PD damping, N m s/rad.
@@ -308,9 +314,11 @@ impl PhysicsToml {
             friction,
             friction_left_foot,
             friction_right_foot,
-            dt_ms,
+            sim_dt_ms,
             solver_iterations,
             settle_s,
+            hold_s,
+            dt_ms,
             after_s,
             kp_nm_per_rad,
             kd_nm_s_per_rad,
@@ -321,6 +329,19 @@ impl PhysicsToml {
     }
 
     fn resolve(&self, origin: &str, disturbances: &[DisturbanceToml]) -> Result<PhysicsSpec, ScenarioError> {
+        for (old, value, new, what) in [
+            ("dt_ms", &self.dt_ms, "sim_dt_ms", "the physics step in ms; [gait] dt_ms is the plan's sample spacing"),
+            ("after_s", &self.after_s, "hold_s", "how long the last configuration is held after the walk, s"),
+        ] {
+            if let Some(v) = value {
+                return Err(ScenarioError::Invalid {
+                    path: origin.into(),
+                    field: format!("physics.{old}"),
+                    value: v.to_string(),
+                    expected: format!("the new key `physics.{new}` ({what}): `{old}` was renamed"),
+                });
+            }
+        }
         let opt = |field: &str, v: Option<f64>, ok: &dyn Fn(f64) -> bool, expected: &str| {
             v.map(|x| check(origin, &format!("physics.{field}"), x, ok, expected)).transpose()
         };
@@ -375,10 +396,11 @@ impl PhysicsToml {
                 opt("friction_left_foot", self.friction_left_foot, &mu, mu_text)?,
                 opt("friction_right_foot", self.friction_right_foot, &mu, mu_text)?,
             ],
-            dt_s: opt("dt_ms", self.dt_ms, &|x| x > 0.0 && x <= 10.0, "a time step in (0, 10] ms")?.map(|x| x * 1e-3),
+            dt_s: opt("sim_dt_ms", self.sim_dt_ms, &|x| x > 0.0 && x <= 10.0, "a time step in (0, 10] ms")?
+                .map(|x| x * 1e-3),
             solver_iterations,
             settle_s: opt("settle_s", self.settle_s, &|x| (0.0..=60.0).contains(&x), "a time in [0, 60] s")?,
-            after_s: opt("after_s", self.after_s, &|x| (0.0..=60.0).contains(&x), "a time in [0, 60] s")?,
+            hold_s: opt("hold_s", self.hold_s, &|x| (0.0..=60.0).contains(&x), "a time in [0, 60] s")?,
             kp_nm_per_rad: opt("kp_nm_per_rad", self.kp_nm_per_rad, &|x| x > 0.0, "a stiffness > 0 (N m/rad)")?,
             kd_nm_s_per_rad: opt("kd_nm_s_per_rad", self.kd_nm_s_per_rad, &|x| x >= 0.0, "a damping >= 0 (N m s/rad)")?,
             fall_tilt_rad: opt(
@@ -675,7 +697,9 @@ mod tests {
         assert_eq!(ok.physics.disturbances.len(), 1);
         for (text, key) in [
             ("[physics]\nfriction = -1\n", "physics.friction = -1"),
-            ("[physics]\ndt_ms = 0\n", "physics.dt_ms = 0"),
+            ("[physics]\nsim_dt_ms = 0\n", "physics.sim_dt_ms = 0"),
+            ("[physics]\ndt_ms = 1\n", "physics.sim_dt_ms"),
+            ("[physics]\nafter_s = 1\n", "physics.hold_s"),
             ("[physics]\nsolver_iterations = 0\n", "physics.solver_iterations = 0"),
             ("[physics]\ntorso_mass_scale = 0\n", "physics.torso_mass_scale = 0"),
             ("[physics]\nfrixion = 1\n", "frixion"),

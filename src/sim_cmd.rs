@@ -139,7 +139,7 @@ impl PhysicsArgs {
     fn overrides(&self) -> PhysicsToml {
         PhysicsToml {
             friction: self.friction,
-            dt_ms: self.sim_dt_ms,
+            sim_dt_ms: self.sim_dt_ms,
             solver_iterations: self.solver_iterations,
             torso_mass_scale: self.torso_mass_scale,
             ..Default::default()

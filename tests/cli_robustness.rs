@@ -40,7 +40,7 @@ fn read(p: &Path) -> String {
 }
 
 /// One short step (2 s), short settle and hold: a sample costs well under a second.
-const SHORT: &str = "[gait]\nsteps = 1\nstep_duration_s = 2.0\n[physics]\nsettle_s = 0.3\nafter_s = 0.2\n";
+const SHORT: &str = "[gait]\nsteps = 1\nstep_duration_s = 2.0\n[physics]\nsettle_s = 0.3\nhold_s = 0.2\n";
 
 /// The DX-117 servo (the default) and every kind of key: masses, centres of
 /// mass, inertia, servo parameters, floor tilt, start pose, a push.

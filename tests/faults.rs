@@ -171,7 +171,7 @@ fn base() -> PathBuf {
         let p = d.join("base.toml");
         std::fs::write(
             &p,
-            "name = \"faults-base\"\n[gait]\nsteps = 2\nstep_duration_s = 1.0\n[physics]\nsettle_s = 0.3\nafter_s = 0.2\n",
+            "name = \"faults-base\"\n[gait]\nsteps = 2\nstep_duration_s = 1.0\n[physics]\nsettle_s = 0.3\nhold_s = 0.2\n",
         )
         .unwrap();
         p
