@@ -3,7 +3,6 @@
 //! export), Rerun recordings and parameter sweeps, so that integration tests can
 //! use them directly.
 
-pub mod crosscheck;
 pub mod expect;
 pub mod plan_out;
 pub mod plots;
@@ -13,6 +12,7 @@ pub mod runner;
 pub mod scenario;
 pub mod servo_toml;
 pub mod sweep;
+pub mod sweep_pfall;
 pub mod sweep_plots;
 pub mod sweep_predictors;
 pub mod sweep_run;

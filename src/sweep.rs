@@ -280,7 +280,7 @@ impl Grid {
                 "torso_mass_scale" => physics.torso_mass_scale = Some(v),
                 "kp_nm_per_rad" => physics.kp_nm_per_rad = Some(v),
                 "kd_nm_s_per_rad" => physics.kd_nm_s_per_rad = Some(v),
-                "sim_dt_ms" => physics.sim_dt_ms = Some(v),
+                "sim_dt_ms" => physics.dt_ms = Some(v),
                 "compliance_slope" => servo.all.compliance_slope = Some(v as i64),
                 "compliance_margin" => servo.all.compliance_margin = Some(v as i64),
                 "punch" => servo.all.punch = Some(v as i64),
@@ -492,7 +492,25 @@ pub struct VariantResult {
     pub sim: Option<SimFields>,
     /// Why the variant has no full result, if so.
     pub error: Option<VariantError>,
+    /// With `--samples`: the perturbed robots' falls.
+    pub samples: Option<SampleCounts>,
 }
+
+/// How the perturbed robots of one variant came out (`biped sweep --samples N`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct SampleCounts {
+    /// Samples run.
+    pub samples: usize,
+    /// Samples with a verdict (upright or fell; not a numerical failure or an error).
+    pub verdicts: usize,
+    /// Samples that fell.
+    pub falls: usize,
+}
+
+/// The columns `--samples` adds after [`RESULT_COLUMNS`]: P(fall) over the
+/// samples with a verdict, with its 95 % Wilson interval.
+pub const SAMPLE_COLUMNS: [&str; 6] =
+    ["samples", "sample_verdicts", "sample_falls", "p_fall", "p_fall_lo", "p_fall_hi"];
 
 /// Why a variant has no full result: which stage failed, with its message.
 #[derive(Debug, Clone, PartialEq)]
@@ -614,6 +632,11 @@ pub fn row(grid: &Grid, variant: usize, r: &VariantResult) -> Vec<String> {
     }
     out.push(r.class().name().to_string());
     out.push(r.error.as_ref().map(|e| e.message().to_string()).unwrap_or_default());
+    if let Some(c) = &r.samples {
+        let p = crate::robustness::stats::Proportion::new(c.falls, c.verdicts);
+        out.extend([c.samples.to_string(), c.verdicts.to_string(), c.falls.to_string()]);
+        out.extend([p.estimate, p.lo, p.hi].map(o));
+    }
     out
 }
 
@@ -627,6 +650,33 @@ pub struct SweepSpec {
     pub base_toml: String,
     /// The grid.
     pub grid: Grid,
+    /// `--samples`: perturbed robots per variant (absent: none, and the spec
+    /// file is that of a sweep without them).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub samples: Option<SweepSamples>,
+}
+
+/// `biped sweep --samples N [--seed S] [--uncertainty FILE]`: N perturbed robots per
+/// variant, sample j the same robot in every variant (drawn from (seed, j)).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepSamples {
+    /// Samples per variant.
+    pub samples: usize,
+    /// Seed of the draws.
+    pub seed: u64,
+    /// Where the `[uncertainty]` came from, if not the base scenario.
+    pub uncertainty_source: Option<String>,
+    /// That file's text.
+    pub uncertainty_toml: Option<String>,
+}
+
+/// The CSV header of a sweep: [`header`], and [`SAMPLE_COLUMNS`] with `--samples`.
+pub fn header_for(spec: &SweepSpec) -> Vec<String> {
+    let mut h = header(&spec.grid);
+    if spec.samples.is_some() {
+        h.extend(SAMPLE_COLUMNS.iter().map(|s| s.to_string()));
+    }
+    h
 }
 
 /// Output file names in a sweep folder.
@@ -768,7 +818,7 @@ pub fn prepare(out: &Path, spec: &SweepSpec) -> Result<std::collections::BTreeSe
     let rows_path = out.join(files::ROWS);
     let mut done = std::collections::BTreeSet::new();
     if rows_path.exists() {
-        for r in read_rows(&rows_path, &spec.grid)? {
+        for r in read_rows_for(&rows_path, spec)? {
             done.insert(r.0);
         }
     }
@@ -786,10 +836,18 @@ fn complete_lines(bytes: &[u8]) -> &[u8] {
 /// truncated last line (an interrupted write) is dropped; a file with no complete
 /// line (killed while its header was written) has no rows.
 pub fn read_rows(path: &Path, grid: &Grid) -> Result<Vec<(usize, Vec<String>)>, SweepError> {
-    let want = header(grid);
+    read_rows_with(path, grid, header(grid))
+}
+
+/// [`read_rows`] of a sweep with its spec's columns ([`header_for`]).
+pub fn read_rows_for(path: &Path, spec: &SweepSpec) -> Result<Vec<(usize, Vec<String>)>, SweepError> {
+    read_rows_with(path, &spec.grid, header_for(spec))
+}
+
+fn read_rows_with(path: &Path, grid: &Grid, want: Vec<String>) -> Result<Vec<(usize, Vec<String>)>, SweepError> {
     let class_col = want.iter().position(|h| h == "class").expect("the header has a class column");
     let mut out = Vec::new();
-    for (line, v, rec) in read_numbered_rows(path, &want, grid.len(), "variant")? {
+    for (line, v, rec) in read_numbered_rows(path, &want, grid.len(), ("variant", "grid", "sweep"))? {
         let bad = |what: String| data_err(path, format!("line {line}: {what} (not a row of this sweep)"));
         for (k, (axis, want_v)) in grid.axes.iter().zip(grid.variant(v)).enumerate() {
             if rec[1 + k] != *tidy(want_v).to_string() {
@@ -805,7 +863,9 @@ pub fn read_rows(path: &Path, grid: &Grid) -> Result<Vec<(usize, Vec<String>)>, 
 }
 
 /// Reads a rows file whose header is `want` and whose first column numbers the
-/// row (`what`: `variant`, `sample`) below `count`: (line, number, fields). Checks
+/// row below `count`: (line, number, fields). `names` is what a row is, what
+/// holds `count` of them and what the file belongs to, for messages
+/// (`("variant", "grid", "sweep")`, `("sample", "run", "robustness run")`). Checks
 /// the text, the header and the numbers and names the line of a bad one; a
 /// truncated last line (an interrupted write) is dropped, a file with no complete
 /// line (killed while its header was written) has no rows. [`read_rows`] and the
@@ -814,8 +874,9 @@ pub fn read_numbered_rows(
     path: &Path,
     want: &[String],
     count: usize,
-    what: &str,
+    names: (&str, &str, &str),
 ) -> Result<Vec<(u64, usize, Vec<String>)>, SweepError> {
+    let (what, whole, this) = names;
     let bytes = std::fs::read(path).map_err(|e| io_err(path, e))?;
     let complete = complete_lines(&bytes);
     if complete.is_empty() {
@@ -823,14 +884,14 @@ pub fn read_numbered_rows(
     }
     if let Err(e) = std::str::from_utf8(complete) {
         let line = 1 + complete[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count();
-        return Err(data_err(path, format!("line {line}: not UTF-8 text (not a row of this run)")));
+        return Err(data_err(path, format!("line {line}: not UTF-8 text (not a row of this {this})")));
     }
     let mut rdr = csv::ReaderBuilder::new().has_headers(true).from_reader(complete);
     let got: Vec<String> =
         rdr.headers().map_err(|e| data_err(path, format!("line 1: {e}")))?.iter().map(String::from).collect();
     if got != want {
         return Err(SweepError::Mismatch(format!(
-            "{}: columns {:?} do not match the run's {:?}",
+            "{}: columns {:?} do not match the {this}'s {:?}",
             path.display(),
             got,
             want
@@ -840,10 +901,10 @@ pub fn read_numbered_rows(
     for rec in rdr.records() {
         let rec = rec.map_err(|e| data_err(path, csv_problem(&e)))?;
         let line = rec.position().map_or(0, |p| p.line());
-        let bad = |what: String| data_err(path, format!("line {line}: {what} (not a row of this run)"));
+        let bad = |problem: String| data_err(path, format!("line {line}: {problem} (not a row of this {this})"));
         let v: usize = rec[0].parse().map_err(|_| bad(format!("bad {what} number `{}`", &rec[0])))?;
         if v >= count {
-            return Err(bad(format!("{what} {v}, but the run has {count}")));
+            return Err(bad(format!("{what} {v}, but the {whole} has {count}")));
         }
         out.push((line, v, rec.iter().map(String::from).collect()));
     }
@@ -936,12 +997,12 @@ pub fn finalize(dirs: &[PathBuf], out: &Path) -> Result<(SweepSpec, Vec<Vec<Stri
             }
             _ => {}
         }
-        let grid = &spec.as_ref().expect("set above").grid;
+        let this = spec.as_ref().expect("set above");
         let rows_path = d.join(files::ROWS);
         if !rows_path.exists() {
             continue;
         }
-        for (v, r) in read_rows(&rows_path, grid)? {
+        for (v, r) in read_rows_for(&rows_path, this)? {
             if let Some(old) = rows.insert(v, r.clone())
                 && old != r
             {
@@ -962,7 +1023,7 @@ pub fn finalize(dirs: &[PathBuf], out: &Path) -> Result<(SweepSpec, Vec<Vec<Stri
     std::fs::create_dir_all(out).map_err(|e| io_err(out, e))?;
     let csv_path = out.join(files::CSV);
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(header(&spec.grid)).map_err(|e| io_err(&csv_path, e))?;
+    w.write_record(header_for(&spec)).map_err(|e| io_err(&csv_path, e))?;
     for r in rows.values() {
         w.write_record(r).map_err(|e| io_err(&csv_path, e))?;
     }

@@ -5,7 +5,9 @@ use crate::sim_cmd::THESIS_WALK_TOML;
 use anyhow::{Context, Result, bail};
 use biped::runner::robot_for;
 use biped::scenario::{Scenario, ScenarioToml};
-use biped::sweep::{self, Class, Grid, Shard, SimFields, SweepFile, SweepSpec, VariantError, VariantResult};
+use biped::sweep::{
+    self, Class, Grid, SampleCounts, Shard, SimFields, SweepFile, SweepSpec, VariantError, VariantResult,
+};
 use biped::{sweep_plots, sweep_run};
 use biped_gait::ViolationKind;
 use biped_model::Robot;
@@ -102,6 +104,16 @@ struct SweepArgs {
     /// Output folder.
     #[arg(long, default_value = "out/sweep", value_name = "DIR")]
     out: PathBuf,
+    /// Also run N perturbed robots per variant (the base scenario's [uncertainty], or
+    /// --uncertainty's): sweep.csv gets P(fall) with its interval, and a P(fall) map.
+    #[arg(long, value_name = "N")]
+    samples: Option<usize>,
+    /// Seed of the perturbed robots' draws (sample j is the same robot in every variant).
+    #[arg(long, default_value_t = 0, value_name = "S", requires = "samples")]
+    seed: u64,
+    /// Take the [uncertainty] table from this file (with --samples).
+    #[arg(long, value_name = "FILE", requires = "samples")]
+    uncertainty: Option<PathBuf>,
     #[command(flatten)]
     plots: PlotArgs,
 }
@@ -177,18 +189,43 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
     for m in &args.plots.map {
         map_axes(&grid, m)?;
     }
+    let samples = match args.samples {
+        None => None,
+        Some(n) if n == 0 || n > 1_000_000 => {
+            bail!("--samples {n}: expected 1 to 1000000 perturbed robots per variant")
+        }
+        Some(n) => Some(sweep::SweepSamples {
+            samples: n,
+            seed: args.seed,
+            uncertainty_source: args.uncertainty.as_ref().map(|p| p.display().to_string()),
+            uncertainty_toml: args
+                .uncertainty
+                .as_ref()
+                .map(|p| std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display())))
+                .transpose()?,
+        }),
+    };
+    let uncertainty = uncertainty_table(samples.as_ref())?;
     // A value out of a parameter's range (friction -1, lowering 300 mm) is bad input,
     // not an outcome: every variant's scenario is validated here, before any work.
     for i in 0..grid.len() {
         let values: Vec<String> =
             grid.axes.iter().zip(grid.variant(i)).map(|(a, v)| format!("{}={v}", a.key)).collect();
         let origin = format!("--grid variant {i} ({})", values.join(", "));
-        let variant = Scenario::resolve(grid.apply(&toml, i), &origin, dir.as_deref())?;
+        let mut variant = Scenario::resolve(grid.apply(&toml, i), &origin, dir.as_deref())?;
         // A walk that would be simulated for ever is bad input too (as in `simulate`).
         crate::sim_cmd::check_walk_duration(&variant)?;
+        if let Some(s) = &samples {
+            with_uncertainty(&mut variant, s, uncertainty.as_ref())?;
+            if variant.uncertainty.is_empty() {
+                bail!(
+                    "--samples: {origin} has no [uncertainty] to draw from; add one to {source} or give --uncertainty FILE"
+                );
+            }
+        }
     }
     let robot = robot_for(&Scenario::resolve(toml.clone(), &source, dir.as_deref())?)?;
-    let spec = SweepSpec { base_source: source.clone(), base_toml: text, grid };
+    let spec = SweepSpec { base_source: source.clone(), base_toml: text, grid, samples: samples.clone() };
     eprintln!(
         "sweep: {} variants over {} (shard {}/{}), {jobs} threads, base {source}, out {}",
         spec.grid.len(),
@@ -201,7 +238,12 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
     let opts = sweep_run::RunOptions { jobs, fsync: fsync_from_env()?, stop: Some(stop_on_ctrl_c()) };
     let lock = sweep::lock_folder(&args.out)?;
     let stats = sweep_run::run(&spec, &toml, shard, opts, &lock, |variant, i| {
-        run_variant(&robot, variant, &format!("{source} variant {i}"), dir.as_deref())
+        let origin = format!("{source} variant {i}");
+        let mut r = run_variant(&robot, variant, &origin, dir.as_deref());
+        if let Some(s) = &samples {
+            r.samples = Some(run_samples(&robot, variant, &origin, dir.as_deref(), s, uncertainty.as_ref()));
+        }
+        r
     })?;
     let wall = start.elapsed().as_secs_f64();
     eprintln!(
@@ -283,6 +325,7 @@ fn run_variant(robot: &Robot, toml: &ScenarioToml, origin: &str, dir: Option<&Pa
         range_violations: plan.violations.iter().filter(|v| matches!(v.kind, ViolationKind::JointRange { .. })).count(),
         sim: None,
         error: None,
+        samples: None,
     };
     if !plan.feasible() {
         // IK failures or joint ranges: the robot cannot follow this plan; no physics.
@@ -305,6 +348,67 @@ fn run_variant(robot: &Robot, toml: &ScenarioToml, origin: &str, dir: Option<&Pa
         Err(e) => r.error = Some(VariantError::Simulation(format!("{origin}: {e}"))),
     }
     r
+}
+
+type UncertaintyTable = std::collections::BTreeMap<String, biped::uncertainty_toml::DistToml>;
+
+/// The `--uncertainty` file's table, if one is given.
+fn uncertainty_table(samples: Option<&sweep::SweepSamples>) -> Result<Option<UncertaintyTable>> {
+    match samples {
+        Some(sweep::SweepSamples { uncertainty_source: Some(src), uncertainty_toml: Some(text), .. }) => {
+            Ok(Some(biped::robustness::uncertainty_file(src, text)?))
+        }
+        _ => Ok(None),
+    }
+}
+
+/// A variant's uncertainty: its own `[uncertainty]`, or the `--uncertainty` file's.
+fn with_uncertainty(
+    variant: &mut Scenario,
+    samples: &sweep::SweepSamples,
+    table: Option<&UncertaintyTable>,
+) -> Result<(), biped::scenario::ScenarioError> {
+    match (table, &samples.uncertainty_source) {
+        (Some(t), Some(src)) => biped::robustness::use_uncertainty_file(variant, src, t),
+        _ => Ok(()),
+    }
+}
+
+/// The perturbed robots of one variant (sample j drawn from (seed, j), the same in
+/// every variant), each walking the variant's plan for the nominal robot. A
+/// variant with no executable plan has no verdicts.
+fn run_samples(
+    robot: &Robot,
+    toml: &ScenarioToml,
+    origin: &str,
+    dir: Option<&Path>,
+    samples: &sweep::SweepSamples,
+    table: Option<&UncertaintyTable>,
+) -> SampleCounts {
+    let mut counts = SampleCounts { samples: samples.samples, ..Default::default() };
+    let Ok(mut scenario) = Scenario::resolve(toml.clone(), origin, dir) else { return counts };
+    if with_uncertainty(&mut scenario, samples, table).is_err() {
+        return counts;
+    }
+    let Ok(plan) = biped_gait::plan(robot, &scenario.plan) else { return counts };
+    if !plan.feasible() {
+        return counts;
+    }
+    for j in 0..samples.samples {
+        let origin = format!("{origin} sample {j}");
+        let Ok(physics) =
+            biped::robustness::sample_physics(&scenario, toml.perturbation.as_ref(), samples.seed, j, &origin)
+        else {
+            continue;
+        };
+        if let Ok(run) = biped::runner::simulate_physics(robot, &plan, &physics, None)
+            && !run.report.numerical_failure
+        {
+            counts.verdicts += 1;
+            counts.falls += usize::from(run.report.fell);
+        }
+    }
+    counts
 }
 
 /// The two axis keys of a `--map X,Y`, checked against the grid.
@@ -344,10 +448,17 @@ fn report(spec: &SweepSpec, rows: &[Vec<String>], out: &Path, plots: &PlotArgs) 
                 .map(|m| map_axes(grid, m).map(|(x, y)| (x.to_string(), y.to_string())))
                 .collect::<Result<_>>()?
         };
-        for (x, y) in maps {
+        for (x, y) in &maps {
             let name = format!("map_{x}_{y}.png");
-            sweep_plots::class_map(spec, rows, &x, &y, &out.join(&name))?;
+            sweep_plots::class_map(spec, rows, x, y, &out.join(&name))?;
             written.push(name);
+        }
+        if spec.samples.is_some() {
+            for (x, y) in &maps {
+                let name = format!("pfall_map_{x}_{y}.png");
+                biped::sweep_pfall::pfall_map(spec, rows, x, y, &out.join(&name))?;
+                written.push(name);
+            }
         }
         let name = "margin_vs_outcome.png".to_string();
         sweep_plots::margin_vs_outcome(grid, rows, &out.join(&name))?;

@@ -57,7 +57,7 @@ where
     let out = out.folder();
     let grid: &Grid = &spec.grid;
     let done = sweep::prepare(out, spec)?;
-    let writer = sweep::open_rows(out, grid, opts.fsync)?;
+    let writer = sweep::open_rows_with_header(&out.join(sweep::files::ROWS), &sweep::header_for(spec), opts.fsync)?;
     run_rows(grid.len(), &done, shard, opts, writer, &out.join(sweep::files::ROWS), "variants", |i| {
         let result = runner(&grid.apply(base, i), i);
         (sweep::row(grid, i, &result), result.class().name().to_string())

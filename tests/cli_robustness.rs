@@ -304,3 +304,57 @@ fn the_shipped_uncertainty_is_valid() {
         assert!(keys.contains(&k), "{k} not in {keys:?}");
     }
 }
+
+/// `biped sweep --samples`: sample j is the same robot in every variant, drawn as
+/// `biped robustness` draws sample j, so a cell's fall count equals a robustness
+/// run of that variant's scenario with the same seed.
+#[test]
+fn sweep_samples_give_p_fall_per_cell_equal_to_a_robustness_run_of_the_cell() {
+    let unc = "[uncertainty]\ntorso_mass_scale = { min = 1.0, max = 1.5 }\nstart_pose_error_deg = { min = -0.3, max = 0.3 }\n";
+    let base = write("sweep-base.toml", &format!("{SHORT}[servo]\nmodel = \"ideal\"\n{unc}"));
+    let out = dir("sweep-samples");
+    let o = biped(&[
+        "sweep",
+        "--scenario",
+        base.to_str().unwrap(),
+        "--grid",
+        "friction=0.3,0.8",
+        "--grid",
+        "step_length_mm=30",
+        "--samples",
+        "4",
+        "--seed",
+        "5",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    ok(&o);
+    let csv = read(&out.join("sweep.csv"));
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("no {name} in {header:?}"));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert!(std::fs::metadata(out.join("pfall_map_friction_step_length_mm.png")).unwrap().len() > 1000);
+    // The cell friction = 0.8, against a robustness run of the same scenario.
+    let cell = rows.iter().find(|r| r[col("friction")] == "0.8").expect("a friction 0.8 row");
+    let one = write("sweep-cell.toml", &format!("{SHORT}friction = 0.8\n[servo]\nmodel = \"ideal\"\n{unc}"));
+    let r = dir("sweep-cell");
+    let o = biped(&[
+        "robustness",
+        one.to_str().unwrap(),
+        "--samples",
+        "4",
+        "--seed",
+        "5",
+        "--out",
+        r.to_str().unwrap(),
+        "--no-plots",
+    ]);
+    ok(&o);
+    let summary: Value = serde_json::from_str(&read(&r.join("robustness.json"))).unwrap();
+    assert_eq!(cell[col("samples")], "4");
+    assert_eq!(cell[col("sample_falls")], summary["p_fall"]["count"].to_string(), "sweep row {cell:?} vs {summary}");
+    assert_eq!(cell[col("sample_verdicts")], summary["p_fall"]["n"].to_string());
+    let p: f64 = cell[col("p_fall")].parse().unwrap();
+    assert!((p - summary["p_fall"]["estimate"].as_f64().unwrap()).abs() < 1e-6);
+}

@@ -104,19 +104,15 @@ pub fn setup(spec: RobustnessSpec) -> anyhow::Result<Result<Setup, String>> {
     let mut toml = ScenarioToml::parse(&spec.scenario_toml, &spec.scenario_source)?;
     let other = match (&spec.uncertainty_source, &spec.uncertainty_toml) {
         (Some(src), Some(text)) => {
-            let Some(table) = ScenarioToml::parse(text, src)?.uncertainty else {
-                anyhow::bail!("{src}: no [uncertainty] table (expected one, for --uncertainty)");
-            };
             // --uncertainty replaces the scenario's own table.
             toml.uncertainty = None;
-            Some((src, table))
+            Some((src, uncertainty_file(src, text)?))
         }
         _ => None,
     };
     let mut scenario = Scenario::resolve(toml.clone(), &spec.scenario_source, spec.scenario_dir.as_deref())?;
     if let Some((src, table)) = other {
-        // Validated against the scenario's servo, with its own file's name in the messages.
-        scenario.uncertainty = resolve_uncertainty(src, &table, &scenario.physics.servo.model)?;
+        use_uncertainty_file(&mut scenario, src, &table)?;
         toml.uncertainty = Some(table);
     }
     if scenario.uncertainty.is_empty() {
@@ -139,6 +135,26 @@ pub fn setup(spec: RobustnessSpec) -> anyhow::Result<Result<Setup, String>> {
     Ok(Ok(Setup { spec, toml, scenario, robot, plan }))
 }
 
+/// The `[uncertainty]` table of an `--uncertainty` file (any scenario file; only
+/// this table is used).
+pub fn uncertainty_file(src: &str, text: &str) -> anyhow::Result<BTreeMap<String, crate::uncertainty_toml::DistToml>> {
+    match ScenarioToml::parse(text, src)?.uncertainty {
+        Some(t) => Ok(t),
+        None => anyhow::bail!("{src}: no [uncertainty] table (expected one, for --uncertainty)"),
+    }
+}
+
+/// Gives `scenario` the uncertainty of an `--uncertainty` file's `table`,
+/// validated against the scenario's servo with that file's name in the messages.
+pub fn use_uncertainty_file(
+    scenario: &mut Scenario,
+    src: &str,
+    table: &BTreeMap<String, crate::uncertainty_toml::DistToml>,
+) -> Result<(), crate::scenario::ScenarioError> {
+    scenario.uncertainty = resolve_uncertainty(src, table, &scenario.physics.servo.model)?;
+    Ok(())
+}
+
 /// The CSV header: `sample`, the parameter columns, [`OUTCOME_COLUMNS`].
 pub fn header(u: &Uncertainty) -> Vec<String> {
     std::iter::once("sample".to_string())
@@ -154,9 +170,36 @@ pub fn parameter_fields(u: &Uncertainty, seed: u64, i: usize) -> Vec<String> {
 
 /// Sample `i`'s `[perturbation]` table: the scenario's own, with the sampled keys replaced.
 pub fn perturbation_of(setup: &Setup, i: usize) -> BTreeMap<String, toml::Value> {
-    let mut table = setup.toml.perturbation.clone().unwrap_or_default();
-    table.extend(perturbation_table(&setup.scenario.uncertainty.sample(setup.spec.seed, i as u64)));
+    sample_table(setup.toml.perturbation.as_ref(), &setup.scenario.uncertainty, setup.spec.seed, i)
+}
+
+/// `own` (a scenario's `[perturbation]`, if any) with sample `i`'s keys of `u` replaced.
+pub fn sample_table(
+    own: Option<&BTreeMap<String, toml::Value>>,
+    u: &Uncertainty,
+    seed: u64,
+    i: usize,
+) -> BTreeMap<String, toml::Value> {
+    let mut table = own.cloned().unwrap_or_default();
+    table.extend(perturbation_table(&u.sample(seed, i as u64)));
     table
+}
+
+/// The physics of sample `i` of `scenario` (its own `[perturbation]` table
+/// `own`): the scenario's physics with the perturbed robot and world. The error
+/// (a drawn value the physics cannot take) names `origin`.
+pub fn sample_physics(
+    scenario: &Scenario,
+    own: Option<&BTreeMap<String, toml::Value>>,
+    seed: u64,
+    i: usize,
+    origin: &str,
+) -> Result<crate::scenario::PhysicsSpec, String> {
+    let table = sample_table(own, &scenario.uncertainty, seed, i);
+    let p = resolve_perturbation(origin, &table, &scenario.physics.servo.model).map_err(|e| e.to_string())?;
+    let mut physics = scenario.physics.clone();
+    physics.perturbation = Some(p);
+    Ok(physics)
 }
 
 fn num(v: f64) -> String {
@@ -169,11 +212,8 @@ pub fn run_sample(setup: &Setup, i: usize) -> (Vec<String>, String) {
     let mut row = vec![i.to_string()];
     row.extend(parameter_fields(u, setup.spec.seed, i));
     let origin = format!("{} sample {i}", setup.spec.scenario_source);
-    let result = resolve_perturbation(&origin, &perturbation_of(setup, i), &setup.scenario.physics.servo.model)
-        .map_err(|e| e.to_string())
-        .and_then(|p| {
-            let mut physics = setup.scenario.physics.clone();
-            physics.perturbation = Some(p);
+    let result = sample_physics(&setup.scenario, setup.toml.perturbation.as_ref(), setup.spec.seed, i, &origin)
+        .and_then(|physics| {
             simulate_physics(&setup.robot, &setup.plan, &physics, None).map_err(|e| format!("{origin}: {e}"))
         });
     let b = |x: bool| if x { "1".to_string() } else { "0".to_string() };
@@ -260,7 +300,9 @@ pub fn read_rows(path: &Path, setup: &Setup) -> Result<BTreeMap<usize, Vec<Strin
     let want = header(u);
     let class_col = want.iter().position(|h| h == "class").expect("a class column");
     let mut out = BTreeMap::new();
-    for (line, i, rec) in sweep::read_numbered_rows(path, &want, setup.spec.samples, "sample")? {
+    for (line, i, rec) in
+        sweep::read_numbered_rows(path, &want, setup.spec.samples, ("sample", "run", "robustness run"))?
+    {
         let bad = |what: String| SweepError::Data {
             path: path.display().to_string(),
             message: format!("line {line}: {what} (not a row of this run)"),

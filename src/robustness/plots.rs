@@ -172,8 +172,43 @@ fn bars(ranking: &[Sensitivity], f: &Finished, path: &Path) -> Result<()> {
 fn scatter(points: &[(f64, bool, usize)], top: &Sensitivity, f: &Finished, path: &Path) -> Result<()> {
     let u = &f.setup.scenario.uncertainty;
     let col = 1 + u.columns().iter().position(|c| *c == top.parameter).expect("a parameter column");
-    let xy: Vec<(f64, f64, bool)> =
-        points.iter().filter_map(|&(m, fell, i)| f.rows[i][col].parse::<f64>().ok().map(|x| (x, m, fell))).collect();
+    let x_of = |i: usize| f.rows[i][col].parse::<f64>().ok();
+    let margins: Vec<(f64, f64, bool)> =
+        points.iter().filter_map(|&(m, fell, i)| x_of(i).map(|x| (x, m, fell))).collect();
+    // The falls' times: what the ranking orders falls by.
+    let times: Vec<(f64, f64, bool)> = (0..f.rows.len())
+        .filter_map(|i| {
+            let o = outcome(u, &f.rows[i]);
+            (o.verdict && o.fell).then_some(())?;
+            Some((x_of(i)?, o.fall_time_s?, true))
+        })
+        .collect();
+    let root = BitMapBackend::new(path, (1000, if times.is_empty() { 650 } else { 1100 })).into_drawing_area();
+    root.fill(&WHITE).map_err(pe)?;
+    let rho = |r: Option<f64>| r.map_or("-".into(), |r| format!("{r:.2}"));
+    let heading = format!(
+        "{} (rho with the outcome {}, with the margin {}): {}",
+        top.parameter,
+        rho(top.spearman_rho),
+        rho(top.spearman_rho_margin),
+        title(f)
+    );
+    let areas = if times.is_empty() { vec![root.clone()] } else { root.split_evenly((2, 1)) };
+    panel(&areas[0], &margins, &top.parameter, "simulated minimum margin (mm)", &heading)?;
+    if let Some(a) = areas.get(1) {
+        panel(a, &times, &top.parameter, "fall time (s after the walk starts)", "the falls: when")?;
+    }
+    root.present().map_err(pe)?;
+    Ok(())
+}
+
+fn panel(
+    area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+    xy: &[(f64, f64, bool)],
+    x_desc: &str,
+    y_desc: &str,
+    caption: &str,
+) -> Result<()> {
     let range = |v: &mut dyn Iterator<Item = f64>| {
         let (a, b) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
         if !a.is_finite() {
@@ -185,30 +220,14 @@ fn scatter(points: &[(f64, bool, usize)], top: &Sensitivity, f: &Finished, path:
     };
     let (x0, x1) = range(&mut xy.iter().map(|p| p.0));
     let (y0, y1) = range(&mut xy.iter().map(|p| p.1));
-    let root = BitMapBackend::new(path, (1000, 650)).into_drawing_area();
-    root.fill(&WHITE).map_err(pe)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            format!(
-                "Margin vs {} (rho {}): {}",
-                top.parameter,
-                top.spearman_rho.map_or("-".into(), |r| format!("{r:.2}")),
-                title(f)
-            ),
-            (FONT, 20),
-        )
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, (FONT, 18))
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(60)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(pe)?;
-    chart
-        .configure_mesh()
-        .x_desc(top.parameter.as_str())
-        .y_desc("simulated minimum margin (mm)")
-        .label_style((FONT, 15))
-        .draw()
-        .map_err(pe)?;
+    chart.configure_mesh().x_desc(x_desc).y_desc(y_desc).label_style((FONT, 15)).draw().map_err(pe)?;
     for (fell, colour, label) in [(false, UPRIGHT, "upright"), (true, FELL, "fell")] {
         let pts: Vec<(f64, f64)> = xy.iter().filter(|p| p.2 == fell).map(|p| (p.0, p.1)).collect();
         let count = pts.len();
@@ -219,6 +238,5 @@ fn scatter(points: &[(f64, bool, usize)], top: &Sensitivity, f: &Finished, path:
             .legend(move |(x, y)| Circle::new((x + 9, y), 5, colour.filled()));
     }
     legend(&mut chart)?;
-    root.present().map_err(pe)?;
     Ok(())
 }
