@@ -2,9 +2,9 @@
 //! (spec sections 5, 6 and 7): support points, their interpolation over
 //! time, and the support-polygon stability test.
 //!
-//! This crate is pure maths: no physics, no robot model. The model crate
-//! supplies kinematics and the centre of gravity; the sim crate checks the
-//! planned gait in physics.
+//! No physics here: the gait's maths on the robot model that [`plan()`] takes
+//! (the model crate's kinematics, inverse kinematics and centre of gravity);
+//! the sim crate checks the planned gait in physics.
 //!
 //! # The gait
 //!

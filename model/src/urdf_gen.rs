@@ -41,9 +41,10 @@ pub const FOOT_BOX: [f64; 3] = [127.0 * MM, 54.0 * MM, 45.0 * MM];
 pub const TORSO_BOX: [f64; 3] = [100.0 * MM, 160.0 * MM, 220.0 * MM];
 /// Sole plate (visual and collision) thickness, m.
 pub const SOLE_THICKNESS: f64 = 8.0 * MM;
-/// Joint velocity limit written into the URDF, rad/s. Not from the thesis: an
-/// approximate no-load speed of a DX-117 (about 0.15 s per 60 deg); the planner
-/// does not use it.
+/// Joint velocity limit written into the URDF, rad/s. Not from the thesis:
+/// about a DX-117's no-load speed at the robot's 14.8 V supply (the datasheet's
+/// 85 rpm = 8.90 rad/s at 18.5 V, proportional to the voltage: 7.12 rad/s; the
+/// servo model of the sim crate uses those figures). The planner does not use it.
 pub const VELOCITY_LIMIT: f64 = 7.0;
 
 fn rot_x(a: f64) -> UnitQuaternion<f64> {

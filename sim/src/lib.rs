@@ -24,6 +24,25 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
+//! # Stepping, then judging
+//!
+//! A run has two halves, as MuJoCo separates its model and options from the
+//! data a step produces:
+//!
+//! 1. **step** ([`step::step_rapier`]): the physical robot, servos and ground
+//!    ([`SimConfig`]) stepped for the protocol (settle, walk, hold, pushes);
+//!    after every step the measurements go into a stored run, [`Trace`]
+//!    ([`trace`]: poses, contact forces, joints, servo states; `trace.csv`).
+//!    The only verdict here is the stop at a fall, and the blow-up check.
+//! 2. **judge** ([`monitors::judge`]): every verdict of the [`SimReport`] —
+//!    fall, tipping and scuffing, slip episodes, the static margins, tracking
+//!    and torque statistics, balance — as pure functions of the trace and the
+//!    [`Criteria`]. A threshold changes without stepping again ([`rejudge`],
+//!    `biped simulate --rejudge DIR`), and any engine that writes a trace
+//!    (`biped crosscheck`'s MuJoCo side) is judged by the same code.
+//!
+//! [`simulate()`] is the two in a row.
+//!
 //! # Frames and units
 //!
 //! * **World**: right-handed, **Z up**, gravity `(0, 0, -9.81)` m/s^2
@@ -201,11 +220,11 @@
 //! Defaults: `dt` 1 ms, 1 substep (`solver_iterations`) with 4 PGS iterations
 //! (`pgs_iterations`; converged: 20 change the walk by < 0.5 mm), contact
 //! recycling and CCD off, Coulomb friction, `length_unit` 0.1 m. Halving `dt`
-//! changes the walk's distance by 1 % (`tests/thesis_walk.rs`).
-//! `cargo bench -p biped-sim --bench walk`: the thesis walk runs at about
-//! 15 simulated seconds per wall second (65 us per 1 ms step) on one core of
-//! the project's machine; 4 substeps of 1 PGS iteration (the earlier setting)
-//! 5x (200 us). The goal of 20x (50 us) is not reached: perf puts ~45 % of the
+//! changes the walk's distance by about 1 % (measured -1.03 %,
+//! `tests/thesis_walk.rs`). Speed: `cargo bench -p biped-sim --bench walk`;
+//! the measured figures (ideal and DX-117 servos, 1 and 4 substeps) are in
+//! the README's speed table, in one place. The goal of 20x real time is not
+//! reached with the ideal servo at 1 substep (about 15x): perf puts ~45 % of the
 //! time in rapier rebuilding the multibody's dense 18 x 18 mass matrix every
 //! substep (two `J^T M J` products per link, 26 per substep, plus two LU
 //! factorisations) and ~16 % in its `M^-1 J` solves, one per constraint row
