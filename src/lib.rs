@@ -3,6 +3,7 @@
 //! export), Rerun recordings and parameter sweeps, so that integration tests can
 //! use them directly.
 
+pub mod crosscheck;
 pub mod expect;
 pub mod plan_out;
 pub mod plots;

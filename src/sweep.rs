@@ -280,7 +280,7 @@ impl Grid {
                 "torso_mass_scale" => physics.torso_mass_scale = Some(v),
                 "kp_nm_per_rad" => physics.kp_nm_per_rad = Some(v),
                 "kd_nm_s_per_rad" => physics.kd_nm_s_per_rad = Some(v),
-                "sim_dt_ms" => physics.dt_ms = Some(v),
+                "sim_dt_ms" => physics.sim_dt_ms = Some(v),
                 "compliance_slope" => servo.all.compliance_slope = Some(v as i64),
                 "compliance_margin" => servo.all.compliance_margin = Some(v as i64),
                 "punch" => servo.all.punch = Some(v as i64),
