@@ -61,6 +61,15 @@ def fmt(x):
     return repr(float(x))
 
 
+def cell(x):
+    """A trace cell: a float in its shortest round-trip form, a 0/1 flag or a name, or contact points."""
+    if isinstance(x, str):
+        return x
+    if isinstance(x, list):
+        return ";".join(f"{fmt(p[0])} {fmt(p[1])} {fmt(p[2])}" for p, _ in x)
+    return fmt(x)
+
+
 EXPERIMENT_KEYS = ("solref", "solimp", "cone", "noslip_iterations", "impratio", "integrator", "drive", "substeps")
 
 
@@ -176,17 +185,22 @@ def main(path):
         setp = list(goal)
         next_cmd = 0
 
+    # The state as Python floats, read once per step (numpy scalars are slow one by one).
+    state = {}
+
+    def read_state():
+        qp = d.qpos.tolist()
+        qv = d.qvel.tolist()
+        state["qm"] = [qp[a] for a in motor_q]
+        state["vm"] = [qv[a] for a in motor_v]
+        state["ql"] = [qp[a] + (qp[b] if b >= 0 else 0.0) for a, b in zip(motor_q, play_q)]
+        state["vl"] = [qv[a] + (qv[b] if b >= 0 else 0.0) for a, b in zip(motor_v, play_v)]
+
     def q_link(i):
-        q = d.qpos[motor_q[i]]
-        if play_q[i] >= 0:
-            q += d.qpos[play_q[i]]
-        return float(q)
+        return state["ql"][i]
 
     def qd_link(i):
-        v = d.qvel[motor_v[i]]
-        if play_v[i] >= 0:
-            v += d.qvel[play_v[i]]
-        return float(v)
+        return state["vl"][i]
 
     def units(i, q):
         return middle + sign[i] * q / unit
@@ -233,7 +247,7 @@ def main(path):
     def aim_dx117(i):
         """Dx117::drive_motor from the sensed link position, on the motor-side hinge."""
         ql = q_link(i)
-        qm = float(d.qpos[motor_q[i]])
+        qm = state["qm"][i]
         present = units(i, ql)
         e = setp[i] - sensed(i, present)
         mg, s = margin_slope(i, e)
@@ -264,7 +278,7 @@ def main(path):
     def aim_ideal(i, n):
         kp, kd, max_t = motors[i]
         qt, qdt = targets_q[n + 1][i], targets_qd[n + 1][i]
-        q, qd = float(d.qpos[motor_q[i]]), float(d.qvel[motor_v[i]])
+        q, qd = state["qm"][i], state["vm"][i]
         raw = kp * (qt - q) + kd * (qdt - qd)
         if abs(raw) >= max_t:
             set_constant(i, math.copysign(max_t, raw))
@@ -291,7 +305,7 @@ def main(path):
             else:
                 lw = law[i]
                 dr = drive(i, setp[i] - sensed(i, units(i, q_link(i))))
-                omega_m = sign[i] * float(d.qvel[motor_v[i]])
+                omega_m = sign[i] * state["vm"][i]
                 tau_m = lw["stall_torque_nm"] * dr - lw["back_emf_nm_s_per_rad"] * omega_m
                 lim = lw["limit"]
                 sat = lim > 0.0 and abs(dr) >= lim * (1.0 - 1e-9)
@@ -305,9 +319,7 @@ def main(path):
     up = np.array([0.0, 0.0, 1.0])
 
     def pose(body):
-        p = d.xpos[body]
-        q = d.xquat[body]
-        return [p[0], p[1], p[2], q[0], q[1], q[2], q[3]]
+        return d.xpos[body].tolist() + d.xquat[body].tolist()
 
     def measure(n, servo_out):
         mujoco.mj_kinematics(m, d)
@@ -330,14 +342,14 @@ def main(path):
                 if other in foot_geoms[k]:
                     frame = con.frame.reshape(3, 3)
                     # The force on geom2 is +f along the contact frame; on geom1 its opposite.
-                    feet[k][0].append((con.pos.copy(), fn))
+                    feet[k][0].append((con.pos.copy(), float(fn)))
                     feet[k][1] += s * (frame.T @ force[:3])
             if not touching and other in fall_geoms and fn > 0.0:
                 touching = fall_geoms[other]
-        row = [fmt(t_begin + n * dt)]
-        row += [fmt(v) for v in pose(torso)]
+        row = [t_begin + n * dt]
+        row += pose(torso)
         com = (com_mass[:, None] * d.xipos[com_bodies]).sum(axis=0) / total_mass
-        row += [fmt(v) for v in com]
+        row += com.tolist()
         all_pts = feet[0][0] + feet[1][0]
 
         def cop(points):
@@ -345,19 +357,19 @@ def main(path):
             if tot <= 1e-9:
                 return ["", "", ""]
             w = sum(p * f for p, f in points) / tot
-            return [fmt(v) for v in w]
+            return w.tolist()
 
         row += cop(all_pts)
         for k in (0, 1):
             pts, total_f = feet[k]
-            row += [fmt(v) for v in pose(foot_body[k])]
-            row.append(fmt(sum(f for _, f in pts)))
-            row.append(fmt(np.linalg.norm(total_f - up * total_f.dot(up))))
+            row += pose(foot_body[k])
+            row.append(float(sum(f for _, f in pts)))
+            row.append(float(np.linalg.norm(total_f - up * total_f.dot(up))))
             row += cop(pts)
-            row.append(";".join(f"{fmt(p[0])} {fmt(p[1])} {fmt(p[2])}" for p, _ in pts))
+            row.append(pts)
         for i in range(12):
             g, sp, tau, sat, _, _ = servo_out[i]
-            row += [fmt(q_link(i)), fmt(qd_link(i)), fmt(targets_q[n][i]), fmt(g), fmt(sp), fmt(tau), "1" if sat else "0"]
+            row += [q_link(i), qd_link(i), targets_q[n][i], g, sp, tau, "1" if sat else "0"]
         row.append(touching)
         return row
 
@@ -370,6 +382,7 @@ def main(path):
                 out.append((joint_rad(i, goal[i]), joint_rad(i, setp[i]), 0.0, False, False, 0.0))
         return out
 
+    read_state()
     rows = [measure(0, initial_readout())]
     failure = None
     xfrc = d.xfrc_applied
@@ -406,6 +419,7 @@ def main(path):
         mujoco.mj_step(m, d, substeps)
         step_s += time.perf_counter() - s0
         n += 1
+        read_state()
         if not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))):
             failure = [t_next, f"MuJoCo state went non-finite at step {n}"]
             break
@@ -461,7 +475,7 @@ def main(path):
         for row in rows:
             if len(row) != len(cols):
                 sys.exit(f"internal error: a row of {len(row)} cells for {len(cols)} columns")
-            f.write(",".join(row) + "\n")
+            f.write(",".join(cell(x) for x in row) + "\n")
     with open(os.path.join(folder, inp["timing_file"]), "w") as f:
         json.dump(
             {"mujoco_version": mujoco.__version__, "steps": n, "loop_wall_s": wall, "mj_step_wall_s": step_s}, f
