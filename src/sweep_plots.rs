@@ -1,15 +1,26 @@
-//! Sweep pictures: a class map over two axes with the predicted static boundary,
-//! and the static margin against the simulated outcome.
+//! Sweep pictures: a class map over two axes with every predictor's boundary
+//! ([`draw_predictor_boundaries`]), and the static margin against the
+//! simulated outcome.
 
 use crate::plots::{pe, register_font};
-use crate::sweep::{Class, Grid, column};
+use crate::sweep::{Class, Grid, SweepSpec, column};
+use crate::sweep_predictors::{PREDICTORS, verdicts};
 use anyhow::{Result, bail};
+use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// Per map cell: the count of each class, how many variants the plan called stable, and all variants.
-type Cell = (BTreeMap<Class, usize>, usize, usize);
+/// Per map cell: the count of each class, and all variants.
+type Cell = (BTreeMap<Class, usize>, usize);
+
+/// A map cell: (index on the x axis, index on the y axis).
+pub type CellIndex = (usize, usize);
+
+/// A chart in map coordinates: cell (i, j) is the square centred on (i, j),
+/// from i - 0.5 to i + 0.5 and j - 0.5 to j + 0.5 ([`class_map`]'s).
+pub type MapChart<'a, 'b, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 const FONT: &str = "sans-serif";
 
@@ -22,11 +33,8 @@ fn value_index(values: &[f64], v: f64) -> usize {
     values.iter().position(|x| (x - v).abs() <= 1e-9 * x.abs().max(1.0)).expect("row value is on the axis")
 }
 
-/// A map over axes `x_key` and `y_key` coloured by class (cells where other axes vary
-/// show the most frequent class, the count in the cell), with the predicted static
-/// boundary (between cells predicted stable and unstable) drawn as thick black edges.
-pub fn class_map(grid: &Grid, rows: &[Vec<String>], x_key: &str, y_key: &str, path: &Path) -> Result<()> {
-    register_font();
+/// The two axes' indices in the grid for `--map X,Y`.
+fn map_axes(grid: &Grid, x_key: &str, y_key: &str) -> Result<(usize, usize)> {
     let find = |k: &str| grid.axes.iter().position(|a| a.key == k);
     let (Some(xa), Some(ya)) = (find(x_key), find(y_key)) else {
         bail!(
@@ -37,25 +45,170 @@ pub fn class_map(grid: &Grid, rows: &[Vec<String>], x_key: &str, y_key: &str, pa
     if xa == ya {
         bail!("--map needs two different axes");
     }
+    Ok((xa, ya))
+}
+
+/// The map cell of a sweep row.
+fn cell_of(grid: &Grid, row: &[String], xa: usize, ya: usize) -> Result<CellIndex> {
+    let x: f64 = row[1 + xa].parse()?;
+    let y: f64 = row[1 + ya].parse()?;
+    Ok((value_index(&grid.axes[xa].values, x), value_index(&grid.axes[ya].values, y)))
+}
+
+/// One predictor's verdict per map cell, and how its boundary is drawn.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PredictorBoundary {
+    /// The predictor's name ([`PREDICTORS`]).
+    pub predictor: &'static str,
+    /// Legend text.
+    pub label: String,
+    /// Line colour.
+    pub colour: RGBColor,
+    /// Shift of the line off the cell edge, in cells (so that boundaries on
+    /// the same edge are drawn side by side, not on top of each other).
+    pub offset: f64,
+    /// Per cell: predicted stable (the majority of the cell's variants,
+    /// ties stable, where other axes vary).
+    pub cells: BTreeMap<CellIndex, bool>,
+}
+
+/// Line colour, shift and legend text per predictor, in [`PREDICTORS`] order.
+const PREDICTOR_STYLE: [(RGBColor, f64, &str); 4] = [
+    (RGBColor(0, 0, 0), -0.18, "static check (COG margin = 0)"),
+    (RGBColor(0, 110, 255), -0.06, "planned ZMP (margin = 0)"),
+    (RGBColor(255, 130, 0), 0.06, "cart-table ZMP (margin = 0)"),
+    (RGBColor(0, 215, 215), 0.18, "static and ZMP"),
+];
+
+/// A cell edge where a predictor's verdict changes: its two end points in
+/// map coordinates, and whether it is vertical (between x neighbours).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BoundaryEdge {
+    /// End points, map coordinates.
+    pub from: (f64, f64),
+    /// End points, map coordinates.
+    pub to: (f64, f64),
+    /// Between cells (i, j) and (i + 1, j) (else (i, j) and (i, j + 1)).
+    pub vertical: bool,
+}
+
+/// Every edge between two neighbouring cells (sharing a side) whose verdicts
+/// differ. Cells without a verdict have no edges.
+pub fn boundary_edges(cells: &BTreeMap<CellIndex, bool>) -> Vec<BoundaryEdge> {
+    let mut edges = Vec::new();
+    for (&(i, j), &s) in cells {
+        let (x, y) = (i as f64, j as f64);
+        if cells.get(&(i + 1, j)).is_some_and(|&t| t != s) {
+            edges.push(BoundaryEdge { from: (x + 0.5, y - 0.5), to: (x + 0.5, y + 0.5), vertical: true });
+        }
+        if cells.get(&(i, j + 1)).is_some_and(|&t| t != s) {
+            edges.push(BoundaryEdge { from: (x - 0.5, y + 0.5), to: (x + 0.5, y + 0.5), vertical: false });
+        }
+    }
+    edges
+}
+
+/// Every predictor's boundary on the map over `x_key`, `y_key` ([`PREDICTORS`]:
+/// static from the rows, the others by planning each variant again; see
+/// [`verdicts`]). Infeasible plans (IK or joint-range violations, never
+/// simulated) have no verdict, nor have rows the predictors cannot judge: a
+/// cell of only those has no boundary.
+pub fn predictor_boundaries(
+    spec: &SweepSpec,
+    rows: &[Vec<String>],
+    x_key: &str,
+    y_key: &str,
+) -> Result<Vec<PredictorBoundary>> {
+    let grid = &spec.grid;
+    let (xa, ya) = map_axes(grid, x_key, y_key)?;
+    let ci = column(grid, "class");
+    let judged = |r: &[String]| r[ci] != Class::InfeasiblePlan.name();
+    let (vs, _) = verdicts(spec, rows, judged).map_err(anyhow::Error::msg)?;
+    // Per cell and predictor: (stable, judged).
+    let mut counts: BTreeMap<CellIndex, [(usize, usize); 4]> = BTreeMap::new();
+    for v in &vs {
+        let e = counts.entry(cell_of(grid, &rows[v.row], xa, ya)?).or_default();
+        for (k, &ok) in v.stable.iter().enumerate() {
+            e[k].0 += usize::from(ok);
+            e[k].1 += 1;
+        }
+    }
+    Ok(PREDICTORS
+        .iter()
+        .zip(PREDICTOR_STYLE)
+        .enumerate()
+        .map(|(k, (&predictor, (colour, offset, label)))| PredictorBoundary {
+            predictor,
+            label: label.to_string(),
+            colour,
+            offset,
+            cells: counts.iter().map(|(&c, n)| (c, n[k].0 * 2 >= n[k].1)).collect(),
+        })
+        .collect())
+}
+
+/// Draws each predictor's boundary on `chart` (map coordinates, see
+/// [`MapChart`]): every cell edge where its verdict changes
+/// ([`boundary_edges`]), a line in its colour over a white halo, shifted by
+/// its offset so that coinciding boundaries stay visible; each gets a legend
+/// entry (drawn by the caller's `configure_series_labels`), also when it
+/// has no edge on this map ("no boundary" then).
+pub fn draw_predictor_boundaries<DB: DrawingBackend>(
+    chart: &mut MapChart<'_, '_, DB>,
+    boundaries: &[PredictorBoundary],
+) -> Result<()> {
+    const WIDTH: u32 = 4;
+    let shifted = |b: &PredictorBoundary, e: &BoundaryEdge| {
+        let (dx, dy) = if e.vertical { (b.offset, 0.0) } else { (0.0, b.offset) };
+        vec![(e.from.0 + dx, e.from.1 + dy), (e.to.0 + dx, e.to.1 + dy)]
+    };
+    // Every halo first, so that no halo cuts another predictor's line.
+    for b in boundaries {
+        for e in &boundary_edges(&b.cells) {
+            chart.draw_series(LineSeries::new(shifted(b, e), WHITE.stroke_width(WIDTH + 4))).map_err(pe)?;
+        }
+    }
+    for b in boundaries {
+        let edges = boundary_edges(&b.cells);
+        for e in &edges {
+            chart.draw_series(LineSeries::new(shifted(b, e), b.colour.stroke_width(WIDTH))).map_err(pe)?;
+        }
+        let colour = b.colour;
+        let label = if edges.is_empty() { format!("{}: no boundary here", b.label) } else { b.label.clone() };
+        // An invisible element carries the legend entry.
+        chart
+            .draw_series(std::iter::once(PathElement::new(vec![(-10.0, -10.0), (-10.0, -10.0)], TRANSPARENT)))
+            .map_err(pe)?
+            .label(label)
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 24, y)], colour.stroke_width(WIDTH)));
+    }
+    Ok(())
+}
+
+/// A map over axes `x_key` and `y_key` coloured by class (cells where other
+/// axes vary show the most frequent class), with every predictor's
+/// stable/unstable boundary ([`predictor_boundaries`],
+/// [`draw_predictor_boundaries`]) and a legend to the right of the cells.
+pub fn class_map(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &str, path: &Path) -> Result<()> {
+    register_font();
+    let grid = &spec.grid;
+    let (xa, ya) = map_axes(grid, x_key, y_key)?;
     let (xs, ys) = (&grid.axes[xa].values, &grid.axes[ya].values);
-    let (ci, pi) = (column(grid, "class"), column(grid, "predicted_statically_stable"));
-    // Per cell: class counts and predicted-stable counts.
-    let mut cells: BTreeMap<(usize, usize), Cell> = BTreeMap::new();
+    let ci = column(grid, "class");
+    let mut cells: BTreeMap<CellIndex, Cell> = BTreeMap::new();
     for r in rows {
-        let x: f64 = r[1 + xa].parse()?;
-        let y: f64 = r[1 + ya].parse()?;
-        let key = (value_index(xs, x), value_index(ys, y));
-        let e = cells.entry(key).or_default();
+        let e = cells.entry(cell_of(grid, r, xa, ya)?).or_default();
         let class =
             Class::from_name(&r[ci]).ok_or_else(|| anyhow::anyhow!("unknown class `{}` in a sweep row", &r[ci]))?;
         *e.0.entry(class).or_default() += 1;
-        e.1 += usize::from(&r[pi] == "1");
-        e.2 += 1;
+        e.1 += 1;
     }
-    let root = BitMapBackend::new(path, (1100, 850)).into_drawing_area();
+    let boundaries = predictor_boundaries(spec, rows, x_key, y_key)?;
+    let root = BitMapBackend::new(path, (1500, 850)).into_drawing_area();
     root.fill(&WHITE).map_err(pe)?;
+    let (cells_area, legend_area) = root.split_horizontally(1090);
     let (nx, ny) = (xs.len() as f64, ys.len() as f64);
-    let mut chart = ChartBuilder::on(&root)
+    let mut chart = ChartBuilder::on(&cells_area)
         .caption(format!("Prediction vs physics over {x_key} x {y_key}"), (FONT, 24))
         .margin(15)
         .x_label_area_size(50)
@@ -76,57 +229,42 @@ pub fn class_map(grid: &Grid, rows: &[Vec<String>], x_key: &str, y_key: &str, pa
         .label_style((FONT, 15))
         .draw()
         .map_err(pe)?;
-    let mut predicted_stable = BTreeMap::new();
-    for (&(i, j), (counts, stable, total)) in &cells {
+    for (&(i, j), (counts, _)) in &cells {
         let (class, _) = counts.iter().max_by_key(|(c, n)| (**n, std::cmp::Reverse(**c))).expect("non-empty cell");
         let (x, y) = (i as f64, j as f64);
         chart
             .draw_series([Rectangle::new([(x - 0.5, y - 0.5), (x + 0.5, y + 0.5)], rgb(*class).mix(0.85).filled())])
             .map_err(pe)?;
-        predicted_stable.insert((i, j), *stable * 2 >= *total);
     }
-    // The predicted static boundary: edges between cells predicted stable and unstable.
-    let mut edges = Vec::new();
-    for (&(i, j), &s) in &predicted_stable {
-        if let Some(&t) = predicted_stable.get(&(i + 1, j))
-            && s != t
-        {
-            edges.push(vec![(i as f64 + 0.5, j as f64 - 0.5), (i as f64 + 0.5, j as f64 + 0.5)]);
-        }
-        if let Some(&t) = predicted_stable.get(&(i, j + 1))
-            && s != t
-        {
-            edges.push(vec![(i as f64 - 0.5, j as f64 + 0.5), (i as f64 + 0.5, j as f64 + 0.5)]);
-        }
-    }
-    let mut first = true;
-    for e in edges {
-        let s = chart.draw_series(LineSeries::new(e, BLACK.stroke_width(4))).map_err(pe)?;
-        if first {
-            s.label("static check: stable | unstable boundary")
-                .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.stroke_width(4)));
-            first = false;
-        }
-    }
-    for c in Class::ALL {
-        if cells.values().any(|(counts, _, _)| counts.contains_key(&c)) {
-            chart
-                .draw_series([Rectangle::new([(-10.0, -10.0), (-9.0, -9.0)], rgb(c).filled())])
-                .map_err(pe)?
-                .label(c.name().replace('_', " "))
-                .legend(move |(x, y)| Rectangle::new([(x, y - 7), (x + 18, y + 7)], rgb(c).filled()));
-        }
-    }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .margin(8)
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK.mix(0.5))
-        .label_font((FONT, 15))
-        .draw()
-        .map_err(pe)?;
+    draw_predictor_boundaries(&mut chart, &boundaries)?;
+    let classes: Vec<Class> =
+        Class::ALL.into_iter().filter(|c| cells.values().any(|(counts, _)| counts.contains_key(c))).collect();
+    legend(&legend_area, &classes, &boundaries)?;
     root.present().map_err(pe)?;
+    Ok(())
+}
+
+/// The map's legend in its own area: the classes present, then the predictors' lines.
+fn legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, classes: &[Class], b: &[PredictorBoundary]) -> Result<()> {
+    let text = |s: &str, y: i32, size: u32| Text::new(s.to_string(), (44, y - 8), (FONT, size).into_font());
+    let mut y = 70;
+    area.draw(&Text::new("cell: class (most frequent)", (10, y - 30), (FONT, 17).into_font())).map_err(pe)?;
+    for &c in classes {
+        area.draw(&Rectangle::new([(10, y - 9), (34, y + 9)], rgb(c).mix(0.85).filled())).map_err(pe)?;
+        area.draw(&text(&c.name().replace('_', " "), y, 16)).map_err(pe)?;
+        y += 30;
+    }
+    y += 40;
+    area.draw(&Text::new("line: where the prediction", (10, y - 38), (FONT, 17).into_font())).map_err(pe)?;
+    area.draw(&Text::new("changes (stable | unstable)", (10, y - 18), (FONT, 17).into_font())).map_err(pe)?;
+    y += 10;
+    for p in b {
+        area.draw(&PathElement::new([(8, y), (36, y)], WHITE.stroke_width(8))).map_err(pe)?;
+        area.draw(&PathElement::new([(10, y), (34, y)], p.colour.stroke_width(4))).map_err(pe)?;
+        let suffix = if boundary_edges(&p.cells).is_empty() { " (none here)" } else { "" };
+        area.draw(&text(&format!("{}{suffix}", p.label), y, 16)).map_err(pe)?;
+        y += 30;
+    }
     Ok(())
 }
 
@@ -186,4 +324,50 @@ pub fn margin_vs_outcome(grid: &Grid, rows: &[Vec<String>], path: &Path) -> Resu
         .map_err(pe)?;
     root.present().map_err(pe)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn edge(from: (f64, f64), to: (f64, f64), vertical: bool) -> BoundaryEdge {
+        BoundaryEdge { from, to, vertical }
+    }
+
+    fn sorted(mut e: Vec<BoundaryEdge>) -> Vec<BoundaryEdge> {
+        e.sort_by(|a, b| a.from.partial_cmp(&b.from).unwrap().then(a.to.partial_cmp(&b.to).unwrap()));
+        e
+    }
+
+    #[test]
+    fn boundary_edges_of_a_hand_made_3x3_grid() {
+        // Verdicts (x to the right, y up; T = predicted stable):
+        //   y = 2:  T T F
+        //   y = 1:  T F F
+        //   y = 0:  T T T
+        // The stable/unstable boundary, edge by edge (drawn by hand):
+        // between (0,1)|(1,1) and (1,2)|(2,2) vertically; below and above
+        // (1,1), below (2,1) horizontally. Equal neighbours give none.
+        let rows = [[true, true, true], [true, false, false], [true, true, false]];
+        let cells: BTreeMap<CellIndex, bool> = (0..3).flat_map(|j| (0..3).map(move |i| ((i, j), rows[j][i]))).collect();
+        let expect = vec![
+            edge((0.5, 0.5), (0.5, 1.5), true),
+            edge((0.5, 0.5), (1.5, 0.5), false),
+            edge((0.5, 1.5), (1.5, 1.5), false),
+            edge((1.5, 0.5), (2.5, 0.5), false),
+            edge((1.5, 1.5), (1.5, 2.5), true),
+        ];
+        assert_eq!(sorted(boundary_edges(&cells)), expect);
+
+        // A cell without a verdict has no edges: drop (2, 2), and the edge
+        // between (1, 2) and it goes; nothing else changes.
+        let mut holed = cells.clone();
+        holed.remove(&(2, 2));
+        let without: Vec<_> = expect.iter().copied().filter(|e| e.from != (1.5, 1.5)).collect();
+        assert_eq!(sorted(boundary_edges(&holed)), without);
+
+        // One verdict everywhere: no boundary.
+        let uniform: BTreeMap<CellIndex, bool> = cells.keys().map(|&c| (c, false)).collect();
+        assert!(boundary_edges(&uniform).is_empty());
+    }
 }

@@ -111,35 +111,43 @@ pub fn plan_margins(scenario: &Scenario) -> Result<(f64, Option<f64>, Option<f64
     Ok((plan.min_margin_m(), zmp.as_deref().map(min_zmp_margin_m), cart))
 }
 
-/// The confusion matrices of every predictor over a sweep's rows, as the
-/// `predictors` block of `sweep.json`.
-pub fn summary(spec: &SweepSpec, rows: &[Vec<String>]) -> Value {
-    let base: ScenarioToml = match toml::from_str(&spec.base_toml) {
-        Ok(b) => b,
-        Err(e) => return json!({"error": format!("{}: {e}", spec.base_source)}),
-    };
+/// One variant's verdict per predictor, in [`PREDICTORS`] order (`true`:
+/// predicted stable), and the plan-side margins behind them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VariantVerdicts {
+    /// Variant index (the row's first column).
+    pub variant: usize,
+    /// Index of its row in the rows given.
+    pub row: usize,
+    /// Per predictor: predicted stable.
+    pub stable: [bool; 4],
+    /// Smallest planned-ZMP margin, m.
+    pub zmp_margin_m: f64,
+    /// Smallest cart-table margin, m.
+    pub cart_table_margin_m: f64,
+}
+
+/// Every predictor's verdict on each row for which `keep` holds: the static
+/// one from the row (`predicted_statically_stable`), the others from the
+/// variant planned again from the sweep's base scenario. Rows that cannot
+/// be planned (or have no ZMP: no interpolation) are left out and named in
+/// the second list. `Err`: the base scenario does not parse.
+pub fn verdicts(
+    spec: &SweepSpec,
+    rows: &[Vec<String>],
+    keep: impl Fn(&[String]) -> bool,
+) -> Result<(Vec<VariantVerdicts>, Vec<String>), String> {
+    let base: ScenarioToml = toml::from_str(&spec.base_toml).map_err(|e| format!("{}: {e}", spec.base_source))?;
     let dir = Path::new(&spec.base_source).parent().map(Path::to_path_buf);
     let g = &spec.grid;
-    let (ci, si, fi) = (column(g, "class"), column(g, "predicted_statically_stable"), column(g, "fell"));
-    let mut m = [Confusion::default(); 4];
+    let si = column(g, "predicted_statically_stable");
+    let mut out = Vec::new();
     let mut errors = Vec::new();
-    let mut per_variant = Vec::new();
-    for r in rows {
-        let class = Class::from_name(&r[ci]);
-        let simulated = matches!(
-            class,
-            Some(
-                Class::PredictedStableUpright
-                    | Class::PredictedStableFell
-                    | Class::PredictedUnstableUpright
-                    | Class::PredictedUnstableFell
-            )
-        );
-        if !simulated {
+    for (row, r) in rows.iter().enumerate() {
+        if !keep(r) {
             continue;
         }
         let Ok(v) = r[0].parse::<usize>() else { continue };
-        let fell = r[fi] == "1";
         let static_ok = r[si] == "1";
         let scenario = match Scenario::resolve(g.apply(&base, v), &spec.base_source, dir.as_deref()) {
             Ok(s) => s,
@@ -148,27 +156,62 @@ pub fn summary(spec: &SweepSpec, rows: &[Vec<String>]) -> Value {
                 continue;
             }
         };
-        let (_, zmp, cart) = match plan_margins(&scenario) {
-            Ok(x) => x,
+        let (zmp, cart) = match plan_margins(&scenario) {
+            Ok((_, Some(zmp), Some(cart))) => (zmp, cart),
+            Ok(_) => {
+                errors.push(format!("variant {v}: no ZMP (no interpolation)"));
+                continue;
+            }
             Err(e) => {
                 errors.push(format!("variant {v}: {e}"));
                 continue;
             }
         };
-        let (Some(zmp), Some(cart)) = (zmp, cart) else {
-            errors.push(format!("variant {v}: no ZMP (no interpolation)"));
-            continue;
-        };
         let zmp_ok = zmp >= -BOUNDARY_TOLERANCE_M;
         let cart_ok = cart >= -BOUNDARY_TOLERANCE_M;
-        for (k, ok) in [static_ok, zmp_ok, cart_ok, static_ok && zmp_ok].into_iter().enumerate() {
+        out.push(VariantVerdicts {
+            variant: v,
+            row,
+            stable: [static_ok, zmp_ok, cart_ok, static_ok && zmp_ok],
+            zmp_margin_m: zmp,
+            cart_table_margin_m: cart,
+        });
+    }
+    Ok((out, errors))
+}
+
+/// The confusion matrices of every predictor over a sweep's rows, as the
+/// `predictors` block of `sweep.json`.
+pub fn summary(spec: &SweepSpec, rows: &[Vec<String>]) -> Value {
+    let g = &spec.grid;
+    let (ci, fi) = (column(g, "class"), column(g, "fell"));
+    let simulated = |r: &[String]| {
+        matches!(
+            Class::from_name(&r[ci]),
+            Some(
+                Class::PredictedStableUpright
+                    | Class::PredictedStableFell
+                    | Class::PredictedUnstableUpright
+                    | Class::PredictedUnstableFell
+            )
+        )
+    };
+    let (verdicts, errors) = match verdicts(spec, rows, simulated) {
+        Ok(v) => v,
+        Err(e) => return json!({"error": e}),
+    };
+    let mut m = [Confusion::default(); 4];
+    let mut per_variant = Vec::new();
+    for v in &verdicts {
+        let fell = rows[v.row][fi] == "1";
+        for (k, &ok) in v.stable.iter().enumerate() {
             m[k].add(ok, fell);
         }
         per_variant.push(json!({
-            "variant": v,
+            "variant": v.variant,
             "fell": fell,
-            "min_zmp_margin_mm": zmp * 1e3,
-            "min_cart_table_margin_mm": cart * 1e3,
+            "min_zmp_margin_mm": v.zmp_margin_m * 1e3,
+            "min_cart_table_margin_mm": v.cart_table_margin_m * 1e3,
         }));
     }
     json!({
