@@ -85,17 +85,21 @@ struct RunArgs {
 /// `biped robustness`.
 pub fn robustness(cmd: &RobustnessCmd) -> Result<ExitCode> {
     match &cmd.action {
-        Some(Action::Merge { dirs, out, no_plots }) => {
-            for d in dirs {
-                sweep::check_not_locked(d)?;
-            }
-            let _lock = sweep::lock_folder(out)?;
-            let finished = robustness::finalize(dirs, out)?;
-            report(&finished, out, *no_plots)?;
-            Ok(ExitCode::SUCCESS)
-        }
+        Some(Action::Merge { dirs, out, no_plots }) => merge(dirs, out, *no_plots),
         None => run(&cmd.run),
     }
+}
+
+/// `biped robustness merge` (and `biped sweep merge` of robustness folders).
+pub(crate) fn merge(dirs: &[PathBuf], out: &Path, no_plots: bool) -> Result<ExitCode> {
+    // No shard may still be writing, and no other merge into the same folder.
+    for d in dirs {
+        sweep::check_not_locked(d)?;
+    }
+    let _lock = sweep::lock_folder(out)?;
+    let finished = robustness::finalize(dirs, out)?;
+    report(&finished, out, no_plots)?;
+    Ok(ExitCode::SUCCESS)
 }
 
 fn read(path: &Path, what: &str) -> Result<String> {

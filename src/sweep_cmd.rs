@@ -122,6 +122,10 @@ struct SweepArgs {
 pub fn sweep(cmd: &SweepCmd) -> Result<ExitCode> {
     match &cmd.action {
         Some(SweepAction::Merge { dirs, out, plots }) => {
+            // Shards of a robustness run merge here too (the same files as `biped robustness merge`).
+            if dirs.iter().any(|d| d.join(biped::robustness::files::SPEC).exists()) {
+                return crate::robustness_cmd::merge(dirs, out, plots.no_plots);
+            }
             // No shard may still be writing, and no other merge into the same folder.
             for d in dirs {
                 sweep::check_not_locked(d)?;

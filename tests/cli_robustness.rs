@@ -97,6 +97,17 @@ fn the_same_rows_for_any_jobs_shards_and_resume_and_other_rows_for_another_seed(
         "--no-plots",
     ]);
     ok(&merge);
+    // `biped sweep merge` of the same shards gives the same files.
+    let m2 = dir("merged-by-sweep");
+    ok(&biped(&[
+        "sweep",
+        "merge",
+        s0.to_str().unwrap(),
+        s1.to_str().unwrap(),
+        "--out",
+        m2.to_str().unwrap(),
+        "--no-plots",
+    ]));
     // A resumed run: three rows kept and a torn fourth, as a kill leaves them.
     let c = dir("resumed");
     ok(&run(&s, &c, &["--seed", "3", "--jobs", "2"]));
@@ -114,7 +125,7 @@ fn the_same_rows_for_any_jobs_shards_and_resume_and_other_rows_for_another_seed(
     );
     for f in FILES {
         let want = read(&a.join(f));
-        for other in [&b, &m, &c] {
+        for other in [&b, &m, &m2, &c] {
             assert_eq!(read(&other.join(f)), want, "{f} of {} differs from --jobs 1's", other.display());
         }
     }
