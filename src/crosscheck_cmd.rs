@@ -78,21 +78,9 @@ pub fn crosscheck(cmd: &CrosscheckCmd) -> Result<ExitCode> {
     drop(trace_r);
 
     // The same physical robot, configuration and stream as rapier's.
-    let stream = biped::runner::servo_stream(&plan, &scenario.physics, None)?;
-    let physical = match &scenario.physics.perturbation {
-        None => None,
-        Some(p) => Some(p.apply(&robot, biped::runner::sim_config(&scenario.physics))?.0),
-    };
-    let (trace_m, timing) = crosscheck::run_mujoco(
-        physical.as_ref().unwrap_or(&robot),
-        &plan,
-        &cfg,
-        stream.as_ref(),
-        &experiment,
-        &out.join("mujoco"),
-    )?;
-    let run_m = biped_sim::rejudge(&robot, &plan, &trace_m, &cfg.criteria())
-        .map_err(|e| anyhow::anyhow!("{}: {e}", out.join("mujoco/trace.csv").display()))?;
+    let (run_m, timing) =
+        crosscheck::simulate_mujoco(&robot, &plan, &scenario.physics, &experiment, &out.join("mujoco"))
+            .map_err(|e| anyhow::Error::new(e).context(format!("{}: MuJoCo", scenario.source)))?;
 
     write_report(&scenario, &plan, &run_r, &out.join("rapier"))?;
     write_report(&scenario, &plan, &run_m, &out.join("mujoco"))?;

@@ -494,6 +494,9 @@ pub struct VariantResult {
     pub error: Option<VariantError>,
     /// With `--samples`: the perturbed robots' falls.
     pub samples: Option<SampleCounts>,
+    /// With `--engine both`: MuJoCo's outcome beside rapier's (`sim`), `Some(None)`
+    /// when MuJoCo gave none (an infeasible plan, or its run failed).
+    pub mujoco: Option<Option<SimFields>>,
 }
 
 /// How the perturbed robots of one variant came out (`biped sweep --samples N`).
@@ -511,6 +514,34 @@ pub struct SampleCounts {
 /// samples with a verdict, with its 95 % Wilson interval.
 pub const SAMPLE_COLUMNS: [&str; 6] =
     ["samples", "sample_verdicts", "sample_falls", "p_fall", "p_fall_lo", "p_fall_hi"];
+
+/// The columns `--engine both` adds after the others: MuJoCo's outcome and
+/// whether the engines agree (same `fell`, no blow-up, and fall times within
+/// [`crate::crosscheck::compare::FALL_TIME_WINDOW_S`] when both fall; empty
+/// when either has no verdict).
+pub const ENGINE_COLUMNS: [&str; 6] = [
+    "mujoco_fell",
+    "mujoco_fall_time_s",
+    "mujoco_numerical_failure",
+    "mujoco_distance_mm",
+    "mujoco_max_tilt_deg",
+    "engines_agree",
+];
+
+/// Whether two engines' outcomes agree (see [`ENGINE_COLUMNS`]); `None` without a verdict from both.
+pub fn engines_agree(rapier: Option<&SimFields>, mujoco: Option<&SimFields>) -> Option<bool> {
+    let (r, m) = (rapier?, mujoco?);
+    if r.numerical_failure || m.numerical_failure {
+        return Some(false);
+    }
+    Some(
+        r.fell == m.fell
+            && match (r.fall_time_s, m.fall_time_s) {
+                (Some(a), Some(b)) => (a - b).abs() <= crate::crosscheck::compare::FALL_TIME_WINDOW_S,
+                _ => true,
+            },
+    )
+}
 
 /// Why a variant has no full result: which stage failed, with its message.
 #[derive(Debug, Clone, PartialEq)]
@@ -637,6 +668,19 @@ pub fn row(grid: &Grid, variant: usize, r: &VariantResult) -> Vec<String> {
         out.extend([c.samples.to_string(), c.verdicts.to_string(), c.falls.to_string()]);
         out.extend([p.estimate, p.lo, p.hi].map(o));
     }
+    if let Some(m) = &r.mujoco {
+        match m {
+            Some(s) => out.extend([
+                b(s.fell),
+                o(s.fall_time_s),
+                b(s.numerical_failure),
+                num(s.distance_mm),
+                num(s.max_tilt_deg),
+            ]),
+            None => out.extend(std::iter::repeat_n(String::new(), 5)),
+        }
+        out.push(engines_agree(r.sim.as_ref(), m.as_ref()).map(b).unwrap_or_default());
+    }
     out
 }
 
@@ -654,6 +698,10 @@ pub struct SweepSpec {
     /// file is that of a sweep without them).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub samples: Option<SweepSamples>,
+    /// `--engine`: `mujoco` or `both` (absent: rapier, and the spec file is
+    /// that of a sweep before the option).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engine: Option<String>,
 }
 
 /// `biped sweep --samples N [--seed S] [--uncertainty FILE]`: N perturbed robots per
@@ -675,6 +723,9 @@ pub fn header_for(spec: &SweepSpec) -> Vec<String> {
     let mut h = header(&spec.grid);
     if spec.samples.is_some() {
         h.extend(SAMPLE_COLUMNS.iter().map(|s| s.to_string()));
+    }
+    if spec.engine.as_deref() == Some("both") {
+        h.extend(ENGINE_COLUMNS.iter().map(|s| s.to_string()));
     }
     h
 }
@@ -1103,6 +1154,36 @@ pub fn summary_json(spec: &SweepSpec, rows: &[Vec<String>]) -> Value {
         "confusion_matrix": confusion,
         "boundaries": boundaries,
         "predictors": crate::sweep_predictors::summary(spec, rows),
+        "engines": engines_summary(spec, rows),
+    })
+}
+
+/// With `--engine both`: how many variants the engines agree on, and rapier's
+/// classes split by it; otherwise only which engine ran.
+fn engines_summary(spec: &SweepSpec, rows: &[Vec<String>]) -> Value {
+    if spec.engine.as_deref() != Some("both") {
+        return json!({"engine": spec.engine.as_deref().unwrap_or("rapier")});
+    }
+    let h = header_for(spec);
+    let col = |name: &str| h.iter().position(|c| c == name).expect("engine columns");
+    let (ai, ci) = (col("engines_agree"), col("class"));
+    let mut by_class: BTreeMap<String, [usize; 3]> = BTreeMap::new();
+    let mut total = [0usize; 3];
+    for r in rows {
+        let k = match r.get(ai).map(String::as_str) {
+            Some("1") => 0,
+            Some("0") => 1,
+            _ => 2,
+        };
+        total[k] += 1;
+        by_class.entry(r[ci].clone()).or_default()[k] += 1;
+    }
+    let cell = |c: &[usize; 3]| json!({"agree": c[0], "disagree": c[1], "no_verdict": c[2]});
+    json!({
+        "engine": "both",
+        "criterion": "same fell, no blow-up, fall times within 0.25 s when both fall (rapier's class)",
+        "agreement": cell(&total),
+        "by_rapier_class": by_class.iter().map(|(k, v)| (k.clone(), cell(v))).collect::<serde_json::Map<_, _>>(),
     })
 }
 

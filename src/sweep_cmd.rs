@@ -114,8 +114,35 @@ struct SweepArgs {
     /// Take the [uncertainty] table from this file (with --samples).
     #[arg(long, value_name = "FILE", requires = "samples")]
     uncertainty: Option<PathBuf>,
+    /// The physics engine of every variant: rapier; mujoco (the Python package mujoco 4.1.0,
+    /// as `biped crosscheck` runs it); both (rapier's verdict in the usual columns, MuJoCo's
+    /// beside it, and the engines' agreement in sweep.csv and sweep.json).
+    #[arg(long, value_enum, default_value = "rapier")]
+    engine: SweepEngine,
     #[command(flatten)]
     plots: PlotArgs,
+}
+
+/// `biped sweep --engine`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum SweepEngine {
+    /// rapier (the default).
+    Rapier,
+    /// MuJoCo.
+    Mujoco,
+    /// Both, side by side.
+    Both,
+}
+
+impl SweepEngine {
+    /// The spec's `engine` (`None` for rapier: a spec as before the option).
+    fn spec_name(self) -> Option<String> {
+        match self {
+            SweepEngine::Rapier => None,
+            SweepEngine::Mujoco => Some("mujoco".into()),
+            SweepEngine::Both => Some("both".into()),
+        }
+    }
 }
 
 /// `biped sweep`.
@@ -210,6 +237,9 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
         }),
     };
     let uncertainty = uncertainty_table(samples.as_ref())?;
+    if args.engine != SweepEngine::Rapier {
+        biped::crosscheck::check_mujoco(&biped::crosscheck::python())?;
+    }
     // A value out of a parameter's range (friction -1, lowering 300 mm) is bad input,
     // not an outcome: every variant's scenario is validated here, before any work.
     for i in 0..grid.len() {
@@ -229,7 +259,13 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
         }
     }
     let robot = robot_for(&Scenario::resolve(toml.clone(), &source, dir.as_deref())?)?;
-    let spec = SweepSpec { base_source: source.clone(), base_toml: text, grid, samples: samples.clone() };
+    let spec = SweepSpec {
+        base_source: source.clone(),
+        base_toml: text,
+        grid,
+        samples: samples.clone(),
+        engine: args.engine.spec_name(),
+    };
     eprintln!(
         "sweep: {} variants over {} (shard {}/{}), {jobs} threads, base {source}, out {}",
         spec.grid.len(),
@@ -243,7 +279,7 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
     let lock = sweep::lock_folder(&args.out)?;
     let stats = sweep_run::run(&spec, &toml, shard, opts, &lock, |variant, i| {
         let origin = format!("{source} variant {i}");
-        let mut r = run_variant(&robot, variant, &origin, dir.as_deref());
+        let mut r = run_variant(&robot, variant, &origin, dir.as_deref(), args.engine);
         if let Some(s) = &samples {
             r.samples = Some(run_samples(&robot, variant, &origin, dir.as_deref(), s, uncertainty.as_ref()));
         }
@@ -307,7 +343,13 @@ pub(crate) fn cores() -> usize {
 
 /// Plans and simulates one variant. Deterministic in its input: no clock, no
 /// thread identity reaches the result.
-fn run_variant(robot: &Robot, toml: &ScenarioToml, origin: &str, dir: Option<&Path>) -> VariantResult {
+fn run_variant(
+    robot: &Robot,
+    toml: &ScenarioToml,
+    origin: &str,
+    dir: Option<&Path>,
+    engine: SweepEngine,
+) -> VariantResult {
     let failed = |e: String| VariantResult { error: Some(VariantError::Plan(e)), ..Default::default() };
     let scenario = match Scenario::resolve(toml.clone(), origin, dir) {
         Ok(s) => s,
@@ -330,28 +372,81 @@ fn run_variant(robot: &Robot, toml: &ScenarioToml, origin: &str, dir: Option<&Pa
         sim: None,
         error: None,
         samples: None,
+        mujoco: (engine == SweepEngine::Both).then_some(None),
     };
     if !plan.feasible() {
         // IK failures or joint ranges: the robot cannot follow this plan; no physics.
         return r;
     }
-    match biped::runner::simulate_physics(robot, &plan, &scenario.physics, None) {
-        Ok(run) => {
-            let s = &run.report;
-            r.sim = Some(SimFields {
-                fell: s.fell,
-                fall_time_s: s.fall_time_s,
-                numerical_failure: s.numerical_failure,
-                distance_mm: s.distance_mm,
-                max_tilt_deg: s.max_tilt_deg,
-                max_slip_mm: s.max_slip_mm.left.max(s.max_slip_mm.right),
-                simulated_min_margin_mm: s.simulated_min_margin_mm,
-                prediction_held: s.prediction_held,
-            })
+    if engine != SweepEngine::Mujoco {
+        match biped::runner::simulate_physics(robot, &plan, &scenario.physics, None) {
+            Ok(run) => r.sim = Some(sim_fields(&run.report)),
+            Err(e) => r.error = Some(VariantError::Simulation(format!("{origin}: {e}"))),
         }
-        Err(e) => r.error = Some(VariantError::Simulation(format!("{origin}: {e}"))),
+    }
+    if engine != SweepEngine::Rapier {
+        let mujoco = simulate_mujoco(robot, &plan, &scenario.physics);
+        match (engine, mujoco) {
+            (SweepEngine::Both, Ok(s)) => r.mujoco = Some(Some(s)),
+            (SweepEngine::Both, Err(_)) => {} // no MuJoCo verdict: empty columns
+            (_, Ok(s)) => r.sim = Some(s),
+            (_, Err(e)) => r.error = Some(VariantError::Simulation(format!("{origin}: MuJoCo: {e}"))),
+        }
     }
     r
+}
+
+/// The rows with the class MuJoCo's outcome gives (`--engine both`), for its map.
+fn mujoco_class_rows(spec: &SweepSpec, rows: &[Vec<String>]) -> Vec<Vec<String>> {
+    let h = sweep::header_for(spec);
+    let col = |name: &str| h.iter().position(|c| c == name).expect("known column");
+    let (ci, si, fi, ni) =
+        (col("class"), col("predicted_statically_stable"), col("mujoco_fell"), col("mujoco_numerical_failure"));
+    rows.iter()
+        .map(|r| {
+            let mut r = r.clone();
+            let class = match (r[si].as_str(), r[fi].as_str(), r[ni].as_str()) {
+                _ if r[ci] == Class::InfeasiblePlan.name() => Class::InfeasiblePlan,
+                (_, "", _) => Class::SimulationError,
+                (_, _, "1") => Class::NumericalFailure,
+                ("1", "0", _) => Class::PredictedStableUpright,
+                ("1", _, _) => Class::PredictedStableFell,
+                (_, "0", _) => Class::PredictedUnstableUpright,
+                _ => Class::PredictedUnstableFell,
+            };
+            r[ci] = class.name().to_string();
+            r
+        })
+        .collect()
+}
+
+/// A run's sweep columns.
+fn sim_fields(s: &biped_sim::SimReport) -> SimFields {
+    SimFields {
+        fell: s.fell,
+        fall_time_s: s.fall_time_s,
+        numerical_failure: s.numerical_failure,
+        distance_mm: s.distance_mm,
+        max_tilt_deg: s.max_tilt_deg,
+        max_slip_mm: s.max_slip_mm.left.max(s.max_slip_mm.right),
+        simulated_min_margin_mm: s.simulated_min_margin_mm,
+        prediction_held: s.prediction_held,
+    }
+}
+
+/// A variant in MuJoCo ([`biped::crosscheck::simulate_mujoco`]), its files in a
+/// temporary folder removed afterwards.
+fn simulate_mujoco(
+    robot: &Robot,
+    plan: &biped_gait::Plan,
+    physics: &biped::scenario::PhysicsSpec,
+) -> Result<SimFields, biped::crosscheck::CrosscheckError> {
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = NEXT.fetch_add(1, Ordering::SeqCst);
+    let dir = std::env::temp_dir().join(format!("biped-sweep-mujoco-{}-{n}", std::process::id()));
+    let run = biped::crosscheck::simulate_mujoco(robot, plan, physics, &Default::default(), &dir);
+    let _ = std::fs::remove_dir_all(&dir);
+    Ok(sim_fields(&run?.0.report))
 }
 
 type UncertaintyTable = std::collections::BTreeMap<String, biped::uncertainty_toml::DistToml>;
@@ -464,6 +559,16 @@ fn report(spec: &SweepSpec, rows: &[Vec<String>], out: &Path, plots: &PlotArgs) 
                 written.push(name);
             }
         }
+        if spec.engine.as_deref() == Some("both") {
+            // MuJoCo's classes on the same axes: the cells where the two maps differ are
+            // where the engines disagree.
+            let rows_m = mujoco_class_rows(spec, rows);
+            for (x, y) in &maps {
+                let name = format!("map_mujoco_{x}_{y}.png");
+                sweep_plots::class_map(spec, &rows_m, x, y, &out.join(&name))?;
+                written.push(name);
+            }
+        }
         let name = "margin_vs_outcome.png".to_string();
         sweep_plots::margin_vs_outcome(grid, rows, &out.join(&name))?;
         written.push(name);
@@ -473,6 +578,13 @@ fn report(spec: &SweepSpec, rows: &[Vec<String>], out: &Path, plots: &PlotArgs) 
     for class in Class::ALL {
         let n = rows.iter().filter(|r| r[ci] == class.name()).count();
         println!("  {:<32} {n:>6}", class.name());
+    }
+    if spec.engine.as_deref() == Some("both") {
+        let a = sweep::summary_json(spec, rows)["engines"]["agreement"].clone();
+        println!(
+            "  engines (rapier's classes above) agree on {} variants, disagree on {}, no verdict {}",
+            a["agree"], a["disagree"], a["no_verdict"]
+        );
     }
     println!("  wrote {} in {}", written.join(", "), out.display());
     Ok(())

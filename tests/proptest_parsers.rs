@@ -429,7 +429,7 @@ fn urdf_mutations() {
 
 fn spec() -> SweepSpec {
     let grid = Grid::parse(&["step_length_mm=10:40:10".into(), "friction=0.1,0.5,0.9".into()]).unwrap();
-    SweepSpec { base_source: "fuzz".into(), base_toml: String::new(), grid, samples: None }
+    SweepSpec { base_source: "fuzz".into(), base_toml: String::new(), grid, samples: None, engine: None }
 }
 
 /// A rows.csv of the spec's 12 variants, written by the program's own row formatter

@@ -477,3 +477,31 @@ pub struct MujocoTiming {
     /// Wall time inside `mj_step` alone (s).
     pub mj_step_wall_s: f64,
 }
+
+/// A scenario's physics stepped in MuJoCo and judged by the same monitors as
+/// rapier's ([`biped_sim::rejudge`] with the configuration's criteria): what
+/// [`crate::runner::simulate_physics`] gives for rapier, with the same physical
+/// robot (a `[perturbation]` applied), configuration and command stream.
+/// `dir` receives the runner's files.
+pub fn simulate_mujoco(
+    robot: &Robot,
+    plan: &Plan,
+    physics: &crate::scenario::PhysicsSpec,
+    experiment: &Experiment,
+    dir: &Path,
+) -> Result<(biped_sim::SimRun, MujocoTiming), CrosscheckError> {
+    let stream = crate::runner::servo_stream(plan, physics, None)?;
+    let cfg = crate::runner::sim_config(physics);
+    let (physical, cfg) = match &physics.perturbation {
+        None => (None, cfg),
+        Some(p) => {
+            let (physical, cfg) = p
+                .apply(robot, cfg)
+                .map_err(|e| CrosscheckError::Unsupported { reason: format!("the [perturbation]: {e}") })?;
+            (Some(physical), cfg)
+        }
+    };
+    let (trace, timing) = run_mujoco(physical.as_ref().unwrap_or(robot), plan, &cfg, stream.as_ref(), experiment, dir)?;
+    let run = biped_sim::rejudge(robot, plan, &trace, &cfg.criteria())?;
+    Ok((run, timing))
+}
