@@ -1,10 +1,11 @@
 //! The probability-of-fall map of a sweep with `--samples`: per cell of two
 //! grid axes the fraction of perturbed robots that fell (pooled over the other
-//! axes), with the static check's boundary drawn over it.
+//! axes), with every predictor's boundary (static, planned ZMP, ...) drawn over
+//! it by [`crate::sweep_plots::draw_predictor_boundaries`], as on the class map.
 
 use crate::plots::{pe, register_font};
 use crate::robustness::stats::Proportion;
-use crate::sweep::{SweepSpec, column, header_for};
+use crate::sweep::{SweepSpec, header_for};
 use anyhow::{Result, bail};
 use plotters::prelude::*;
 use std::collections::BTreeMap;
@@ -21,8 +22,8 @@ pub fn pfall_colour(p: f64) -> RGBColor {
     RGBColor(lerp(a.0, b.0, t), lerp(a.1, b.1, t), lerp(a.2, b.2, t))
 }
 
-/// Per cell (x index, y index): (falls, verdicts, variants predicted stable, variants).
-pub type PfallCells = BTreeMap<(usize, usize), (usize, usize, usize, usize)>;
+/// Per cell (x index, y index): (falls, verdicts).
+pub type PfallCells = BTreeMap<(usize, usize), (usize, usize)>;
 
 /// The cells of the map over `x_key`, `y_key` from a sweep's rows.
 pub fn cells(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &str) -> Result<PfallCells> {
@@ -36,7 +37,6 @@ pub fn cells(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &str) -
     let (Some(fi), Some(vi)) = (col("sample_falls"), col("sample_verdicts")) else {
         bail!("P(fall) map: the sweep has no --samples columns");
     };
-    let si = column(grid, "predicted_statically_stable");
     let mut out = PfallCells::new();
     for r in rows {
         let v: usize = r[0].parse()?;
@@ -45,35 +45,17 @@ pub fn cells(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &str) -
         let e = out.entry((idx(xa), idx(ya))).or_default();
         e.0 += r[fi].parse::<usize>()?;
         e.1 += r[vi].parse::<usize>()?;
-        e.2 += usize::from(r[si] == "1");
-        e.3 += 1;
     }
     Ok(out)
 }
 
-/// Edges between cells the static check calls stable (most variants) and unstable,
-/// in map coordinates (cell (i, j) spans i +- 0.5, j +- 0.5).
-pub fn static_boundary(cells: &PfallCells) -> Vec<[(f64, f64); 2]> {
-    let stable: BTreeMap<(usize, usize), bool> = cells.iter().map(|(k, c)| (*k, 2 * c.2 >= c.3)).collect();
-    let mut edges = Vec::new();
-    for (&(i, j), &s) in &stable {
-        let (x, y) = (i as f64, j as f64);
-        if stable.get(&(i + 1, j)).is_some_and(|&t| t != s) {
-            edges.push([(x + 0.5, y - 0.5), (x + 0.5, y + 0.5)]);
-        }
-        if stable.get(&(i, j + 1)).is_some_and(|&t| t != s) {
-            edges.push([(x - 0.5, y + 0.5), (x + 0.5, y + 0.5)]);
-        }
-    }
-    edges
-}
-
 /// Draws the P(fall) map over `x_key`, `y_key` to `path`: each cell coloured by
 /// its P(fall) and labelled with it and its 95 % Wilson interval; grey where no
-/// sample had a verdict; the static check's stable/unstable boundary in black.
+/// sample had a verdict; the predictors' stable/unstable boundaries as lines.
 pub fn pfall_map(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &str, path: &Path) -> Result<()> {
     register_font();
     let cells = cells(spec, rows, x_key, y_key)?;
+    let boundaries = crate::sweep_plots::predictor_boundaries(spec, rows, x_key, y_key)?;
     let grid = &spec.grid;
     let axis = |k: &str| grid.axes.iter().find(|a| a.key == k).expect("checked by cells()").values.clone();
     let (xs, ys) = (axis(x_key), axis(y_key));
@@ -101,7 +83,7 @@ pub fn pfall_map(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &st
         .draw()
         .map_err(pe)?;
     let labels = xs.len() <= 12 && ys.len() <= 16;
-    for (&(i, j), &(falls, verdicts, _, _)) in &cells {
+    for (&(i, j), &(falls, verdicts)) in &cells {
         let (x, y) = (i as f64, j as f64);
         let p = Proportion::new(falls, verdicts);
         let colour = p.estimate.map_or(RGBColor(170, 170, 170), pfall_colour);
@@ -119,14 +101,7 @@ pub fn pfall_map(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &st
                 .map_err(pe)?;
         }
     }
-    let edges = static_boundary(&cells);
-    for (k, e) in edges.iter().enumerate() {
-        let s = chart.draw_series(LineSeries::new(e.to_vec(), BLACK.stroke_width(4))).map_err(pe)?;
-        if k == 0 {
-            s.label("static check: stable | unstable boundary")
-                .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.stroke_width(4)));
-        }
-    }
+    crate::sweep_plots::draw_predictor_boundaries(&mut chart, &boundaries)?;
     for (p, label) in [(0.0, "P(fall) 0"), (0.5, "P(fall) 0.5"), (1.0, "P(fall) 1")] {
         let c = pfall_colour(p);
         chart
@@ -157,16 +132,5 @@ mod tests {
         assert_eq!(pfall_colour(0.0), RGBColor(46, 160, 67));
         assert_eq!(pfall_colour(0.5), RGBColor(240, 200, 40));
         assert_eq!(pfall_colour(1.0), RGBColor(214, 39, 40));
-    }
-
-    #[test]
-    fn the_static_boundary_separates_stable_from_unstable_cells() {
-        // A 2 x 2 map: the left column stable, the right one not: one vertical line of two edges.
-        let mut c = PfallCells::new();
-        for (i, j, stable) in [(0, 0, 1), (0, 1, 1), (1, 0, 0), (1, 1, 0)] {
-            c.insert((i, j), (0, 1, stable, 1));
-        }
-        let e = static_boundary(&c);
-        assert_eq!(e, vec![[(0.5, -0.5), (0.5, 0.5)], [(0.5, 0.5), (0.5, 1.5)]]);
     }
 }

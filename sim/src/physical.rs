@@ -2,22 +2,25 @@
 //! physical robot with other mass properties ([`biped_model::perturb`]).
 //!
 //! [`crate::simulate::simulate_with_stream`] takes one robot for both the
-//! physics and the predictions. The physics needs the physical robot; of the
-//! predictions, the kinematic ones (the planned COG in the world, the start
-//! height) only use geometry, which a perturbation leaves alone, but the plan's
+//! physics and the predictions. Here the physics ([`step_rapier`]) runs the
+//! physical robot and the judge ([`judge`]) gets the planned one, as its docs
+//! ask: the kinematic predictions (the planned COG in the world, the sole
+//! corners) use geometry, which a perturbation leaves alone, but the plan's
 //! mass (`plan_mass_kg`) and the planned ZMP (the balance report's
-//! `planned_zmp_stable`, `planned_min_zmp_margin_mm`, ZMP errors) use masses:
-//! they are recomputed here with the nominal robot, which the planner used.
+//! `planned_zmp_stable`, `planned_min_zmp_margin_mm`, ZMP errors) use masses,
+//! and they are the plan's. The simulated mass (`mass_kg`) is the physical
+//! robot's, from the run.
 
-use crate::balance::{BalanceConfig, analyse_run};
-use crate::simulate::{SimRun, simulate_with_stream};
+use crate::monitors::judge;
+use crate::simulate::SimRun;
+use crate::step::step_rapier;
 use crate::{SimConfig, SimError, servo::stream::ServoStream};
 use biped_gait::Plan;
 use biped_model::Robot;
 
 /// Executes `plan` (made for `planned`) with the physics robot built from
-/// `physical`; the report's predictions are `planned`'s. With `physical ==
-/// planned` the result is [`simulate_with_stream`]'s.
+/// `physical`, judged with `cfg`'s criteria against `planned`'s predictions.
+/// With `physical == planned` it is [`crate::simulate::simulate_with_stream`].
 pub fn simulate_physical(
     planned: &Robot,
     physical: &Robot,
@@ -25,9 +28,6 @@ pub fn simulate_physical(
     cfg: &SimConfig,
     stream: Option<&ServoStream>,
 ) -> Result<SimRun, SimError> {
-    let mut run = simulate_with_stream(physical, plan, cfg, stream)?;
-    run.report.plan_mass_kg = planned.total_mass();
-    let fall = run.report.fall_time_s.filter(|_| run.report.fell);
-    run.report.balance = analyse_run(planned, plan, &run.samples, fall, &BalanceConfig::default()).0;
-    Ok(run)
+    let trace = step_rapier(physical, plan, cfg, stream)?;
+    judge(planned, plan, &trace, &cfg.criteria())
 }
