@@ -5,8 +5,14 @@
 //! `cargo bench -p biped-gait --bench plan_check`
 //!
 //! Since the planned ZMP ([`biped_gait::zmp`]) is part of every sample, these
-//! figures include it: joint accelerations and the multi-body ZMP per sample
-//! (the README gives the figures before and after).
+//! figures include it: joint accelerations and the multi-body ZMP per sample.
+//! There is no switch to leave it out; its cost (README, "Speed") is measured
+//! against the same commit built with the ZMP stubbed out (`plan` stores
+//! `zmp: None`, the cubic sampling skips the second derivatives:
+//! `no-zmp-baseline.patch` beside this file, for `git apply` in a worktree of
+//! the same commit), the two bench binaries run alternately on the same machine:
+//!
+//! `cargo bench -p biped-gait --bench plan_check -- --warm-up-time 2 --measurement-time 5`
 #![allow(missing_docs, reason = "criterion's macros generate undocumented items")]
 
 use biped_gait::{PlanConfig, plan};

@@ -116,14 +116,30 @@ pub struct BodyMotion {
 /// The multi-body ZMP on the ground plane z = 0 (module docs), or `None`
 /// when sum m (g + zdd) <= 0 (no contact force can hold the motion).
 pub fn multibody_zmp(bodies: &[BodyMotion], g: f64) -> Option<Point2<f64>> {
-    let (mut den, mut nx, mut ny) = (0.0, 0.0, 0.0);
-    for b in bodies {
+    let mut sums = ZmpSums::default();
+    bodies.iter().for_each(|b| sums.add(b, g));
+    sums.zmp()
+}
+
+/// The sums of [`multibody_zmp`]'s numerators and denominator, body by body.
+#[derive(Debug, Clone, Copy, Default)]
+struct ZmpSums {
+    den: f64,
+    nx: f64,
+    ny: f64,
+}
+
+impl ZmpSums {
+    fn add(&mut self, b: &BodyMotion, g: f64) {
         let w = b.mass_kg * (b.com_acc.z + g);
-        den += w;
-        nx += w * b.com.x - b.mass_kg * b.com_acc.x * b.com.z - b.angular_momentum_rate.y;
-        ny += w * b.com.y - b.mass_kg * b.com_acc.y * b.com.z + b.angular_momentum_rate.x;
+        self.den += w;
+        self.nx += w * b.com.x - b.mass_kg * b.com_acc.x * b.com.z - b.angular_momentum_rate.y;
+        self.ny += w * b.com.y - b.mass_kg * b.com_acc.y * b.com.z + b.angular_momentum_rate.x;
     }
-    (den > 0.0).then(|| Point2::new(nx / den, ny / den))
+
+    fn zmp(&self) -> Option<Point2<f64>> {
+        (self.den > 0.0).then(|| Point2::new(self.nx / self.den, self.ny / self.den))
+    }
 }
 
 /// The cart-table estimate c - (c_z / g) c'' for a COM at `com` (z above the
@@ -135,7 +151,7 @@ pub fn cart_table_zmp(com: &Point3<f64>, com_acc: &Vector3<f64>, g: f64) -> Poin
 /// Rate of angular momentum about the COM of a body with inertia `inertia_world`
 /// (about its COM, world axes), angular velocity `omega` and acceleration `alpha`.
 pub fn angular_momentum_rate(inertia_world: &Matrix3<f64>, omega: &Vector3<f64>, alpha: &Vector3<f64>) -> Vector3<f64> {
-    inertia_world * alpha + omega.cross(&(inertia_world * omega))
+    mat_vec(inertia_world, alpha) + omega.cross(&mat_vec(inertia_world, omega))
 }
 
 /// Which feet are planted at plan sample `i`: down now and at the sample
@@ -193,83 +209,142 @@ pub fn planned_ukks_origins(robot: &Robot, plan: &Plan, start: Point3<f64>) -> V
     origins
 }
 
-/// One link's motion relative to the torso (BBKS axes = UKKS axes).
-#[derive(Debug, Clone, Copy)]
-struct LinkKinematics {
-    /// COM in BBKS, m.
-    com: Point3<f64>,
-    /// COM acceleration relative to the torso, m/s^2.
-    acc: Vector3<f64>,
-    /// Angular velocity, rad/s.
-    omega: Vector3<f64>,
-    /// Angular acceleration, rad/s^2.
-    alpha: Vector3<f64>,
-}
-
-/// Link motion of one leg relative to the torso.
-struct LegMotion {
-    /// Per link: the 6 joint links, then the sole.
-    links: [LinkKinematics; 7],
-    /// The foot frame origin's linear and the foot's angular acceleration.
+/// One leg at (q, qd), the part of the forward recursion (module docs) that
+/// does not depend on qdd: one pass at qdd = 0, which gives every link's
+/// angular velocity, the velocity-product terms of its angular acceleration
+/// and of its joint origin's acceleration, and Jdot qd (the foot's
+/// acceleration). What qdd adds is linear in qdd: [`LegBias::for_each_link`]
+/// adds it in a second, cheaper pass (no velocity products, no frame
+/// rotations). The two together are the recursion of the module docs
+/// regrouped; a test checks them against it.
+#[derive(Debug, Clone, Copy, Default)]
+struct LegBias {
+    /// Per link (the 6 joint links, then the sole): BBKS from the link frame, rotation.
+    rot: [Matrix3<f64>; 7],
+    /// Per link: COM in BBKS, m.
+    com: [Point3<f64>; 7],
+    /// Per link: COM minus the origin of the last joint that moves it, m.
+    r: [Vector3<f64>; 7],
+    /// Per link: angular velocity, rad/s.
+    omega: [Vector3<f64>; 7],
+    /// Per link: angular acceleration at qdd = 0, rad/s^2.
+    alpha: [Vector3<f64>; 7],
+    /// Per link: acceleration (relative to the torso, at qdd = 0) of the origin
+    /// of the last joint that moves it, m/s^2.
+    a_origin: [Vector3<f64>; 7],
+    /// Joint axes in BBKS (unit).
+    z: [Vector3<f64>; 6],
+    /// Joint origins in BBKS, m.
+    p: [Vector3<f64>; 6],
+    /// The foot frame origin's linear and the foot's angular acceleration at qdd = 0 (Jdot qd).
     foot_acc: Vector6<f64>,
 }
 
-/// The forward velocity/acceleration recursion of one leg (module docs).
-fn leg_motion(leg: &Leg, f: &LegFrames, qd: &LegJoints, qdd: &LegJoints) -> LegMotion {
-    let mut omega = Vector3::zeros();
-    let mut alpha = Vector3::zeros();
-    let mut p_prev = f.bbks_from_joint[0].translation.vector;
-    let mut a_prev = Vector3::zeros();
-    let mut links = [LinkKinematics {
-        com: Point3::origin(),
-        acc: Vector3::zeros(),
-        omega: Vector3::zeros(),
-        alpha: Vector3::zeros(),
-    }; 7];
-    let point_acc = |a_origin: Vector3<f64>, alpha: &Vector3<f64>, omega: &Vector3<f64>, r: Vector3<f64>| {
-        a_origin + alpha.cross(&r) + omega.cross(&omega.cross(&r))
-    };
-    for k in 0..6 {
-        let p = f.bbks_from_joint[k].translation.vector;
-        // p_k is fixed on link k-1 (the torso for k = 0, at rest relative to UKKS).
-        let a_p = point_acc(a_prev, &alpha, &omega, p - p_prev);
-        let z = f.axis_in_bbks(leg, k);
-        alpha += z * qdd[k] + omega.cross(&(z * qd[k]));
-        omega += z * qd[k];
-        let c = f.bbks_from_joint[k] * leg.links[k].com;
-        links[k] = LinkKinematics { com: c, acc: point_acc(a_p, &alpha, &omega, c.coords - p), omega, alpha };
-        p_prev = p;
-        a_prev = a_p;
+/// m v, written out (the sums in nalgebra's order; measured with callgrind,
+/// 0.4 % fewer instructions per ZMP sample than its general product).
+fn mat_vec(m: &Matrix3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(
+        m.m11 * v.x + m.m12 * v.y + m.m13 * v.z,
+        m.m21 * v.x + m.m22 * v.y + m.m23 * v.z,
+        m.m31 * v.x + m.m32 * v.y + m.m33 * v.z,
+    )
+}
+
+/// m^T v, written out (see [`mat_vec`]).
+fn tr_mat_vec(m: &Matrix3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(
+        m.m11 * v.x + m.m21 * v.y + m.m31 * v.z,
+        m.m12 * v.x + m.m22 * v.y + m.m32 * v.z,
+        m.m13 * v.x + m.m23 * v.y + m.m33 * v.z,
+    )
+}
+
+/// a(x) = a(o) + alpha x r + omega x (omega x r) for a point x = o + r of a rigid body.
+fn point_acc(a_origin: Vector3<f64>, alpha: &Vector3<f64>, omega: &Vector3<f64>, r: Vector3<f64>) -> Vector3<f64> {
+    a_origin + alpha.cross(&r) + omega.cross(&omega.cross(&r))
+}
+
+impl LegBias {
+    /// The recursion at qdd = 0 (module docs).
+    fn new(leg: &Leg, f: &LegFrames, qd: &LegJoints) -> LegBias {
+        let mut b = LegBias::default();
+        let mut omega = Vector3::zeros();
+        let mut alpha = Vector3::zeros();
+        let mut p_prev = f.bbks_from_joint[0].translation.vector;
+        let mut a_prev = Vector3::zeros();
+        for k in 0..6 {
+            let rot = *f.bbks_from_joint[k].rotation.to_rotation_matrix().matrix();
+            let p = f.bbks_from_joint[k].translation.vector;
+            // p_k is fixed on link k-1 (the torso for k = 0, at rest relative to UKKS).
+            let a_p = point_acc(a_prev, &alpha, &omega, p - p_prev);
+            let axis = &leg.joints[k].axis;
+            // The x axis (every joint of the thesis robot): the first column, exactly the product.
+            let z = if axis.x == 1.0 { rot.column(0).into_owned() } else { mat_vec(&rot, axis) };
+            let zqd = z * qd[k];
+            alpha += omega.cross(&zqd);
+            omega += zqd;
+            let c = mat_vec(&rot, &leg.links[k].com.coords) + p;
+            b.rot[k] = rot;
+            b.com[k] = Point3::from(c);
+            b.r[k] = c - p;
+            b.omega[k] = omega;
+            b.alpha[k] = alpha;
+            b.a_origin[k] = a_p;
+            b.z[k] = z;
+            b.p[k] = p;
+            p_prev = p;
+            a_prev = a_p;
+        }
+        let rot = *f.bbks_from_foot.rotation.to_rotation_matrix().matrix();
+        let p_foot = f.bbks_from_foot.translation.vector;
+        let c = mat_vec(&rot, &leg.sole.com.coords) + p_foot;
+        b.rot[6] = rot;
+        b.com[6] = Point3::from(c);
+        b.r[6] = c - p_prev;
+        b.omega[6] = omega;
+        b.alpha[6] = alpha;
+        b.a_origin[6] = a_prev;
+        let a_foot = point_acc(a_prev, &alpha, &omega, p_foot - p_prev);
+        b.foot_acc = Vector6::new(a_foot.x, a_foot.y, a_foot.z, alpha.x, alpha.y, alpha.z);
+        b
     }
-    let c = f.bbks_from_foot * leg.sole.com;
-    links[6] = LinkKinematics { com: c, acc: point_acc(a_prev, &alpha, &omega, c.coords - p_prev), omega, alpha };
-    let a_foot = point_acc(a_prev, &alpha, &omega, f.bbks_from_foot.translation.vector - p_prev);
-    LegMotion { links, foot_acc: Vector6::new(a_foot.x, a_foot.y, a_foot.z, alpha.x, alpha.y, alpha.z) }
+
+    /// Calls `f(k, acc, alpha)` for every link k (the 6 joint links, then the
+    /// sole): its COM acceleration relative to the torso and its angular
+    /// acceleration (BBKS axes) at joint accelerations `qdd`, from the
+    /// bias and the parts linear in qdd,
+    /// alpha_q,k = alpha_q,k-1 + z_k qdd_k,
+    /// a_q(p_k) = a_q(p_k-1) + alpha_q,k-1 x (p_k - p_k-1),
+    /// alpha_k = bias + alpha_q,k, a(p_k) = bias + a_q(p_k),
+    /// a(c_k) = a(p_k) + alpha_k x (c_k - p_k) + omega_k x (omega_k x (c_k - p_k)).
+    fn for_each_link(&self, qdd: &LegJoints, mut f: impl FnMut(usize, Vector3<f64>, Vector3<f64>)) {
+        let mut alpha_q = Vector3::zeros();
+        let mut a_q = Vector3::zeros();
+        for k in 0..6 {
+            if k > 0 {
+                a_q += alpha_q.cross(&(self.p[k] - self.p[k - 1]));
+            }
+            alpha_q += self.z[k] * qdd[k];
+            let alpha = self.alpha[k] + alpha_q;
+            f(k, point_acc(self.a_origin[k] + a_q, &alpha, &self.omega[k], self.r[k]), alpha);
+        }
+        let alpha = self.alpha[6] + alpha_q;
+        f(6, point_acc(self.a_origin[6] + a_q, &alpha, &self.omega[6], self.r[6]), alpha);
+    }
 }
 
 /// Joint accelerations for a flat foot target accelerating at `acc` (BBKS):
 /// qddot = J^-1 ((acc, 0) - Jdot qdot), `None` at a singular pose.
 pub fn joint_accelerations(leg: &Leg, q: &LegJoints, qd: &LegJoints, acc: &Vector3<f64>) -> Option<LegJoints> {
     let f = leg.frames(q);
-    joint_accelerations_from_frames(leg, &f, qd, acc)
-}
-
-fn joint_accelerations_from_frames(leg: &Leg, f: &LegFrames, qd: &LegJoints, acc: &Vector3<f64>) -> Option<LegJoints> {
-    joint_accelerations_with(leg, f, qd, acc, &leg.jacobian_from_frames(f).lu())
+    joint_accelerations_with(&LegBias::new(leg, &f, qd), acc, &leg.jacobian_from_frames(&f).lu())
 }
 
 /// The LU factors of a leg's Jacobian (the plan keeps those of its velocity solve).
 pub type JacobianLu = nalgebra::linalg::LU<f64, nalgebra::U6, nalgebra::U6>;
 
-fn joint_accelerations_with(
-    leg: &Leg,
-    f: &LegFrames,
-    qd: &LegJoints,
-    acc: &Vector3<f64>,
-    lu: &JacobianLu,
-) -> Option<LegJoints> {
-    let bias = leg_motion(leg, f, qd, &LegJoints::zeros()).foot_acc;
-    let target = Vector6::new(acc.x, acc.y, acc.z, 0.0, 0.0, 0.0) - bias;
+fn joint_accelerations_with(bias: &LegBias, acc: &Vector3<f64>, lu: &JacobianLu) -> Option<LegJoints> {
+    let target = Vector6::new(acc.x, acc.y, acc.z, 0.0, 0.0, 0.0) - bias.foot_acc;
     lu.solve(&target)
 }
 
@@ -295,21 +370,21 @@ pub struct RobotMotion {
 /// the ground.
 pub fn body_motions(robot: &Robot, m: &RobotMotion) -> Vec<BodyMotion> {
     let frames = [robot.leg(Side::Left).frames(&m.q[0]), robot.leg(Side::Right).frames(&m.q[1])];
-    body_motions_from_frames(robot, m, &frames)
-}
-
-/// [`body_motions`] with the legs' frames at `m.q` already computed.
-fn body_motions_from_frames(robot: &Robot, m: &RobotMotion, frames: &[LegFrames; 2]) -> Vec<BodyMotion> {
     let mut out = Vec::with_capacity(MAX_BODIES);
-    for_each_body(robot, m, frames, |b| out.push(b));
+    for_each_body(robot, m, &leg_biases(robot, &frames, &m.qd), |b| out.push(b));
     out
 }
 
 /// Torso, 6 links and a sole per leg.
 const MAX_BODIES: usize = 15;
 
-/// Calls `f` with every body's motion (no allocation: the plan's hot path).
-fn for_each_body(robot: &Robot, m: &RobotMotion, frames: &[LegFrames; 2], mut f: impl FnMut(BodyMotion)) {
+fn leg_biases(robot: &Robot, frames: &[LegFrames; 2], qd: &[LegJoints; 2]) -> [LegBias; 2] {
+    [LegBias::new(robot.leg(Side::Left), &frames[0], &qd[0]), LegBias::new(robot.leg(Side::Right), &frames[1], &qd[1])]
+}
+
+/// Calls `f` with every body's motion (no allocation: the plan's hot path),
+/// the legs' biases at `m.q`, `m.qd`.
+fn for_each_body(robot: &Robot, m: &RobotMotion, biases: &[LegBias; 2], mut f: impl FnMut(BodyMotion)) {
     let lift = |p: Point3<f64>| Point3::new(p.x, p.y, p.z - m.ground_z_in_ukks);
     f(BodyMotion {
         mass_kg: robot.torso.mass,
@@ -317,33 +392,30 @@ fn for_each_body(robot: &Robot, m: &RobotMotion, frames: &[LegFrames; 2], mut f:
         com_acc: m.torso_acc_in_world,
         angular_momentum_rate: Vector3::zeros(),
     });
-    for side in Side::BOTH {
-        let s = match side {
-            Side::Left => 0,
-            Side::Right => 1,
-        };
+    for (s, side) in Side::BOTH.into_iter().enumerate() {
         let leg = robot.leg(side);
-        let fr = &frames[s];
-        let motion = leg_motion(leg, fr, &m.qd[s], &m.qdd[s]);
-        for (k, l) in motion.links.iter().enumerate() {
-            let (link, rot) = if k < 6 {
-                (&leg.links[k], fr.bbks_from_joint[k].rotation)
-            } else {
-                (&leg.sole, fr.bbks_from_foot.rotation)
-            };
+        let b = &biases[s];
+        // UKKS from BBKS is a translation ([`Leg::ukks_from_bbks`]); adding it
+        // is exactly what the isometry does then, without its quaternion product.
+        let ukks_from_bbks = &leg.ukks_from_bbks;
+        let translation_only = ukks_from_bbks.rotation.imag() == Vector3::zeros();
+        let to_ukks =
+            |c: &Point3<f64>| if translation_only { c + ukks_from_bbks.translation.vector } else { ukks_from_bbks * c };
+        b.for_each_link(&m.qdd[s], |k, acc, alpha| {
+            let link = if k < 6 { &leg.links[k] } else { &leg.sole };
             if link.mass <= 0.0 {
-                continue;
+                return;
             }
             // In the link's axes: Ldot = R (I alpha_l + omega_l x I omega_l).
-            let r = rot.to_rotation_matrix();
-            let (omega_l, alpha_l) = (r.transpose() * l.omega, r.transpose() * l.alpha);
+            let r = &b.rot[k];
+            let (omega_l, alpha_l) = (tr_mat_vec(r, &b.omega[k]), tr_mat_vec(r, &alpha));
             f(BodyMotion {
                 mass_kg: link.mass,
-                com: lift(leg.ukks_from_bbks * l.com),
-                com_acc: l.acc + m.torso_acc_in_world,
-                angular_momentum_rate: r * angular_momentum_rate(&link.inertia, &omega_l, &alpha_l),
+                com: lift(to_ukks(&b.com[k])),
+                com_acc: acc + m.torso_acc_in_world,
+                angular_momentum_rate: mat_vec(r, &angular_momentum_rate(&link.inertia, &omega_l, &alpha_l)),
             });
-        }
+        });
     }
 }
 
@@ -421,14 +493,15 @@ pub fn zmp_at(
     let mut q = [LegJoints::zeros(); 2];
     let mut qd = [LegJoints::zeros(); 2];
     let mut qdd = [LegJoints::zeros(); 2];
+    let biases = leg_biases(robot, frames, &legs.map(|l| l.qd.unwrap_or_else(LegJoints::zeros)));
     for (k, side) in Side::BOTH.into_iter().enumerate() {
         let leg = robot.leg(side);
         let f = &frames[k];
         q[k] = legs[k].q;
         qd[k] = legs[k].qd.unwrap_or_else(LegJoints::zeros);
         let solved = match lus[k] {
-            Some(lu) => joint_accelerations_with(leg, f, &qd[k], &foot_acc_in_bbks[k], lu),
-            None => joint_accelerations_from_frames(leg, f, &qd[k], &foot_acc_in_bbks[k]),
+            Some(lu) => joint_accelerations_with(&biases[k], &foot_acc_in_bbks[k], lu),
+            None => joint_accelerations_with(&biases[k], &foot_acc_in_bbks[k], &leg.jacobian_from_frames(f).lu()),
         };
         qdd[k] = solved.unwrap_or_else(LegJoints::zeros);
         if planted[k] {
@@ -450,7 +523,7 @@ pub fn zmp_at(
             .fold(f64::INFINITY, f64::min);
     }
     let motion = RobotMotion { q, qd, qdd, torso_acc_in_world: torso_acc, ground_z_in_ukks: ground };
-    zmp_sample_from_frames(robot, &motion, frames, polygon_in_ukks, cog_in_ukks, GRAVITY_M_PER_S2)
+    zmp_sample_from_biases(robot, &motion, &biases, polygon_in_ukks, cog_in_ukks, GRAVITY_M_PER_S2)
 }
 
 /// The ZMP, cart-table estimate, margins and gap of one robot state over a
@@ -463,43 +536,67 @@ pub fn zmp_sample(
     g: f64,
 ) -> ZmpSample {
     let frames = [robot.leg(Side::Left).frames(&motion.q[0]), robot.leg(Side::Right).frames(&motion.q[1])];
-    zmp_sample_from_frames(robot, motion, &frames, polygon_in_ukks, cog_in_ukks, g)
+    zmp_sample_from_biases(robot, motion, &leg_biases(robot, &frames, &motion.qd), polygon_in_ukks, cog_in_ukks, g)
 }
 
-fn zmp_sample_from_frames(
+fn zmp_sample_from_biases(
     robot: &Robot,
     motion: &RobotMotion,
-    frames: &[LegFrames; 2],
+    biases: &[LegBias; 2],
     polygon_in_ukks: &[Point2<f64>],
     cog_in_ukks: Point2<f64>,
     g: f64,
 ) -> ZmpSample {
-    let mut buf = [BodyMotion {
-        mass_kg: 0.0,
-        com: Point3::origin(),
-        com_acc: Vector3::zeros(),
-        angular_momentum_rate: Vector3::zeros(),
-    }; MAX_BODIES];
-    let mut n = 0;
-    for_each_body(robot, motion, frames, |b| {
-        buf[n] = b;
-        n += 1;
+    let mut sums = ZmpSums::default();
+    let (mut mass, mut weighted_com, mut weighted_acc) = (0.0, Vector3::zeros(), Vector3::zeros());
+    for_each_body(robot, motion, biases, |b| {
+        sums.add(&b, g);
+        mass += b.mass_kg;
+        weighted_com += b.com.coords * b.mass_kg;
+        weighted_acc += b.com_acc * b.mass_kg;
     });
-    let bodies = &buf[..n];
-    let mass: f64 = bodies.iter().map(|b| b.mass_kg).sum();
-    let com = Point3::from(bodies.iter().map(|b| b.com.coords * b.mass_kg).sum::<Vector3<f64>>() / mass);
-    let com_acc = bodies.iter().map(|b| b.com_acc * b.mass_kg).sum::<Vector3<f64>>() / mass;
-    let zmp = multibody_zmp(bodies, g).unwrap_or(Point2::new(f64::NAN, f64::NAN));
+    let com = Point3::from(weighted_com / mass);
+    let com_acc = weighted_acc / mass;
+    let zmp = sums.zmp().unwrap_or(Point2::new(f64::NAN, f64::NAN));
     let cart = cart_table_zmp(&com, &com_acc, g);
     ZmpSample {
         zmp_in_ukks: zmp,
         cart_table_in_ukks: cart,
-        margin_m: static_stability(polygon_in_ukks, zmp).margin_m,
+        margin_m: polygon_margin_m(polygon_in_ukks, zmp),
         gap_m: (zmp - cog_in_ukks).norm(),
         com_acc_in_world: com_acc,
         torso_acc_in_world: motion.torso_acc_in_world,
         com_height_m: com.z,
     }
+}
+
+/// [`static_stability`]'s `margin_m`, the same number, without the rest of
+/// its verdict (the chords of `stable_x`, `stable_y`) and without the
+/// distances to the edge segments when `p` is inside: then the margin is the
+/// smallest signed distance to the edge lines, computed here by the same
+/// expression. Outside, or for a degenerate polygon, it is
+/// [`static_stability`]'s own.
+fn polygon_margin_m(hull_ccw: &[Point2<f64>], p: Point2<f64>) -> f64 {
+    let n = hull_ccw.len();
+    if n < 3 || !(p.x.is_finite() && p.y.is_finite()) {
+        return static_stability(hull_ccw, p).margin_m;
+    }
+    let (mut area2, mut longest, mut inside) = (0.0, 0.0f64, f64::INFINITY);
+    for i in 0..n {
+        let (a, b) = (hull_ccw[i], hull_ccw[(i + 1) % n]);
+        area2 += a.x * b.y - b.x * a.y;
+        let e = b - a;
+        let len = e.norm();
+        longest = longest.max(len);
+        if len > 0.0 {
+            inside = inside.min((e.x * (p.y - a.y) - e.y * (p.x - a.x)) / len);
+        }
+    }
+    let degenerate = area2.is_nan() || area2.abs() <= crate::polygon::COLLINEAR_TOLERANCE * longest * longest;
+    if degenerate || area2 < 0.0 || inside < 0.0 {
+        return static_stability(hull_ccw, p).margin_m;
+    }
+    inside
 }
 
 /// Smallest ZMP margin over `zmp`, m (NaN samples count as -infinity).
@@ -535,6 +632,165 @@ mod tests {
             torso_acc_in_world: Vector3::zeros(),
             ground_z_in_ukks: sole_z,
         }
+    }
+
+    /// The planned ZMP as it was computed before the bias/linear split
+    /// (gait/src/zmp.rs as of e64768a: two full recursions per leg, the
+    /// axes by quaternion), kept verbatim as the reference of
+    /// `the_split_recursion_equals_the_previous_two_full_passes`.
+    mod previous {
+        use super::super::*;
+
+        pub struct LinkKinematics {
+            pub com: Point3<f64>,
+            pub acc: Vector3<f64>,
+            pub omega: Vector3<f64>,
+            pub alpha: Vector3<f64>,
+        }
+
+        pub fn leg_motion(
+            leg: &Leg,
+            f: &LegFrames,
+            qd: &LegJoints,
+            qdd: &LegJoints,
+        ) -> (Vec<LinkKinematics>, Vector6<f64>) {
+            let mut omega = Vector3::zeros();
+            let mut alpha = Vector3::zeros();
+            let mut p_prev = f.bbks_from_joint[0].translation.vector;
+            let mut a_prev = Vector3::zeros();
+            let mut links = Vec::new();
+            let point_acc = |a_origin: Vector3<f64>, alpha: &Vector3<f64>, omega: &Vector3<f64>, r: Vector3<f64>| {
+                a_origin + alpha.cross(&r) + omega.cross(&omega.cross(&r))
+            };
+            for k in 0..6 {
+                let p = f.bbks_from_joint[k].translation.vector;
+                let a_p = point_acc(a_prev, &alpha, &omega, p - p_prev);
+                let z = f.axis_in_bbks(leg, k);
+                alpha += z * qdd[k] + omega.cross(&(z * qd[k]));
+                omega += z * qd[k];
+                let c = f.bbks_from_joint[k] * leg.links[k].com;
+                links.push(LinkKinematics { com: c, acc: point_acc(a_p, &alpha, &omega, c.coords - p), omega, alpha });
+                p_prev = p;
+                a_prev = a_p;
+            }
+            let c = f.bbks_from_foot * leg.sole.com;
+            links.push(LinkKinematics {
+                com: c,
+                acc: point_acc(a_prev, &alpha, &omega, c.coords - p_prev),
+                omega,
+                alpha,
+            });
+            let a_foot = point_acc(a_prev, &alpha, &omega, f.bbks_from_foot.translation.vector - p_prev);
+            (links, Vector6::new(a_foot.x, a_foot.y, a_foot.z, alpha.x, alpha.y, alpha.z))
+        }
+
+        /// ZMP, cart-table point, COM acceleration and height of one plan
+        /// sample, as `zmp_at` computed them.
+        pub fn zmp(
+            robot: &Robot,
+            s: &crate::Sample,
+            acc: [Vector3<f64>; 2],
+            planted: [bool; 2],
+        ) -> (Point2<f64>, Point2<f64>, Vector3<f64>, f64) {
+            let count = planted.iter().filter(|&&p| p).count().max(1) as f64;
+            let mut torso_acc = Vector3::zeros();
+            let mut ground = 0.0;
+            let mut bodies = vec![];
+            let mut legs = vec![];
+            for (k, side) in Side::BOTH.into_iter().enumerate() {
+                let leg = robot.leg(side);
+                let f = leg.frames(&s.legs[k].q);
+                let qd = s.legs[k].qd.unwrap_or_else(LegJoints::zeros);
+                let bias = leg_motion(leg, &f, &qd, &LegJoints::zeros()).1;
+                let target = Vector6::new(acc[k].x, acc[k].y, acc[k].z, 0.0, 0.0, 0.0) - bias;
+                let qdd = leg.jacobian_from_frames(&f).lu().solve(&target).unwrap_or_else(LegJoints::zeros);
+                if planted[k] {
+                    torso_acc -= acc[k] / count;
+                    ground +=
+                        (leg.ukks_from_bbks.translation.vector.z + f.bbks_from_foot.translation.vector.z + leg.sole_z)
+                            / count;
+                }
+                legs.push((f, qd, qdd));
+            }
+            let lift = |p: Point3<f64>| Point3::new(p.x, p.y, p.z - ground);
+            bodies.push(BodyMotion {
+                mass_kg: robot.torso.mass,
+                com: lift(robot.torso.com),
+                com_acc: torso_acc,
+                angular_momentum_rate: Vector3::zeros(),
+            });
+            for (s, side) in Side::BOTH.into_iter().enumerate() {
+                let leg = robot.leg(side);
+                let (fr, qd, qdd) = &legs[s];
+                for (k, l) in leg_motion(leg, fr, qd, qdd).0.iter().enumerate() {
+                    let (link, rot) = if k < 6 {
+                        (&leg.links[k], fr.bbks_from_joint[k].rotation)
+                    } else {
+                        (&leg.sole, fr.bbks_from_foot.rotation)
+                    };
+                    if link.mass <= 0.0 {
+                        continue;
+                    }
+                    let r = rot.to_rotation_matrix();
+                    let (omega_l, alpha_l) = (r.transpose() * l.omega, r.transpose() * l.alpha);
+                    bodies.push(BodyMotion {
+                        mass_kg: link.mass,
+                        com: lift(leg.ukks_from_bbks * l.com),
+                        com_acc: l.acc + torso_acc,
+                        angular_momentum_rate: r * angular_momentum_rate(&link.inertia, &omega_l, &alpha_l),
+                    });
+                }
+            }
+            let mass: f64 = bodies.iter().map(|b| b.mass_kg).sum();
+            let com = Point3::from(bodies.iter().map(|b| b.com.coords * b.mass_kg).sum::<Vector3<f64>>() / mass);
+            let com_acc = bodies.iter().map(|b| b.com_acc * b.mass_kg).sum::<Vector3<f64>>() / mass;
+            let (den, nx, ny) = bodies.iter().fold((0.0, 0.0, 0.0), |(d, x, y), b| {
+                let w = b.mass_kg * (b.com_acc.z + GRAVITY_M_PER_S2);
+                (
+                    d + w,
+                    x + w * b.com.x - b.mass_kg * b.com_acc.x * b.com.z - b.angular_momentum_rate.y,
+                    y + w * b.com.y - b.mass_kg * b.com_acc.y * b.com.z + b.angular_momentum_rate.x,
+                )
+            });
+            (Point2::new(nx / den, ny / den), cart_table_zmp(&com, &com_acc, GRAVITY_M_PER_S2), com_acc, com.z)
+        }
+    }
+
+    #[test]
+    fn the_split_recursion_equals_the_previous_two_full_passes() {
+        // The plan's ZMP (bias pass + linear pass) against the reference above
+        // at every sample of walks from slow to hurried (the 0.5 s step has
+        // accelerations of several m/s^2) on each spline: the same sums in
+        // another order, so rounding only (bound: 1e-12 m, 1e-12 relative).
+        let robot = Robot::thesis();
+        let mut max_acc: f64 = 0.0;
+        for interp in [Interpolation::Cubic, Interpolation::CubicClamped, Interpolation::BSpline] {
+            for t in [0.5, 2.0] {
+                let mut cfg = PlanConfig { interp, ..PlanConfig::thesis() };
+                cfg.params.step_duration_s = t;
+                let p = plan(&robot, &cfg).unwrap();
+                let acc = crate::sample(&p.support_points, interp, cfg.dt_s).unwrap().acc.unwrap();
+                for (i, s) in p.samples.iter().enumerate() {
+                    let z = s.zmp.unwrap();
+                    let (zmp, cart, com_acc, com_z) =
+                        previous::zmp(&robot, s, [acc[0][i], acc[1][i]], planted_feet(&p, i));
+                    let scale = 1.0 + com_acc.norm();
+                    let errs = [
+                        (z.zmp_in_ukks - zmp).norm(),
+                        (z.cart_table_in_ukks - cart).norm(),
+                        (z.com_acc_in_world - com_acc).norm() / scale,
+                        (z.com_height_m - com_z).abs(),
+                    ];
+                    for e in errs {
+                        assert!(e < 1e-12, "{interp}, t {t} s, sample {i}: {errs:?}");
+                    }
+                    max_acc = max_acc.max(com_acc.norm());
+                    assert_eq!(z.margin_m, static_stability(&s.polygon_in_ukks, z.zmp_in_ukks).margin_m);
+                }
+            }
+        }
+        // The comparison covered real dynamics, not only near-static samples.
+        assert!(max_acc > 1.0, "largest COM acceleration {max_acc} m/s^2");
     }
 
     #[test]
