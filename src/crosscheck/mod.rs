@@ -14,6 +14,22 @@
 //! The MuJoCo side is optional at run time: without the Python package
 //! `mujoco` ([`MUJOCO_VERSION`]) the command says how to install it and exits
 //! with its own code (7, see `biped --help`).
+//!
+//! # Limitations
+//!
+//! * The servo spring is clamped at the start of the step (the torque limit
+//!   for the whole step when the spring on the present angle reaches it);
+//!   rapier clamps its implicit solution. Both are the same law away from the
+//!   limit.
+//! * MuJoCo's contacts are its own: soft by a time constant (`solref`), so
+//!   their stiffness scales with the contact's effective mass; friction is
+//!   MuJoCo's regularised elliptic cone, not rapier's Coulomb with creep.
+//!   That difference is the point of the cross-check, not a bug to tune away.
+//! * The whole-robot COM and the foot frames are MuJoCo's; the backlash bodies
+//!   (0.1 g each) are left out of the COM, as rapier leaves them out.
+//! * `TraceMeta::solver_iterations` is 1 for MuJoCo (one step per dt; its
+//!   Newton solver iterates to convergence inside the step).
+//! * A fixed torso (servo tracking in the air) is not cross-checked.
 
 pub mod compare;
 pub mod mjcf;
