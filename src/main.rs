@@ -9,13 +9,13 @@
 //! reader (a broken pipe, `biped urdf | head -1`: quiet, as a Unix tool). See
 //! `biped --help`. [`exit_code`] decides between 2 and 6 from the error's chain.
 
+mod crosscheck_cmd;
 mod model_cmd;
 mod plan_cmd;
 mod record_cmd;
 mod robustness_cmd;
 mod servo_cmd;
 mod sim_cmd;
-mod crosscheck_cmd;
 mod sweep_cmd;
 
 use biped_model::{Knee, Side};
@@ -49,9 +49,9 @@ const EXIT_CODES_HELP: &str = "Exit codes:\n  \
       4    simulate: an [expect] of the scenario did not hold\n  \
       5    simulate: the simulation blew up (numerical failure)\n  \
       6    I/O or environment: a file or folder the system refuses (permission, disk full, read-only),\n       \
-           an output folder locked by another sweep, --spawn without a Rerun viewer (after writing the file)\n  \
+           an output folder locked by another sweep or robustness run, --spawn without a Rerun viewer (after writing the file)\n  \
       7    crosscheck: MuJoCo (the Python package mujoco 4.1.0) is not installed: python3 -m pip install mujoco==4.1.0\n  \
-      130  sweep: interrupted by Ctrl-C between rows (run the same command again to resume)\n  \
+      130  sweep, robustness: interrupted by Ctrl-C between rows (run the same command again to resume)\n  \
       141  stdout or stderr closed by its reader (broken pipe, e.g. `biped urdf | head -1`)\n\n\
       Without a command, `biped` simulates the thesis walk (scenarios/thesis-walk.toml) and prints the summary.";
 
