@@ -493,20 +493,27 @@ fn run_samples(
     if !plan.feasible() {
         return counts;
     }
-    for j in 0..samples.samples {
-        let origin = format!("{origin} sample {j}");
-        let Ok(physics) =
-            biped::robustness::sample_physics(&scenario, toml.perturbation.as_ref(), samples.seed, j, &origin)
-        else {
-            continue;
-        };
-        if let Ok(run) = biped::runner::simulate_physics(robot, &plan, &physics, None)
-            && !run.report.numerical_failure
-        {
-            counts.verdicts += 1;
-            counts.falls += usize::from(run.report.fell);
-        }
-    }
+    // The samples of a variant in parallel too (in the sweep's thread pool): a
+    // grid with fewer variants than threads keeps every thread busy. The counts
+    // are sums, the same in any order.
+    use rayon::prelude::*;
+    let (verdicts, falls) = (0..samples.samples)
+        .into_par_iter()
+        .map(|j| {
+            let origin = format!("{origin} sample {j}");
+            let Ok(physics) =
+                biped::robustness::sample_physics(&scenario, toml.perturbation.as_ref(), samples.seed, j, &origin)
+            else {
+                return (0, 0);
+            };
+            match biped::runner::simulate_physics(robot, &plan, &physics, None) {
+                Ok(run) if !run.report.numerical_failure => (1, usize::from(run.report.fell)),
+                _ => (0, 0),
+            }
+        })
+        .reduce(|| (0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+    counts.verdicts = verdicts;
+    counts.falls = falls;
     counts
 }
 
