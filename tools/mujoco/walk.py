@@ -316,60 +316,74 @@ def main(path):
         return out
 
     force = np.zeros(6)
-    up = np.array([0.0, 0.0, 1.0])
 
     def pose(body):
         return d.xpos[body].tolist() + d.xquat[body].tolist()
 
+    def cop(points):
+        """Normal-force-weighted mean of the points, or empty cells below 1e-9 N (center_of_pressure)."""
+        tot = 0.0
+        for _, f in points:
+            tot += f
+        if tot <= 1e-9:
+            return ["", "", ""]
+        x = y = z = 0.0
+        for p, f in points:
+            x += p[0] * f
+            y += p[1] * f
+            z += p[2] * f
+        return [x / tot, y / tot, z / tot]
+
     def measure(n, servo_out):
         mujoco.mj_kinematics(m, d)
-        feet = [[[], np.zeros(3)], [[], np.zeros(3)]]  # (points with normal force), total force
+        points = ([], [])  # per foot: (contact point, normal force)
+        totals = [np.zeros(3), np.zeros(3)]  # per foot: total contact force (world)
         touching = ""
-        for c in range(d.ncon):
-            con = d.contact[c]
-            if con.efc_address < 0:
-                continue
-            g1, g2 = con.geom1, con.geom2
-            if g1 in ground:
-                other, s = g2, 1.0
-            elif g2 in ground:
-                other, s = g1, -1.0
-            else:
-                continue
-            mujoco.mj_contactForce(m, d, c, force)
-            fn = force[0]
-            for k in (0, 1):
-                if other in foot_geoms[k]:
-                    frame = con.frame.reshape(3, 3)
-                    # The force on geom2 is +f along the contact frame; on geom1 its opposite.
-                    feet[k][0].append((con.pos.copy(), float(fn)))
-                    feet[k][1] += s * (frame.T @ force[:3])
-            if not touching and other in fall_geoms and fn > 0.0:
-                touching = fall_geoms[other]
+        ncon = d.ncon
+        if ncon:
+            con = d.contact
+            g1s, g2s = con.geom1.tolist(), con.geom2.tolist()
+            efc = con.efc_address.tolist()
+            frames = con.frame
+            poss = con.pos.tolist()
+            for c in range(ncon):
+                if efc[c] < 0:
+                    continue
+                g1, g2 = g1s[c], g2s[c]
+                if g1 in ground:
+                    other, s = g2, 1.0
+                elif g2 in ground:
+                    other, s = g1, -1.0
+                else:
+                    continue
+                mujoco.mj_contactForce(m, d, c, force)
+                fn = float(force[0])
+                for k in (0, 1):
+                    if other in foot_geoms[k]:
+                        # The force on geom2 is +f along the contact frame; on geom1 its opposite.
+                        points[k].append((poss[c], fn))
+                        totals[k] += s * (frames[c].reshape(3, 3).T @ force[:3])
+                if not touching and other in fall_geoms and fn > 0.0:
+                    touching = fall_geoms[other]
         row = [t_begin + n * dt]
         row += pose(torso)
         com = (com_mass[:, None] * d.xipos[com_bodies]).sum(axis=0) / total_mass
         row += com.tolist()
-        all_pts = feet[0][0] + feet[1][0]
-
-        def cop(points):
-            tot = sum(f for _, f in points)
-            if tot <= 1e-9:
-                return ["", "", ""]
-            w = sum(p * f for p, f in points) / tot
-            return w.tolist()
-
-        row += cop(all_pts)
+        row += cop(points[0] + points[1])
         for k in (0, 1):
-            pts, total_f = feet[k]
+            pts, total_f = points[k], totals[k]
             row += pose(foot_body[k])
-            row.append(float(sum(f for _, f in pts)))
-            row.append(float(np.linalg.norm(total_f - up * total_f.dot(up))))
+            fsum = 0.0
+            for _, f in pts:
+                fsum += f
+            row.append(fsum)
+            row.append(math.hypot(float(total_f[0]), float(total_f[1])))
             row += cop(pts)
             row.append(pts)
+        ql, vl, tq = state["ql"], state["vl"], targets_q[n]
         for i in range(12):
             g, sp, tau, sat, _, _ = servo_out[i]
-            row += [q_link(i), qd_link(i), targets_q[n][i], g, sp, tau, "1" if sat else "0"]
+            row += [ql[i], vl[i], tq[i], g, sp, tau, "1" if sat else "0"]
         row.append(touching)
         return row
 
