@@ -72,7 +72,10 @@ fn bad_input_exits_2_and_says_what_was_expected() {
         (vec!["fk", "--leg", "left", "--deg", "1,2"], "expected 6"),
         (vec!["fk", "--leg", "middle", "--deg", "0,0,0,0,0,0"], "invalid value 'middle' for '--leg <LEG>'"),
         (vec!["fk", "--leg", "left", "--deg", "0,0,x,0,0,0"], "`x` is not a finite number"),
-        (vec!["ik", "--leg", "left", "--target", "0,0,-200,0,0,0", "--knee", "sideways"], "[possible values: backward, forward]"),
+        (
+            vec!["ik", "--leg", "left", "--target", "0,0,-200,0,0,0", "--knee", "sideways"],
+            "[possible values: backward, forward]",
+        ),
         (vec!["model", "--urdf", "/nonexistent/robot.urdf"], "/nonexistent/robot.urdf"),
     ] {
         let out = biped(&args);
