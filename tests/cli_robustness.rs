@@ -369,3 +369,69 @@ fn sweep_samples_give_p_fall_per_cell_equal_to_a_robustness_run_of_the_cell() {
     let p: f64 = cell[col("p_fall")].parse().unwrap();
     assert!((p - summary["p_fall"]["estimate"].as_f64().unwrap()).abs() < 1e-6);
 }
+
+/// A second run on a folder in use exits 6 naming the first one's pid; Ctrl-C
+/// (SIGINT) stops the first between rows with exit 130; the same command then
+/// resumes and gives the files of an uninterrupted run.
+#[test]
+fn a_locked_folder_is_exit_6_and_ctrl_c_stops_between_rows_then_resumes() {
+    let s = write(
+        "lock.toml",
+        &format!("{SHORT}[servo]\nmodel = \"ideal\"\n[uncertainty]\nfriction = {{ min = 0.3, max = 1.0 }}\n"),
+    );
+    let out = dir("locked");
+    let args = |o: &Path| -> Vec<String> {
+        [
+            "robustness",
+            s.to_str().unwrap(),
+            "--samples",
+            "60",
+            "--jobs",
+            "1",
+            "--no-plots",
+            "--out",
+            o.to_str().unwrap(),
+        ]
+        .map(String::from)
+        .to_vec()
+    };
+    let first = Command::new(env!("CARGO_BIN_EXE_biped"))
+        .args(args(&out))
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let pid = first.id();
+    let rows =
+        || std::fs::read_to_string(out.join("rows.csv")).map_or(0, |t| t.matches('\n').count().saturating_sub(1));
+    let start = std::time::Instant::now();
+    while rows() < 3 {
+        assert!(start.elapsed().as_secs() < 120, "the first run wrote no rows");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let second = biped(&args(&out).iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(second.status.code(), Some(6), "{}", text(&second));
+    assert!(String::from_utf8_lossy(&second.stderr).contains(&format!("pid {pid}")), "{}", text(&second));
+    // Ctrl-C: the run finishes the sample running, writes it, and stops.
+    let kill = Command::new("kill").args(["-INT", &pid.to_string()]).status().unwrap();
+    assert!(kill.success());
+    let o = first.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted") && err.contains("resume"), "{err}");
+    let done = rows();
+    assert!(done < 60, "the run was not interrupted ({done} rows)");
+    let resumed = biped(&args(&out).iter().map(String::as_str).collect::<Vec<_>>());
+    ok(&resumed);
+    assert!(
+        String::from_utf8_lossy(&resumed.stderr).contains(&format!("resuming, {done} samples already done")),
+        "{}",
+        text(&resumed)
+    );
+    // The same files as a run never interrupted.
+    let whole = dir("never-interrupted");
+    ok(&biped(&args(&whole).iter().map(String::as_str).collect::<Vec<_>>()));
+    for f in FILES {
+        assert_eq!(read(&out.join(f)), read(&whole.join(f)), "{f}");
+    }
+}
