@@ -1,20 +1,22 @@
-//! The `biped` command-line program's library half: scenario files, running a
-//! scenario (plan + physics), the outputs of `biped plan` (CSV, JSON, plots, servo
-//! export), Rerun recordings and parameter sweeps, so that integration tests can
-//! use them directly.
+//! The `biped` command-line program's library half, so that integration tests
+//! can use it directly:
+//!
+//! * [`scenario`]: scenario files (`[gait]`, `[physics]`, `[servo]`,
+//!   `[uncertainty]`, `[expect]`) and their checks;
+//! * [`runner`]: a scenario planned and simulated (rapier), stepped or judged;
+//! * [`report`]: what `biped plan` writes (CSV, JSON, servo export, plots);
+//! * [`record`]: Rerun recordings;
+//! * [`sweep`]: parameter sweeps (grid, shards, streamed rows, run loop, maps,
+//!   predictors, P(fall));
+//! * [`robustness`]: walks under the robot's uncertainty;
+//! * [`crosscheck`]: the same walk in MuJoCo.
+//!
+//! The command-line types (clap) are the binary's `cli` module.
 
 pub mod crosscheck;
-pub mod expect;
-pub mod plan_out;
-pub mod plots;
 pub mod record;
+pub mod report;
 pub mod robustness;
 pub mod runner;
 pub mod scenario;
-pub mod servo_toml;
 pub mod sweep;
-pub mod sweep_pfall;
-pub mod sweep_plots;
-pub mod sweep_predictors;
-pub mod sweep_run;
-pub mod uncertainty_toml;

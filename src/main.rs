@@ -9,14 +9,7 @@
 //! reader (a broken pipe, `biped urdf | head -1`: quiet, as a Unix tool). See
 //! `biped --help`. [`exit_code`] decides between 2 and 6 from the error's chain.
 
-mod crosscheck_cmd;
-mod model_cmd;
-mod plan_cmd;
-mod record_cmd;
-mod robustness_cmd;
-mod servo_cmd;
-mod sim_cmd;
-mod sweep_cmd;
+mod cli;
 
 use biped_model::{Knee, Side};
 use clap::builder::TypedValueParser as _;
@@ -119,7 +112,7 @@ enum Command {
                             3 plan written, but with violations (IK failure, joint range, statically unstable).")]
     Plan {
         #[command(flatten)]
-        gait: plan_cmd::GaitArgs,
+        gait: cli::plan::GaitArgs,
         /// Output folder.
         #[arg(long, default_value = "out/plan")]
         out: PathBuf,
@@ -136,16 +129,16 @@ enum Command {
         #[arg(long)]
         json: bool,
         #[command(flatten)]
-        record: record_cmd::RecordArgs,
+        record: cli::record::RecordArgs,
     },
     /// Plan and simulate a walk in physics (rapier3d); report.json and sim.csv in --out.
     #[command(after_help = "Exit codes: 0 simulated and the scenario's [expect] holds; 2 bad input; \
                             4 an [expect] of the scenario failed; 5 the simulation blew up (numerical failure).")]
     Simulate {
         #[command(flatten)]
-        gait: plan_cmd::GaitArgs,
+        gait: cli::plan::GaitArgs,
         #[command(flatten)]
-        physics: sim_cmd::PhysicsArgs,
+        physics: cli::simulate::PhysicsArgs,
         /// Output folder.
         #[arg(long, default_value = "out/sim")]
         out: PathBuf,
@@ -153,25 +146,25 @@ enum Command {
         #[arg(long)]
         json: bool,
         #[command(flatten)]
-        judge: sim_cmd::JudgeArgs,
+        judge: cli::simulate::JudgeArgs,
         #[command(flatten)]
-        record: record_cmd::RecordArgs,
+        record: cli::record::RecordArgs,
     },
     /// Plan and simulate every combination of a parameter grid; sweep.csv, sweep.json and maps in --out.
-    #[command(after_help = sweep_cmd::AFTER_HELP)]
-    Sweep(sweep_cmd::SweepCmd),
+    #[command(after_help = cli::sweep::AFTER_HELP)]
+    Sweep(cli::sweep::SweepCmd),
     /// The scenario's walk in rapier and in MuJoCo, judged by the same monitors, side by side.
-    #[command(after_help = crosscheck_cmd::AFTER_HELP)]
-    Crosscheck(crosscheck_cmd::CrosscheckCmd),
+    #[command(after_help = cli::crosscheck::AFTER_HELP)]
+    Crosscheck(cli::crosscheck::CrosscheckCmd),
     /// Walk the plan with N perturbed robots drawn from the scenario's [uncertainty]:
     /// P(fall) with its interval, the parameters that matter, the worst sample.
-    #[command(after_help = robustness_cmd::AFTER_HELP)]
-    Robustness(robustness_cmd::RobustnessCmd),
+    #[command(after_help = cli::robustness::AFTER_HELP)]
+    Robustness(cli::robustness::RobustnessCmd),
     /// Print the URDF generated from the thesis tables (the source of assets/fellmann_biped.urdf).
     Urdf,
     /// One DX-117 configuration's characteristic, without physics: drive and torque against
     /// position error, torque against speed (PNG); `--error-deg E --speed-rad-s W` for one point.
-    Servo(servo_cmd::ServoCmd),
+    Servo(cli::servo::ServoCmd),
 }
 
 /// `--leg`: `left` or `right` (`l`, `r` too), parsed into the model's [`Side`].
@@ -268,10 +261,10 @@ fn quiet_on_broken_pipe() {
 
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
-        None => sim_cmd::simulate(
-            &plan_cmd::GaitArgs::default(),
-            &sim_cmd::PhysicsArgs::default(),
-            &sim_cmd::SimOptions {
+        None => cli::simulate::simulate(
+            &cli::plan::GaitArgs::default(),
+            &cli::simulate::PhysicsArgs::default(),
+            &cli::simulate::SimOptions {
                 out: PathBuf::from("out/sim"),
                 judge: Default::default(),
                 json: false,
@@ -279,20 +272,20 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             },
         ),
         Some(Command::Simulate { gait, physics, out, json, judge, record }) => {
-            sim_cmd::simulate(&gait, &physics, &sim_cmd::SimOptions { out, judge, json, record })
+            cli::simulate::simulate(&gait, &physics, &cli::simulate::SimOptions { out, judge, json, record })
         }
-        Some(Command::Sweep(cmd)) => sweep_cmd::sweep(&cmd),
-        Some(Command::Crosscheck(cmd)) => crosscheck_cmd::crosscheck(&cmd),
-        Some(Command::Robustness(cmd)) => robustness_cmd::robustness(&cmd),
-        Some(Command::Servo(cmd)) => servo_cmd::servo(&cmd),
-        Some(Command::Model { robot }) => model_cmd::model(&robot),
-        Some(Command::Fk { leg, deg, robot }) => model_cmd::fk(leg, &deg, &robot),
+        Some(Command::Sweep(cmd)) => cli::sweep::sweep(&cmd),
+        Some(Command::Crosscheck(cmd)) => cli::crosscheck::crosscheck(&cmd),
+        Some(Command::Robustness(cmd)) => cli::robustness::robustness(&cmd),
+        Some(Command::Servo(cmd)) => cli::servo::servo(&cmd),
+        Some(Command::Model { robot }) => cli::model::model(&robot),
+        Some(Command::Fk { leg, deg, robot }) => cli::model::fk(leg, &deg, &robot),
         Some(Command::Ik { leg, target, seed_deg, knee, robot }) => {
-            model_cmd::ik(leg, &target, seed_deg.as_deref(), knee, &robot)
+            cli::model::ik(leg, &target, seed_deg.as_deref(), knee, &robot)
         }
-        Some(Command::Plan { gait, out, export_servo, servo_ids, no_plots, json, record }) => plan_cmd::plan(
+        Some(Command::Plan { gait, out, export_servo, servo_ids, no_plots, json, record }) => cli::plan::plan(
             &gait,
-            &plan_cmd::PlanOptions {
+            &cli::plan::PlanOptions {
                 out: &out,
                 export_servo: export_servo.as_deref(),
                 servo_ids: &servo_ids,

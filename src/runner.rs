@@ -1,6 +1,6 @@
 //! Running a scenario: the plan, the physics, and the outcome its `[expect]` is checked against.
 
-use crate::expect::{Outcome, SimOutcome};
+use crate::scenario::expect::{Outcome, SimOutcome};
 use crate::scenario::{DisturbanceSpec, PhysicsSpec, Scenario};
 use anyhow::Result;
 use biped_gait::Plan;

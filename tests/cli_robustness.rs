@@ -209,8 +209,8 @@ fn zero_width_bounds_reproduce_the_nominal_run_exactly() {
         let table = robustness::perturbation_of(&setup, i);
         // The floor's direction is drawn (uniform 0-360 deg) even at zero tilt.
         assert_ne!(table["floor_tilt_direction_deg"].as_float(), Some(0.0));
-        let p =
-            biped::uncertainty_toml::resolve_perturbation("t", &table, &setup.scenario.physics.servo.model).unwrap();
+        let p = biped::scenario::uncertainty::resolve_perturbation("t", &table, &setup.scenario.physics.servo.model)
+            .unwrap();
         let mut physics = setup.scenario.physics.clone();
         physics.perturbation = Some(p);
         let run = simulate_physics(&setup.robot, &setup.plan, &physics, None).unwrap();

@@ -1,8 +1,8 @@
 //! Every scenario file is a test case: `scenarios/*.toml` is listed, parsed,
 //! validated, planned, simulated headless, and its `[expect]` block checked.
 
-use biped::expect;
 use biped::runner::{outcome, run_scenario};
+use biped::scenario::expect;
 use biped::scenario::{GaitToml, Scenario};
 use std::path::PathBuf;
 

@@ -2,7 +2,7 @@
 //! first, then the scenario, its parameters and the verdicts.
 
 use super::{FORCE_ARROW_M_PER_N, MARKING_LIFT_M};
-use crate::plan_out::ViolationInterval;
+use crate::report::plan::ViolationInterval;
 use crate::scenario::Scenario;
 use biped_gait::Plan;
 use biped_sim::SimRun;
@@ -164,7 +164,7 @@ fn plan_verdicts_md(plan: &Plan) -> String {
             r(st.margin_m, 1e3, 1)
         );
     }
-    let intervals = crate::plan_out::violation_intervals(plan);
+    let intervals = crate::report::plan::violation_intervals(plan);
     let _ = writeln!(md, "\n## Violations\n");
     if intervals.is_empty() {
         let _ = writeln!(md, "None.");

@@ -147,7 +147,7 @@ pub fn record_plan(
     let t_end = plan.samples[plan.samples.len() - 1].t_s;
     rec.log_stability_edges(plan.samples[0].t_s, t_end)?;
 
-    let intervals = crate::plan_out::violation_intervals(plan);
+    let intervals = crate::report::plan::violation_intervals(plan);
     let mut next_interval = 0;
     let mut last_support: Option<Support> = None;
     let mut last_stable: Option<bool> = None;

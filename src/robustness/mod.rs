@@ -1,11 +1,11 @@
 //! Robustness runs: how sure a verdict is when the physical robot is not the
 //! model. N perturbed robots (drawn from the scenario's `[uncertainty]`,
-//! [`crate::uncertainty_toml`]) execute the plan made for the nominal robot
+//! [`crate::scenario::uncertainty`]) execute the plan made for the nominal robot
 //! (the planner does not know the error); the rows, the fall probability with
 //! its interval, the parameters that matter.
 //!
 //! Sample `i`'s parameters depend only on `(seed, i)`
-//! ([`Uncertainty::sample`](crate::uncertainty_toml::Uncertainty::sample)), so the
+//! ([`Uncertainty::sample`](crate::scenario::uncertainty::Uncertainty::sample)), so the
 //! rows are the same for any number of threads, any shard split and a resumed
 //! run. The machinery is the sweep's: the folder lock, rows appended, flushed
 //! and fsynced one by one ([`crate::sweep::RowWriter`]), resume from `rows.csv`,
@@ -23,9 +23,9 @@ pub mod plots;
 pub mod stats;
 
 use crate::runner::simulate_physics;
+use crate::scenario::uncertainty::{Dist, Uncertainty, perturbation_table, resolve_perturbation, resolve_uncertainty};
 use crate::scenario::{ExpectToml, Scenario, ScenarioToml};
 use crate::sweep::{self, SweepError};
-use crate::uncertainty_toml::{Dist, Uncertainty, perturbation_table, resolve_perturbation, resolve_uncertainty};
 use biped_gait::Plan;
 use biped_model::Robot;
 use serde::{Deserialize, Serialize};
@@ -137,7 +137,10 @@ pub fn setup(spec: RobustnessSpec) -> anyhow::Result<Result<Setup, String>> {
 
 /// The `[uncertainty]` table of an `--uncertainty` file (any scenario file; only
 /// this table is used).
-pub fn uncertainty_file(src: &str, text: &str) -> anyhow::Result<BTreeMap<String, crate::uncertainty_toml::DistToml>> {
+pub fn uncertainty_file(
+    src: &str,
+    text: &str,
+) -> anyhow::Result<BTreeMap<String, crate::scenario::uncertainty::DistToml>> {
     match ScenarioToml::parse(text, src)?.uncertainty {
         Some(t) => Ok(t),
         None => anyhow::bail!("{src}: no [uncertainty] table (expected one, for --uncertainty)"),
@@ -149,7 +152,7 @@ pub fn uncertainty_file(src: &str, text: &str) -> anyhow::Result<BTreeMap<String
 pub fn use_uncertainty_file(
     scenario: &mut Scenario,
     src: &str,
-    table: &BTreeMap<String, crate::uncertainty_toml::DistToml>,
+    table: &BTreeMap<String, crate::scenario::uncertainty::DistToml>,
 ) -> Result<(), crate::scenario::ScenarioError> {
     scenario.uncertainty = resolve_uncertainty(src, table, &scenario.physics.servo.model)?;
     Ok(())

@@ -2,7 +2,7 @@
 //! simulated margin against the top-ranked parameter.
 
 use super::{Finished, Sensitivity, outcome, sensitivity};
-use crate::plots::{pe, register_font};
+use crate::report::plots::{pe, register_font};
 use anyhow::Result;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;

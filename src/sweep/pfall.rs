@@ -1,9 +1,9 @@
 //! The probability-of-fall map of a sweep with `--samples`: per cell of two
 //! grid axes the fraction of perturbed robots that fell (pooled over the other
 //! axes), with every predictor's boundary (static, planned ZMP, ...) drawn over
-//! it by [`crate::sweep_plots::draw_predictor_boundaries`], as on the class map.
+//! it by [`crate::sweep::plots::draw_predictor_boundaries`], as on the class map.
 
-use crate::plots::{pe, register_font};
+use crate::report::plots::{pe, register_font};
 use crate::robustness::stats::Proportion;
 use crate::sweep::{SweepSpec, header_for};
 use anyhow::{Result, bail};
@@ -55,7 +55,7 @@ pub fn cells(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &str) -
 pub fn pfall_map(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &str, path: &Path) -> Result<()> {
     register_font();
     let cells = cells(spec, rows, x_key, y_key)?;
-    let boundaries = crate::sweep_plots::predictor_boundaries(spec, rows, x_key, y_key)?;
+    let boundaries = crate::sweep::plots::predictor_boundaries(spec, rows, x_key, y_key)?;
     let grid = &spec.grid;
     let axis = |k: &str| grid.axes.iter().find(|a| a.key == k).expect("checked by cells()").values.clone();
     let (xs, ys) = (axis(x_key), axis(y_key));
@@ -101,7 +101,7 @@ pub fn pfall_map(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &st
                 .map_err(pe)?;
         }
     }
-    crate::sweep_plots::draw_predictor_boundaries(&mut chart, &boundaries)?;
+    crate::sweep::plots::draw_predictor_boundaries(&mut chart, &boundaries)?;
     for (p, label) in [(0.0, "P(fall) 0"), (0.5, "P(fall) 0.5"), (1.0, "P(fall) 1")] {
         let c = pfall_colour(p);
         chart

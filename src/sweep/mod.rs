@@ -15,6 +15,11 @@
 //! kill at any moment leaves the old file or the new one, never a mix. A lock on the
 //! output folder ([`lock_folder`]) keeps a second process out.
 
+pub mod pfall;
+pub mod plots;
+pub mod predictors;
+pub mod run;
+
 use crate::scenario::{GaitToml, PhysicsToml, ScenarioToml};
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
@@ -267,7 +272,7 @@ impl Grid {
         let mut s = base.clone();
         let mut gait = GaitToml::default();
         let mut physics = PhysicsToml::default();
-        let mut servo = crate::servo_toml::ServoToml::default();
+        let mut servo = crate::scenario::servo::ServoToml::default();
         for (axis, v) in self.axes.iter().zip(self.variant(i)) {
             match axis.key.as_str() {
                 "step_height_mm" => gait.step_height_mm = Some(v),
@@ -1153,7 +1158,7 @@ pub fn summary_json(spec: &SweepSpec, rows: &[Vec<String>]) -> Value {
         "classes": Class::ALL.iter().map(|k| (k.name().to_string(), json!(c(*k)))).collect::<serde_json::Map<_, _>>(),
         "confusion_matrix": confusion,
         "boundaries": boundaries,
-        "predictors": crate::sweep_predictors::summary(spec, rows),
+        "predictors": crate::sweep::predictors::summary(spec, rows),
         "engines": engines_summary(spec, rows),
     })
 }

@@ -25,6 +25,10 @@
 //! statically_stable = true
 //! ```
 
+pub mod expect;
+pub mod servo;
+pub mod uncertainty;
+
 use biped_gait::{GaitParams, Interpolation, PlanConfig};
 use biped_model::{IkConfig, Knee};
 use serde::{Deserialize, Serialize};
@@ -234,7 +238,7 @@ pub struct ScenarioToml {
     pub physics: PhysicsToml,
     /// The joint actuators.
     #[serde(default)]
-    pub servo: crate::servo_toml::ServoToml,
+    pub servo: crate::scenario::servo::ServoToml,
     /// Pushes on the torso.
     #[serde(default)]
     pub disturbance: Vec<DisturbanceToml>,
@@ -242,9 +246,9 @@ pub struct ScenarioToml {
     #[serde(default)]
     pub expect: ExpectToml,
     /// What is not known about the physical robot: a distribution per parameter
-    /// (`biped robustness` draws from it; see [`crate::uncertainty_toml`]).
+    /// (`biped robustness` draws from it; see [`crate::scenario::uncertainty`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub uncertainty: Option<std::collections::BTreeMap<String, crate::uncertainty_toml::DistToml>>,
+    pub uncertainty: Option<std::collections::BTreeMap<String, crate::scenario::uncertainty::DistToml>>,
     /// One draw of it: the physical robot's values, applied to the physics only.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub perturbation: Option<std::collections::BTreeMap<String, toml::Value>>,
@@ -299,9 +303,9 @@ pub struct PhysicsSpec {
     /// Pushes on the torso.
     pub disturbances: Vec<DisturbanceSpec>,
     /// The joint actuators (`[servo]`).
-    pub servo: crate::servo_toml::ServoSpec,
+    pub servo: crate::scenario::servo::ServoSpec,
     /// The physical robot's deviation from the planned one (`[perturbation]`).
-    pub perturbation: Option<crate::uncertainty_toml::Perturbation>,
+    pub perturbation: Option<crate::scenario::uncertainty::Perturbation>,
 }
 
 impl PhysicsToml {
@@ -419,7 +423,7 @@ impl PhysicsToml {
             .unwrap_or(1.0),
             friction_regions,
             disturbances: out,
-            servo: crate::servo_toml::ServoSpec::default(),
+            servo: crate::scenario::servo::ServoSpec::default(),
             perturbation: None,
         })
     }
@@ -447,9 +451,9 @@ pub struct Scenario {
     /// The physics table as given (for reports: the user's units).
     pub physics_toml: PhysicsToml,
     /// The servo table as given.
-    pub servo_toml: crate::servo_toml::ServoToml,
+    pub servo_toml: crate::scenario::servo::ServoToml,
     /// The `[uncertainty]` table validated (empty without one).
-    pub uncertainty: crate::uncertainty_toml::Uncertainty,
+    pub uncertainty: crate::scenario::uncertainty::Uncertainty,
 }
 
 impl ScenarioToml {
@@ -616,10 +620,10 @@ impl Scenario {
         }
         if let Some(t) = &file.perturbation {
             physics.perturbation =
-                Some(crate::uncertainty_toml::resolve_perturbation(origin, t, &physics.servo.model)?);
+                Some(crate::scenario::uncertainty::resolve_perturbation(origin, t, &physics.servo.model)?);
         }
         let uncertainty = match &file.uncertainty {
-            Some(t) => crate::uncertainty_toml::resolve_uncertainty(origin, t, &physics.servo.model)?,
+            Some(t) => crate::scenario::uncertainty::resolve_uncertainty(origin, t, &physics.servo.model)?,
             None => Default::default(),
         };
         let urdf = file.urdf.as_ref().map(|u| base_dir.map(|b| b.join(u)).unwrap_or_else(|| u.clone()));

@@ -2,9 +2,9 @@
 //! ([`draw_predictor_boundaries`]), and the static margin against the
 //! simulated outcome.
 
-use crate::plots::{pe, register_font};
+use crate::report::plots::{pe, register_font};
+use crate::sweep::predictors::{PREDICTORS, verdicts};
 use crate::sweep::{Class, Grid, SweepSpec, column};
-use crate::sweep_predictors::{PREDICTORS, verdicts};
 use anyhow::{Result, bail};
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;

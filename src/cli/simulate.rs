@@ -1,9 +1,9 @@
 //! `biped simulate`: the planned walk in physics, compared with the static prediction.
 
-use crate::plan_cmd::GaitArgs;
+use crate::cli::plan::GaitArgs;
 use anyhow::{Context, Result};
-use biped::expect;
 use biped::runner::outcome;
+use biped::scenario::expect;
 use biped::scenario::{PhysicsToml, Scenario};
 use biped_gait::Plan;
 use biped_sim::{SimReport, SimRun};
@@ -17,7 +17,7 @@ pub const EXIT_EXPECTATION: u8 = 4;
 pub const EXIT_NUMERICAL: u8 = 5;
 
 /// The built-in main scenario: `biped` without arguments simulates it.
-pub const THESIS_WALK_TOML: &str = include_str!("../scenarios/thesis-walk.toml");
+pub const THESIS_WALK_TOML: &str = include_str!("../../scenarios/thesis-walk.toml");
 
 /// Physics flags; each overrides the scenario's `[physics]`.
 #[derive(clap::Args, Debug, Clone, Default)]
@@ -97,8 +97,8 @@ pub struct ServoArgs {
 
 impl ServoArgs {
     /// The flags as a `[servo]` overlay.
-    pub fn overrides(&self) -> biped::servo_toml::ServoToml {
-        use biped::servo_toml::{ServoParamsToml, ServoToml};
+    pub fn overrides(&self) -> biped::scenario::servo::ServoToml {
+        use biped::scenario::servo::{ServoParamsToml, ServoToml};
         ServoToml {
             model: self.servo.map(|k| match k {
                 ServoKind::Dx117 => "dx117".to_string(),
@@ -156,7 +156,7 @@ pub fn scenario(gait: &GaitArgs, physics: &PhysicsArgs) -> Result<Scenario> {
     let (gait_over, phys_over, servo_over) = (gait.overrides(), physics.overrides(), physics.servo.overrides());
     let changed = gait_over != biped::scenario::GaitToml::default()
         || phys_over != PhysicsToml::default()
-        || servo_over != biped::servo_toml::ServoToml::default()
+        || servo_over != biped::scenario::servo::ServoToml::default()
         || physics.servo.servo_stream.is_some();
     let mut scenario = scenario_with(gait, &gait_over, &phys_over, &servo_over)?;
     if changed && scenario.expect != biped::scenario::ExpectToml::default() {
@@ -170,7 +170,7 @@ fn scenario_with(
     gait: &GaitArgs,
     gait_over: &biped::scenario::GaitToml,
     phys_over: &PhysicsToml,
-    servo_over: &biped::servo_toml::ServoToml,
+    servo_over: &biped::scenario::servo::ServoToml,
 ) -> Result<Scenario> {
     Ok(match &gait.scenario {
         Some(path) => {
@@ -250,7 +250,7 @@ pub struct SimOptions {
     /// Print report.json instead of the table.
     pub json: bool,
     /// The Rerun recording to write, if any.
-    pub record: crate::record_cmd::RecordArgs,
+    pub record: crate::cli::record::RecordArgs,
 }
 
 /// The longest walk `simulate` runs, s of simulated time: an hour, about four
@@ -357,7 +357,7 @@ fn print_summary(scenario: &Scenario, plan: &Plan, r: &SimReport, checks: &[expe
     }
     println!(
         "  gait: {}; physics: dt {} ms, {} solver iterations",
-        biped::plan_out::gait_line(plan),
+        biped::report::plan::gait_line(plan),
         r.dt_s * 1e3,
         r.solver_iterations
     );

@@ -3,14 +3,14 @@
 
 use anyhow::{Context, Result};
 use biped::crosscheck::{self, compare};
-use biped::expect;
 use biped::runner::outcome;
+use biped::scenario::expect;
 use biped_sim::SimRun;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use crate::sim_cmd::{EXIT_EXPECTATION, EXIT_NUMERICAL};
+use crate::cli::simulate::{EXIT_EXPECTATION, EXIT_NUMERICAL};
 
 /// The text after `biped crosscheck --help`.
 pub const AFTER_HELP: &str = "\
@@ -56,14 +56,14 @@ fn write_report(scenario: &biped::scenario::Scenario, plan: &biped_gait::Plan, r
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let checks = expect::check(&scenario.expect, &outcome(plan, Some(&run.report)));
     run.write_csv(dir.join("sim.csv"))?;
-    write_json(&dir.join("report.json"), &crate::sim_cmd::report_json(scenario, run, &checks))
+    write_json(&dir.join("report.json"), &crate::cli::simulate::report_json(scenario, run, &checks))
 }
 
 /// Runs `biped crosscheck`.
 pub fn crosscheck(cmd: &CrosscheckCmd) -> Result<ExitCode> {
-    let gait = crate::plan_cmd::GaitArgs { scenario: Some(cmd.scenario.clone()), ..Default::default() };
-    let scenario = crate::sim_cmd::scenario(&gait, &crate::sim_cmd::PhysicsArgs::default())?;
-    crate::sim_cmd::check_walk_duration(&scenario)?;
+    let gait = crate::cli::plan::GaitArgs { scenario: Some(cmd.scenario.clone()), ..Default::default() };
+    let scenario = crate::cli::simulate::scenario(&gait, &crate::cli::simulate::PhysicsArgs::default())?;
+    crate::cli::simulate::check_walk_duration(&scenario)?;
     let experiment = crosscheck::parse_experiment(&cmd.mujoco_set).map_err(|e| anyhow::anyhow!(e))?;
     // MuJoCo first: without it nothing else is worth computing.
     crosscheck::check_mujoco(&crosscheck::python())?;
@@ -100,7 +100,7 @@ pub fn crosscheck(cmd: &CrosscheckCmd) -> Result<ExitCode> {
         if !scenario.description.is_empty() {
             println!("  {}", scenario.description);
         }
-        println!("  gait: {}", biped::plan_out::gait_line(&plan));
+        println!("  gait: {}", biped::report::plan::gait_line(&plan));
         println!(
             "  MuJoCo {}: {} steps in {:.2} s wall ({:.2} s in mj_step)\n",
             timing.mujoco_version, timing.steps, timing.loop_wall_s, timing.mj_step_wall_s

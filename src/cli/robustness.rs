@@ -3,8 +3,8 @@
 
 use anyhow::{Context, Result, bail};
 use biped::robustness::{self, RobustnessSpec, files};
+use biped::sweep::run as sweep_run;
 use biped::sweep::{self, Shard};
-use biped::sweep_run;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -116,7 +116,7 @@ fn run(args: &RunArgs) -> Result<ExitCode> {
         Some(0) => bail!("--jobs 0: expected at least 1 thread"),
         Some(n) if n > 1024 => bail!("--jobs {n}: expected at most 1024 threads"),
         Some(n) => n,
-        None => crate::sweep_cmd::cores(),
+        None => crate::cli::sweep::cores(),
     };
     let shard = match &args.shard {
         Some(s) => Shard::parse(s)?,
@@ -138,7 +138,7 @@ fn run(args: &RunArgs) -> Result<ExitCode> {
             return Ok(ExitCode::from(crate::EXIT_INFEASIBLE));
         }
     };
-    crate::sim_cmd::check_walk_duration(&setup.scenario)?;
+    crate::cli::simulate::check_walk_duration(&setup.scenario)?;
     let u = &setup.scenario.uncertainty;
     eprintln!(
         "robustness: {samples} samples of {} (shard {}/{}), {} uncertain parameters in {} keys, seed {}, {jobs} threads, out {}",
@@ -153,8 +153,8 @@ fn run(args: &RunArgs) -> Result<ExitCode> {
     let lock = sweep::lock_folder(&args.out)?;
     let out = lock.folder();
     let done = robustness::prepare(out, &setup)?;
-    let writer = robustness::open_rows(out, &setup, crate::sweep_cmd::fsync_from_env()?)?;
-    let opts = sweep_run::RunOptions { jobs, fsync: true, stop: Some(crate::sweep_cmd::stop_on_ctrl_c()) };
+    let writer = robustness::open_rows(out, &setup, crate::cli::sweep::fsync_from_env()?)?;
+    let opts = sweep_run::RunOptions { jobs, fsync: true, stop: Some(crate::cli::sweep::stop_on_ctrl_c()) };
     let start = Instant::now();
     let stats = sweep_run::run_rows(samples, &done, shard, opts, writer, &out.join(files::ROWS), "samples", |i| {
         robustness::run_sample(&setup, i)

@@ -2,8 +2,8 @@
 
 use crate::EXIT_INFEASIBLE;
 use anyhow::{Context, Result, bail};
-use biped::plan_out;
-use biped::plots;
+use biped::report::plan as plan_out;
+use biped::report::plots;
 use biped::scenario::{GaitToml, Scenario};
 use biped_gait::{Interpolation, Plan};
 use biped_model::Robot;
@@ -101,7 +101,7 @@ pub struct PlanOptions<'a> {
     pub json: bool,
     pub plots: bool,
     /// The Rerun recording to write, if any.
-    pub record: &'a crate::record_cmd::RecordArgs,
+    pub record: &'a crate::cli::record::RecordArgs,
 }
 
 /// Runs the planner and writes its outputs; returns the plan for callers that go on.

@@ -1,14 +1,14 @@
 //! `biped sweep`: a parameter grid, every variant planned and simulated, classified
 //! by prediction (static check) against outcome (physics); and `biped sweep merge`.
 
-use crate::sim_cmd::THESIS_WALK_TOML;
+use crate::cli::simulate::THESIS_WALK_TOML;
 use anyhow::{Context, Result, bail};
 use biped::runner::robot_for;
 use biped::scenario::{Scenario, ScenarioToml};
 use biped::sweep::{
     self, Class, Grid, SampleCounts, Shard, SimFields, SweepFile, SweepSpec, VariantError, VariantResult,
 };
-use biped::{sweep_plots, sweep_run};
+use biped::sweep::{plots as sweep_plots, run as sweep_run};
 use biped_gait::ViolationKind;
 use biped_model::Robot;
 use std::path::{Path, PathBuf};
@@ -151,7 +151,7 @@ pub fn sweep(cmd: &SweepCmd) -> Result<ExitCode> {
         Some(SweepAction::Merge { dirs, out, plots }) => {
             // Shards of a robustness run merge here too (the same files as `biped robustness merge`).
             if dirs.iter().any(|d| d.join(biped::robustness::files::SPEC).exists()) {
-                return crate::robustness_cmd::merge(dirs, out, plots.no_plots);
+                return crate::cli::robustness::merge(dirs, out, plots.no_plots);
             }
             // No shard may still be writing, and no other merge into the same folder.
             for d in dirs {
@@ -248,7 +248,7 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
         let origin = format!("--grid variant {i} ({})", values.join(", "));
         let mut variant = Scenario::resolve(grid.apply(&toml, i), &origin, dir.as_deref())?;
         // A walk that would be simulated for ever is bad input too (as in `simulate`).
-        crate::sim_cmd::check_walk_duration(&variant)?;
+        crate::cli::simulate::check_walk_duration(&variant)?;
         if let Some(s) = &samples {
             with_uncertainty(&mut variant, s, uncertainty.as_ref())?;
             if variant.uncertainty.is_empty() {
@@ -449,7 +449,7 @@ fn simulate_mujoco(
     Ok(sim_fields(&run?.0.report))
 }
 
-type UncertaintyTable = std::collections::BTreeMap<String, biped::uncertainty_toml::DistToml>;
+type UncertaintyTable = std::collections::BTreeMap<String, biped::scenario::uncertainty::DistToml>;
 
 /// The `--uncertainty` file's table, if one is given.
 fn uncertainty_table(samples: Option<&sweep::SweepSamples>) -> Result<Option<UncertaintyTable>> {
@@ -562,7 +562,7 @@ fn report(spec: &SweepSpec, rows: &[Vec<String>], out: &Path, plots: &PlotArgs) 
         if spec.samples.is_some() {
             for (x, y) in &maps {
                 let name = format!("pfall_map_{x}_{y}.png");
-                biped::sweep_pfall::pfall_map(spec, rows, x, y, &out.join(&name))?;
+                biped::sweep::pfall::pfall_map(spec, rows, x, y, &out.join(&name))?;
                 written.push(name);
             }
         }

@@ -4,8 +4,8 @@
 //! flashing them.
 
 use anyhow::Result;
-use biped::plots::{pe, register_font};
-use biped::servo_toml::{ServoParamsToml, ServoToml};
+use biped::report::plots::{pe, register_font};
+use biped::scenario::servo::{ServoParamsToml, ServoToml};
 use biped_sim::servo::{Dx117, POSITION_UNIT_RAD};
 use plotters::prelude::*;
 use serde_json::json;

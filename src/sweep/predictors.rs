@@ -216,7 +216,7 @@ pub fn summary(spec: &SweepSpec, rows: &[Vec<String>]) -> Value {
     }
     json!({
         "note": "per predictor, the plan's verdict against the simulated outcome over the simulated variants; \
-                 false_safe_rate = falls predicted stable / falls (src/sweep_predictors.rs)",
+                 false_safe_rate = falls predicted stable / falls (src/sweep/predictors.rs)",
         "confusion": PREDICTORS.iter().zip(&m).map(|(n, c)| (n.to_string(), c.to_json())).collect::<serde_json::Map<_, _>>(),
         "variants": per_variant,
         "errors": errors,
