@@ -192,6 +192,15 @@ fn a_stored_run_is_rejudged_without_stepping() {
     let strict = report(&again);
     let t = |r: &Value| r["tip_time_s"].as_f64().unwrap() + r["scuff_time_s"].as_f64().unwrap();
     assert!(t(&strict) > t(&first), "debounce 0: {} s of mismatch vs {} s", t(&strict), t(&first));
+    // A fall tilt above the stored run's 45 deg needs a new run: refused with --rejudge,
+    // and a fresh run with it steps until 60 deg.
+    let o = run(args(&["--fall-tilt-deg", "60"]));
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("a looser fall criterion needs a new run"), "{}", text(&o));
+    let fresh = dir("fresh-60");
+    let o =
+        biped(&[&["simulate"], &short()[..], &["--fall-tilt-deg", "60", "--out", fresh.to_str().unwrap()]].concat());
+    assert!(o.status.success(), "{}", text(&o));
     // Another gait than the stored run's: refused, exit 2, naming the file.
     let o = run(args(&["--interp", "bspline"]));
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));

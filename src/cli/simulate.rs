@@ -203,8 +203,9 @@ pub struct JudgeArgs {
     /// of the same scenario and flags) instead of stepping the physics again.
     #[arg(long, value_name = "DIR")]
     pub rejudge: Option<PathBuf>,
-    /// Torso tilt counted as a fall, deg [default: the scenario's `fall_tilt_deg`, else 45].
-    /// With --rejudge at most the tilt the run was stepped with (the stepping stops there).
+    /// Torso tilt counted as a fall, deg [default: the scenario's `fall_tilt_deg`, else 45]:
+    /// a fresh run is stepped until it; with --rejudge at most the tilt the run was
+    /// stepped with (the stepping stopped there).
     #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
     pub fall_tilt_deg: Option<f64>,
     /// A foot is in contact above this ground force, N [default: 0.3].
@@ -280,8 +281,13 @@ pub fn check_walk_duration(scenario: &Scenario) -> Result<()> {
 
 /// `biped simulate`.
 pub fn simulate(gait: &GaitArgs, physics: &PhysicsArgs, opts: &SimOptions) -> Result<ExitCode> {
-    let scenario = scenario(gait, physics)?;
+    let mut scenario = scenario(gait, physics)?;
     check_walk_duration(&scenario)?;
+    if opts.judge.rejudge.is_none() {
+        // A fresh run is stepped until the fall criterion it is judged by.
+        let criteria = opts.judge.apply(biped::runner::sim_config(&scenario.physics).criteria())?;
+        scenario.physics.fall_tilt_rad = Some(criteria.fall_tilt_rad);
+    }
     // The output folders exist before the run, so a folder that cannot be made
     // fails in a moment, not after the whole walk.
     std::fs::create_dir_all(&opts.out).with_context(|| format!("cannot create {}", opts.out.display()))?;

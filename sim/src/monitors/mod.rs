@@ -189,6 +189,14 @@ pub fn judge(robot: &Robot, plan: &Plan, trace: &Trace, criteria: &Criteria) -> 
     if plan.samples.len() < 2 || trace.steps.is_empty() {
         return Err(bad("a run needs a plan of 2 samples or more and at least its start state".into()));
     }
+    let protocol_steps = (meta.settle_steps + meta.walk_steps + meta.hold_steps) as usize;
+    if trace.steps.len() > protocol_steps + 1 {
+        return Err(bad(format!(
+            "{} states for a protocol of {protocol_steps} steps (settle + walk + hold): expected at most {}",
+            trace.steps.len(),
+            protocol_steps + 1
+        )));
+    }
     let dt = meta.dt_s;
     let t0 = plan.samples[0].t_s;
     let t_end = plan.samples[plan.samples.len() - 1].t_s;
@@ -257,7 +265,6 @@ pub fn judge(robot: &Robot, plan: &Plan, trace: &Trace, criteria: &Criteria) -> 
     let mut walk_start: Option<Isometry3<f64>> = None;
     let mut walk_end: Option<Isometry3<f64>> = None;
     let mut fall: Option<(f64, String)> = None;
-    let failure = meta.failure.clone();
     let mut last_feet = feet_of(&trace.steps[0]);
     let mut last_com_vel = Vector3::zeros();
     let last = trace.steps.len() - 1;
@@ -386,6 +393,8 @@ pub fn judge(robot: &Robot, plan: &Plan, trace: &Trace, criteria: &Criteria) -> 
             }
         }
     }
+    // A blow-up after the fall these criteria find is not part of the judged run.
+    let failure = meta.failure.clone().filter(|_| fall.is_none());
     let total_steps = settle_steps + walk_steps + hold_steps;
     if fall.is_none() && failure.is_none() && n < total_steps {
         return Err(bad(format!(
@@ -670,6 +679,39 @@ mod tests {
         assert_relative_eq!(r.fall_time_s.unwrap(), 1.0, epsilon = 1e-9);
         assert!(r.fall_cause.unwrap().starts_with("torso tilt 30.0 deg"));
         assert!(fall_cause(0.1, None, &Criteria::default()).is_none());
+    }
+
+    #[test]
+    fn a_fall_that_stricter_criteria_find_before_a_blow_up_is_a_fall() {
+        let (robot, plan) = thesis();
+        let lean = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 30f64.to_radians());
+        let mut trace = standing(&plan, |_, t, s| {
+            if t >= 1.0 - 1e-9 {
+                s.torso = Isometry3::from_parts(Translation3::new(0.0, 0.0, 0.25), lean);
+            }
+        });
+        // The physics blew up in the step after t = 2 s: the stored run ends there.
+        let last = ((2.0 - trace.meta.t_begin_s) / DT).round() as usize;
+        trace.steps.truncate(last + 1);
+        trace.meta.failure = Some((trace.time_of(last + 1), "torso: velocity went non-finite".into()));
+        let r = judge(&robot, &plan, &trace, &Criteria::default()).unwrap().report;
+        assert!(r.numerical_failure && !r.fell);
+        assert_eq!(r.steps as usize, last + 1);
+        let strict = Criteria { fall_tilt_rad: 20f64.to_radians(), ..Criteria::default() };
+        let r = judge(&robot, &plan, &trace, &strict).unwrap().report;
+        assert!(r.fell && !r.numerical_failure, "{:?}", r.numerical_failure_message);
+        assert_relative_eq!(r.fall_time_s.unwrap(), 1.0, epsilon = 1e-9);
+        assert_eq!(r.steps as usize, ((1.0 - trace.meta.t_begin_s) / DT).round() as usize);
+    }
+
+    #[test]
+    fn a_run_longer_than_its_protocol_is_refused() {
+        let (robot, plan) = thesis();
+        let mut trace = standing(&plan, |_, _, _| {});
+        let extra = trace.steps[0].clone();
+        trace.steps.push(extra);
+        let err = judge(&robot, &plan, &trace, &Criteria::default()).unwrap_err().to_string();
+        assert!(err.contains("expected at most"), "{err}");
     }
 
     #[test]
