@@ -139,17 +139,41 @@ pub fn step_physics(
     physics: &PhysicsSpec,
     replay: Option<&ServoStream>,
 ) -> Result<(biped_sim::Trace, SimConfig)> {
-    let stream = servo_stream(plan, physics, replay)?;
-    let cfg = sim_config(physics);
-    let (physical, cfg) = match &physics.perturbation {
-        None => (None, cfg),
-        Some(p) => {
-            let (physical, cfg) = p.apply(robot, cfg)?;
-            (Some(physical), cfg)
-        }
-    };
+    let (physical, cfg, stream) = physics_setup(robot, plan, physics, replay)?;
     let trace = biped_sim::step::step_rapier(physical.as_ref().unwrap_or(robot), plan, &cfg, stream.as_ref())?;
     Ok((trace, cfg))
+}
+
+/// What [`step_physics`] steps: the physical robot (`None` = the planned one),
+/// the configuration and the servo command stream.
+pub fn physics_setup(
+    robot: &Robot,
+    plan: &Plan,
+    physics: &PhysicsSpec,
+    replay: Option<&ServoStream>,
+) -> Result<(Option<Robot>, SimConfig, Option<ServoStream>)> {
+    let stream = servo_stream(plan, physics, replay)?;
+    let cfg = sim_config(physics);
+    Ok(match &physics.perturbation {
+        None => (None, cfg, stream),
+        Some(p) => {
+            let (physical, cfg) = p.apply(robot, cfg)?;
+            (Some(physical), cfg, stream)
+        }
+    })
+}
+
+/// The fingerprint [`step_physics`] would record for this setup
+/// ([`biped_sim::trace::setup_fingerprint`]): a stored run is re-judged only
+/// against the scenario and flags it was stepped with.
+pub fn setup_fingerprint(
+    robot: &Robot,
+    plan: &Plan,
+    physics: &PhysicsSpec,
+    replay: Option<&ServoStream>,
+) -> Result<String> {
+    let (physical, cfg, stream) = physics_setup(robot, plan, physics, replay)?;
+    Ok(biped_sim::trace::setup_fingerprint(physical.as_ref().unwrap_or(robot), &cfg, stream.as_ref()))
 }
 
 /// Simulates `plan` with a scenario's physics and servos (commanded by

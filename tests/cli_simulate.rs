@@ -205,6 +205,11 @@ fn a_stored_run_is_rejudged_without_stepping() {
     let o = run(args(&["--interp", "bspline"]));
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     assert!(String::from_utf8_lossy(&o.stderr).contains("trace.csv"), "{}", text(&o));
+    // The same gait on other physics (friction): refused too, naming the file.
+    let o = run(args(&["--friction", "0.5"]));
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("trace.csv") && err.contains("another robot, physics or servo setup"), "{}", text(&o));
     // No stored run: exit 2, naming the file.
     let o = biped(&[&["simulate"], &short()[..], &["--rejudge", again.join("nowhere").to_str().unwrap()]].concat());
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));

@@ -13,7 +13,7 @@ use crate::config::SimConfig;
 use crate::robot::{Base, BuildOptions, SimRobot, build_robot, lowest_sole_corner_in_ukks};
 use crate::servo::ServoModel;
 use crate::servo::stream::ServoStream;
-use crate::trace::{FootMeasure, Trace, TraceMeta, TraceStep, plan_fingerprint};
+use crate::trace::{FootMeasure, Trace, TraceMeta, TraceStep, plan_fingerprint, setup_fingerprint};
 use crate::trajectory::JointTrajectory;
 use crate::{PhysicsWorld, SimError, center_of_pressure, total_force_in_world};
 
@@ -141,6 +141,7 @@ pub fn step_rapier(
         (ServoModel::Dx117 { .. }, Some(s)) => Some(s.clone()),
         (ServoModel::Dx117 { command_period_s, .. }, None) => Some(ServoStream::from_plan(plan, *command_period_s)?),
     };
+    let setup = setup_fingerprint(robot, cfg, stream.as_ref());
     let mut actuators = Actuators::new(&cfg.servo, motors, trajectory.clone(), stream)?;
     let meter = Meter { robot, sim: &sim };
     let joint_names: Vec<String> =
@@ -214,6 +215,7 @@ pub fn step_rapier(
             solver_iterations: cfg.solver_iterations,
             wall_time_s,
             plan_fingerprint: plan_fingerprint(plan),
+            setup_fingerprint: setup,
         },
         steps,
     })

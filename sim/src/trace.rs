@@ -114,6 +114,12 @@ pub struct TraceMeta {
     /// A fingerprint of the plan the run executed ([`plan_fingerprint`]): a
     /// stored run is judged only against the same plan.
     pub plan_fingerprint: String,
+    /// A fingerprint of what was stepped ([`setup_fingerprint`]: the physical
+    /// robot, the configuration but its criteria, the command stream); empty
+    /// when the engine did not record one. `biped simulate --rejudge` refuses a
+    /// run whose setup differs from the scenario and flags given.
+    #[serde(default)]
+    pub setup_fingerprint: String,
 }
 
 /// A stored run: its metadata and the state after every step.
@@ -132,16 +138,34 @@ impl Trace {
     }
 }
 
+/// FNV-1a over bytes.
+fn fnv1a(bytes: impl IntoIterator<Item = u8>) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+/// A fingerprint of what a run steps: FNV-1a over the exact (`Debug`, which
+/// prints floats round-trip) description of the physical robot, the
+/// configuration with its judging criteria zeroed (they may change on a
+/// re-judge; the stop tilt is checked on its own), and the servo command stream.
+pub fn setup_fingerprint(
+    robot: &biped_model::Robot,
+    cfg: &crate::SimConfig,
+    stream: Option<&crate::ServoStream>,
+) -> String {
+    let cfg = crate::SimConfig { fall_tilt_rad: 0.0, contact_threshold_n: 0.0, support_debounce_s: 0.0, ..cfg.clone() };
+    format!("{:016x}", fnv1a(format!("{robot:?}|{cfg:?}|{stream:?}").into_bytes()))
+}
+
 /// A fingerprint of a plan: FNV-1a over its sample times and joint angles (bit
 /// patterns), hex. Not cryptographic; it catches judging a run against another gait.
 pub fn plan_fingerprint(plan: &biped_gait::Plan) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    let mut eat = |x: f64| {
-        for b in x.to_bits().to_le_bytes() {
-            h ^= u64::from(b);
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    };
+    let mut bytes = Vec::new();
+    let mut eat = |x: f64| bytes.extend(x.to_bits().to_le_bytes());
     for s in &plan.samples {
         eat(s.t_s);
         for leg in &s.legs {
@@ -150,7 +174,7 @@ pub fn plan_fingerprint(plan: &biped_gait::Plan) -> String {
             }
         }
     }
-    format!("{h:016x}")
+    format!("{:016x}", fnv1a(bytes))
 }
 
 const FOOT: [&str; 2] = ["l", "r"];

@@ -301,6 +301,16 @@ pub fn simulate(gait: &GaitArgs, physics: &PhysicsArgs, opts: &SimOptions) -> Re
             let file =
                 std::fs::File::open(&path).with_context(|| format!("cannot read the stored run {}", path.display()))?;
             let trace = biped_sim::trace::read_trace(std::io::BufReader::new(file), &path.display().to_string())?;
+            let expected = biped::runner::setup_fingerprint(&robot, &plan, &scenario.physics, replay.as_ref())?;
+            if trace.meta.setup_fingerprint != expected {
+                anyhow::bail!(
+                    "{}: the stored run was stepped with another robot, physics or servo setup (fingerprint {}) \
+                     than `{}` with these flags gives ({expected}): re-judge it with the scenario and flags it was made with",
+                    path.display(),
+                    if trace.meta.setup_fingerprint.is_empty() { "none" } else { &trace.meta.setup_fingerprint },
+                    scenario.source
+                );
+            }
             (trace, biped::runner::sim_config(&scenario.physics))
         }
         None => {

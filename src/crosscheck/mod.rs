@@ -381,6 +381,8 @@ pub fn prepare(
         solver_iterations: 1,
         wall_time_s: 0.0,
         plan_fingerprint: plan_fingerprint(plan),
+        // A MuJoCo run is judged once, by crosscheck, never re-judged from a file.
+        setup_fingerprint: String::new(),
     };
     let input = MujocoInput {
         format: 1,

@@ -606,6 +606,7 @@ mod tests {
                 solver_iterations: 1,
                 wall_time_s: 1.0,
                 plan_fingerprint: plan_fingerprint(plan),
+                setup_fingerprint: String::new(),
             },
             steps,
         }
