@@ -30,10 +30,10 @@ pub fn sim_config(p: &PhysicsSpec) -> SimConfig {
         c.solver_iterations = n;
     }
     if let Some(s) = p.settle_s {
-        c.settle_s = s;
+        c.protocol.settle_s = s;
     }
     if let Some(s) = p.hold_s {
-        c.hold_s = s;
+        c.protocol.hold_s = s;
     }
     c.servo = p.servo.model.clone();
     if let biped_sim::ServoModel::Ideal(gains) = &mut c.servo {
@@ -45,7 +45,7 @@ pub fn sim_config(p: &PhysicsSpec) -> SimConfig {
         }
     }
     if let Some(t) = p.fall_tilt_rad {
-        c.fall_tilt_rad = t;
+        c.criteria.fall_tilt_rad = t;
     }
     c.torso_mass_scale = p.torso_mass_scale;
     c.ground_regions = p
@@ -53,7 +53,7 @@ pub fn sim_config(p: &PhysicsSpec) -> SimConfig {
         .iter()
         .map(|&(x_min_m, x_max_m, friction)| GroundRegion { x_min_m, x_max_m, friction })
         .collect();
-    c.disturbances = p
+    c.protocol.disturbances = p
         .disturbances
         .iter()
         .map(|d| match *d {

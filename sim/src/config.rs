@@ -81,24 +81,50 @@ impl Disturbance {
     }
 }
 
-/// Everything a simulated walk is run with.
+/// The experiment done with the robot: how long it stands before and after the
+/// walk, where it starts, and the pushes (as MuJoCo keeps the task apart from
+/// the model). Walk-time seconds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Protocol {
+    /// How long the first configuration is held on the ground before the walk (s).
+    pub settle_s: f64,
+    /// How long the last configuration is held after the walk (s).
+    pub hold_s: f64,
+    /// Height of the lowest sole corner above the ground at the start (m).
+    pub start_clearance_m: f64,
+    /// Pushes on the torso.
+    pub disturbances: Vec<Disturbance>,
+}
+
+impl Default for Protocol {
+    fn default() -> Self {
+        Self { settle_s: 1.0, hold_s: 0.5, start_clearance_m: 1e-4, disturbances: Vec::new() }
+    }
+}
+
+/// Everything a simulated walk is run with, in four parts: the physical setup
+/// (ground, friction, servos, joint limits, base, the physical robot's
+/// deviations: torso mass, floor tilt, start-pose error) and the solver
+/// options as fields of their own, the experiment ([`Protocol`]) and the
+/// verdicts' thresholds ([`crate::Criteria`]: they change on a re-judge
+/// without stepping again).
 ///
 /// Defaults ([`SimConfig::default`]) and why:
 ///
 /// | field | default | why |
 /// |---|---|---|
-/// | `dt_s` | 1 ms | 20 physics steps per 20 ms plan sample; converged (halving it changes the walk by < 10 %, a test) |
+/// | `dt_s` | 1 ms | 20 physics steps per 20 ms plan sample; converged (halving it changes the walk by about 1 %, a test) |
 /// | `solver_iterations` | 1 | each is a substep of `dt_s`; see the crate docs' speed notes |
 /// | `pgs_iterations` | 4 | converged: 20 change the walk by < 0.5 mm |
 /// | `length_unit_m` | 0.1 m | the size of a foot: 0.5 mm allowed error, 2 mm contact prediction |
 /// | `friction` | 0.8 | rubber-like sole on a hard floor |
 /// | `servo` | twelve DX-117s at their defaults ([`crate::servo`]) | the robot's actual actuator, commanded as the robot is |
-/// | `settle_s` | 1 s | the contact springs and the servos come to rest in ~0.3 s |
-/// | `hold_s` | 0.5 s | after the last sample, holding the last pose: does it stay up? |
-/// | `start_clearance_m` | 0.1 mm | soles just above the ground at the start |
-/// | `fall_tilt_rad` | 45 deg | far beyond any recoverable lean of this robot |
-/// | `contact_threshold_n` | 0.3 N | 1 % of the robot's weight (29.6 N) |
-/// | `support_debounce_s` | 50 ms | 2.5 plan samples: shorter mismatches are touch-down/lift-off timing |
+/// | `protocol.settle_s` | 1 s | the contact springs and the servos come to rest in ~0.3 s |
+/// | `protocol.hold_s` | 0.5 s | after the last sample, holding the last pose: does it stay up? |
+/// | `protocol.start_clearance_m` | 0.1 mm | soles just above the ground at the start |
+/// | `criteria.fall_tilt_rad` | 45 deg | far beyond any recoverable lean of this robot |
+/// | `criteria.contact_threshold_n` | 0.3 N | 1 % of the robot's weight (29.6 N) |
+/// | `criteria.support_debounce_s` | 50 ms | 2.5 plan samples: shorter mismatches are touch-down/lift-off timing |
 #[derive(Clone, Debug, PartialEq)]
 pub struct SimConfig {
     /// Physics time step (s).
@@ -128,24 +154,13 @@ pub struct SimConfig {
     pub joint_limits: bool,
     /// Free-floating torso (a walk) or fixed in the air (servo tracking only; no ground).
     pub base: Base,
-    /// How long the first configuration is held on the ground before the walk (s).
-    pub settle_s: f64,
-    /// How long the last configuration is held after the walk (s).
-    pub hold_s: f64,
-    /// Height of the lowest sole corner above the ground at the start (m).
-    pub start_clearance_m: f64,
-    /// Torso tilt (angle of its z axis from the vertical) that counts as a fall (rad).
-    pub fall_tilt_rad: f64,
-    /// A foot is in contact when its ground contacts carry more than this (N).
-    pub contact_threshold_n: f64,
-    /// A support mismatch (planned vs actual contact of a foot) counts only when
-    /// it lasts longer than this (s).
-    pub support_debounce_s: f64,
+    /// The experiment: settle, hold, start clearance, pushes.
+    pub protocol: Protocol,
+    /// What the monitors judge the run by (the fall tilt is also where the stepping stops).
+    pub criteria: crate::monitors::Criteria,
     /// Scale of the simulated torso's mass and inertia: a mass error of the
     /// physical robot against the planned one (the plan keeps the nominal robot).
     pub torso_mass_scale: f64,
-    /// Pushes on the torso.
-    pub disturbances: Vec<Disturbance>,
     /// Floor tilt (rad): the floor's angle from the horizontal, modelled as
     /// gravity tilted against the flat ground ([`crate::world::gravity_for_floor_tilt`]).
     pub floor_tilt_rad: f64,
@@ -175,14 +190,14 @@ impl Default for SimConfig {
             servo: crate::servo::ServoModel::default(),
             joint_limits: true,
             base: Base::Floating,
-            settle_s: 1.0,
-            hold_s: 0.5,
-            start_clearance_m: 1e-4,
-            fall_tilt_rad: 45f64.to_radians(),
-            contact_threshold_n: 0.3,
-            support_debounce_s: 0.05,
+            protocol: Protocol::default(),
+            criteria: crate::monitors::Criteria {
+                fall_tilt_rad: 45f64.to_radians(),
+                contact_threshold_n: 0.3,
+                support_debounce_s: 0.05,
+                balance: crate::balance::BalanceConfig::default(),
+            },
             torso_mass_scale: 1.0,
-            disturbances: Vec::new(),
             floor_tilt_rad: 0.0,
             floor_tilt_direction_rad: 0.0,
             start_pose_error_rad: [0.0; 12],
@@ -262,22 +277,23 @@ impl SimConfig {
         for e in self.start_pose_error_rad {
             check(e.is_finite() && e.abs() <= 0.5, "start_pose_error_rad", e, "|error| <= 0.5 rad per joint")?;
         }
-        finite_non_negative("settle_s", self.settle_s)?;
-        finite_non_negative("hold_s", self.hold_s)?;
+        let p = &self.protocol;
+        finite_non_negative("settle_s", p.settle_s)?;
+        finite_non_negative("hold_s", p.hold_s)?;
         check(
-            self.start_clearance_m.is_finite() && (0.0..=0.05).contains(&self.start_clearance_m),
+            p.start_clearance_m.is_finite() && (0.0..=0.05).contains(&p.start_clearance_m),
             "start_clearance_m",
-            self.start_clearance_m,
+            p.start_clearance_m,
             "0..=50 mm",
         )?;
-        self.criteria().validate()?;
+        self.criteria.validate()?;
         check(
             self.torso_mass_scale.is_finite() && self.torso_mass_scale > 0.0,
             "torso_mass_scale",
             self.torso_mass_scale,
             "a finite scale > 0",
         )?;
-        for d in &self.disturbances {
+        for d in &self.protocol.disturbances {
             match d {
                 Disturbance::Impulse { t_s, impulse_n_s } => {
                     check(t_s.is_finite(), "disturbances.t_s", *t_s, "a finite time")?;
@@ -328,12 +344,7 @@ impl SimConfig {
 
     /// The thresholds the monitors judge a run by ([`crate::monitors`]).
     pub fn criteria(&self) -> crate::monitors::Criteria {
-        crate::monitors::Criteria {
-            fall_tilt_rad: self.fall_tilt_rad,
-            contact_threshold_n: self.contact_threshold_n,
-            support_debounce_s: self.support_debounce_s,
-            balance: crate::balance::BalanceConfig::default(),
-        }
+        self.criteria
     }
 
     /// The idealised servo's gains: those of [`crate::servo::ServoModel::Ideal`],
@@ -380,7 +391,10 @@ mod tests {
         };
         assert!(matches!(cfg.validate(), Err(SimError::InvalidConfig { field: "gains.kp_nm_per_rad", .. })));
         let cfg = SimConfig {
-            disturbances: vec![Disturbance::Force { t_s: 1.0, duration_s: 0.0, force_n: Vector3::x() }],
+            protocol: Protocol {
+                disturbances: vec![Disturbance::Force { t_s: 1.0, duration_s: 0.0, force_n: Vector3::x() }],
+                ..Protocol::default()
+            },
             ..SimConfig::default()
         };
         assert!(matches!(cfg.validate(), Err(SimError::InvalidConfig { field: "disturbances.duration_s", .. })));

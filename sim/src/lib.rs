@@ -9,14 +9,15 @@
 //! ```
 //! use biped_gait::{GaitParams, PlanConfig, plan};
 //! use biped_model::Robot;
-//! use biped_sim::{SimConfig, simulate};
+//! use biped_sim::{Protocol, SimConfig, simulate};
 //!
 //! let robot = Robot::thesis();
 //! // One short step, to keep the example quick; the thesis walk is PlanConfig::thesis().
 //! let cfg = PlanConfig { params: GaitParams { steps: 1, ..GaitParams::thesis() }, ..PlanConfig::thesis() };
 //! let plan = plan(&robot, &cfg)?;
 //! // The idealised servo: the DX-117 default (`SimConfig::default()`) falls on the thesis gait.
-//! let run = simulate(&robot, &plan, &SimConfig { settle_s: 0.3, hold_s: 0.1, ..SimConfig::ideal() })?;
+//! let short = Protocol { settle_s: 0.3, hold_s: 0.1, ..Protocol::default() };
+//! let run = simulate(&robot, &plan, &SimConfig { protocol: short, ..SimConfig::ideal() })?;
 //! let report = &run.report; // serde::Serialize
 //! assert!(!report.numerical_failure && !report.fell);
 //! # assert!((report.distance_mm - report.predicted_distance_mm).abs() < 10.0);
@@ -312,7 +313,7 @@ pub mod trajectory;
 pub mod world;
 
 pub use actuation::{JointServoReport, ServoHinge, ServoReadout};
-pub use config::{DEFAULT_KD_NM_S_PER_RAD, DEFAULT_KP_NM_PER_RAD, Disturbance, MotorGains, SimConfig};
+pub use config::{DEFAULT_KD_NM_S_PER_RAD, DEFAULT_KP_NM_PER_RAD, Disturbance, MotorGains, Protocol, SimConfig};
 pub use contact::{ContactPoint, center_of_pressure, total_force_in_world};
 pub use error::SimError;
 pub use joint::{BACKLASH_BODY_MASS_KG, DX117_STALL_TORQUE_NM, JointDynamics, PdMotor, RevoluteSpec};

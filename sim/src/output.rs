@@ -213,7 +213,7 @@ impl SimRun {
 
 #[cfg(test)]
 mod tests {
-    use crate::{SimConfig, simulate};
+    use crate::{Protocol, SimConfig, simulate};
     use biped_gait::{GaitParams, PlanConfig, plan};
     use biped_model::Robot;
     use std::collections::HashSet;
@@ -223,7 +223,15 @@ mod tests {
         let robot = Robot::thesis();
         let cfg = PlanConfig { params: GaitParams { steps: 1, ..GaitParams::thesis() }, ..PlanConfig::thesis() };
         let p = plan(&robot, &cfg).unwrap();
-        let run = simulate(&robot, &p, &SimConfig { settle_s: 0.1, hold_s: 0.04, ..SimConfig::ideal() }).unwrap();
+        let run = simulate(
+            &robot,
+            &p,
+            &SimConfig {
+                protocol: Protocol { settle_s: 0.1, hold_s: 0.04, ..Protocol::default() },
+                ..SimConfig::ideal()
+            },
+        )
+        .unwrap();
         let header = run.csv_header();
         assert_eq!(header.len(), header.iter().collect::<HashSet<_>>().len(), "duplicate column names");
         for name in &header {

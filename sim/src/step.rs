@@ -112,7 +112,7 @@ pub fn step_rapier(
     ];
     let height = -lowest_sole_corner_in_ukks(robot, &q_start)
         + match cfg.base {
-            Base::Floating => cfg.start_clearance_m,
+            Base::Floating => cfg.protocol.start_clearance_m,
             Base::FixedInAir { lift_m } => lift_m,
         };
     let world_from_torso =
@@ -148,9 +148,9 @@ pub fn step_rapier(
         Side::BOTH.iter().flat_map(|&s| robot.leg(s).joints.iter().map(|j| j.name.clone())).collect();
 
     // The step grid: n = 0 is the start of the settle; walk time t(n) = t_begin + n dt.
-    let settle_steps = (cfg.settle_s / dt).round() as u64;
+    let settle_steps = (cfg.protocol.settle_s / dt).round() as u64;
     let walk_steps = ((t_end - t0) / dt).round() as u64;
-    let hold_steps = (cfg.hold_s / dt).round() as u64;
+    let hold_steps = (cfg.protocol.hold_s / dt).round() as u64;
     let total_steps = settle_steps + walk_steps + hold_steps;
     let t_begin = t0 - settle_steps as f64 * dt;
     let time_of = |n: u64| t_begin + n as f64 * dt;
@@ -176,7 +176,7 @@ pub fn step_rapier(
         // Servo targets for the end of this step, disturbances during it.
         actuators.before_step(&mut world, &sim, t, dt)?;
         if !fixed {
-            let force: Vector3<f64> = cfg.disturbances.iter().map(|d| d.force_during(t, dt)).sum();
+            let force: Vector3<f64> = cfg.protocol.disturbances.iter().map(|d| d.force_during(t, dt)).sum();
             world.set_body_force(sim.torso, &force)?;
         }
         let stepped = world.step();
@@ -190,7 +190,7 @@ pub fn step_rapier(
         actuators.after_step(&world, &sim, &step.q_rad, &step.qd_rad_per_s, in_walk)?;
         fill(&mut step, &actuators);
         let tilt = (step.torso.rotation * Vector3::z()).angle(&Vector3::z());
-        let stop = !fixed && (tilt > cfg.fall_tilt_rad || step.touching.is_some());
+        let stop = !fixed && (tilt > cfg.criteria.fall_tilt_rad || step.touching.is_some());
         steps.push(step);
         if stop {
             break;
@@ -207,7 +207,7 @@ pub fn step_rapier(
             hold_steps,
             fixed_torso: fixed,
             mass_kg: sim.total_mass_kg,
-            stop_tilt_rad: cfg.fall_tilt_rad,
+            stop_tilt_rad: cfg.criteria.fall_tilt_rad,
             failure,
             servo_joints: actuators.report(&joint_names),
             joint_names,

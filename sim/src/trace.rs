@@ -157,7 +157,7 @@ pub fn setup_fingerprint(
     cfg: &crate::SimConfig,
     stream: Option<&crate::ServoStream>,
 ) -> String {
-    let cfg = crate::SimConfig { fall_tilt_rad: 0.0, contact_threshold_n: 0.0, support_debounce_s: 0.0, ..cfg.clone() };
+    let cfg = crate::SimConfig { criteria: crate::Criteria::default(), ..cfg.clone() };
     format!("{:016x}", fnv1a(format!("{robot:?}|{cfg:?}|{stream:?}").into_bytes()))
 }
 

@@ -41,7 +41,10 @@ fn a_sideways_push_in_single_support_topples_the_robot() {
     // COG is ~27 mm inside the left sole's outer edge and 0.33 m/s of extra
     // sideways speed carries it over. A fall, with its time and cause.
     let cfg = SimConfig {
-        disturbances: vec![Disturbance::Impulse { t_s: 1.0, impulse_n_s: Vector3::new(0.0, 1.0, 0.0) }],
+        protocol: biped_sim::Protocol {
+            disturbances: vec![Disturbance::Impulse { t_s: 1.0, impulse_n_s: Vector3::new(0.0, 1.0, 0.0) }],
+            ..Default::default()
+        },
         ..SimConfig::ideal()
     };
     let r = report(&cfg);

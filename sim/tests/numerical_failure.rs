@@ -37,7 +37,10 @@ fn an_absurd_kick_is_an_absurd_velocity_not_a_fall() {
     // 20 m/s. The robot would also tilt past 45 deg in that step; the
     // blow-up check comes first.
     let cfg = SimConfig {
-        disturbances: vec![Disturbance::Impulse { t_s: 1.0, impulse_n_s: Vector3::new(0.0, 1000.0, 0.0) }],
+        protocol: biped_sim::Protocol {
+            disturbances: vec![Disturbance::Impulse { t_s: 1.0, impulse_n_s: Vector3::new(0.0, 1000.0, 0.0) }],
+            ..Default::default()
+        },
         ..SimConfig::ideal()
     };
     let r = thesis_run(&cfg);

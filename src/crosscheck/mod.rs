@@ -269,11 +269,11 @@ pub fn prepare(
     let e = &cfg.start_pose_error_rad;
     let q_start: [f64; 12] = std::array::from_fn(|i| q0[i] + e[i]);
     let legs = [LegJoints::from_fn(|k, _| q_start[k]), LegJoints::from_fn(|k, _| q_start[6 + k])];
-    let height = -biped_sim::robot::lowest_sole_corner_in_ukks(robot, &legs) + cfg.start_clearance_m;
+    let height = -biped_sim::robot::lowest_sole_corner_in_ukks(robot, &legs) + cfg.protocol.start_clearance_m;
 
-    let settle_steps = (cfg.settle_s / dt).round() as u64;
+    let settle_steps = (cfg.protocol.settle_s / dt).round() as u64;
     let walk_steps = ((t_end - t0) / dt).round() as u64;
-    let hold_steps = (cfg.hold_s / dt).round() as u64;
+    let hold_steps = (cfg.protocol.hold_s / dt).round() as u64;
     let total = settle_steps + walk_steps + hold_steps;
     let t_begin = t0 - settle_steps as f64 * dt;
     let time_of = |n: u64| t_begin + n as f64 * dt;
@@ -287,7 +287,7 @@ pub fn prepare(
         let (q, qd) = trajectory.at(time_of(n) + dt);
         targets_q.push(q);
         targets_qd.push(qd);
-        let f: Vector3<f64> = cfg.disturbances.iter().map(|d| d.force_during(time_of(n), dt)).sum();
+        let f: Vector3<f64> = cfg.protocol.disturbances.iter().map(|d| d.force_during(time_of(n), dt)).sum();
         if f != Vector3::zeros() {
             forces.push((n, [f.x, f.y, f.z]));
         }
@@ -372,7 +372,7 @@ pub fn prepare(
         hold_steps,
         fixed_torso: false,
         mass_kg,
-        stop_tilt_rad: cfg.fall_tilt_rad,
+        stop_tilt_rad: cfg.criteria.fall_tilt_rad,
         failure: None,
         joint_names,
         servo: cfg.servo.clone(),
@@ -394,7 +394,7 @@ pub fn prepare(
         dt_s: dt,
         drive_substep_s: dt / cfg.solver_iterations as f64,
         t0_s: t0,
-        stop_tilt_rad: cfg.fall_tilt_rad,
+        stop_tilt_rad: cfg.criteria.fall_tilt_rad,
         limits: [cfg.limits.max_speed_m_per_s, cfg.limits.max_angular_speed_rad_per_s, cfg.limits.max_distance_m],
         names,
         torso_qpos: [0.0, 0.0, height, 1.0, 0.0, 0.0, 0.0],

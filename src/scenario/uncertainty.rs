@@ -676,7 +676,7 @@ impl Perturbation {
         }
         if let (Some(j), Some(t)) = (self.get("push_impulse_n_s"), self.get("push_t_s")) {
             let dir = self.get("push_direction_deg").map_or(0.0, |d| d[0]);
-            cfg.disturbances.push(Disturbance::Impulse {
+            cfg.protocol.disturbances.push(Disturbance::Impulse {
                 t_s: t[0],
                 impulse_n_s: nalgebra::Vector3::new(j[0] * dir.cos(), j[0] * dir.sin(), 0.0),
             });

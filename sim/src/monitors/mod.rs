@@ -44,7 +44,7 @@ pub struct Criteria {
 
 impl Default for Criteria {
     fn default() -> Self {
-        crate::SimConfig::default().criteria()
+        crate::SimConfig::default().criteria
     }
 }
 
