@@ -24,10 +24,10 @@ pub fn sim_config(p: &PhysicsSpec) -> SimConfig {
     }
     c.sole_friction = p.foot_friction;
     if let Some(dt) = p.dt_s {
-        c.dt_s = dt;
+        c.solver.dt_s = dt;
     }
     if let Some(n) = p.solver_iterations {
-        c.solver_iterations = n;
+        c.solver.solver_iterations = n;
     }
     if let Some(s) = p.settle_s {
         c.protocol.settle_s = s;

@@ -28,7 +28,13 @@ fn walk(c: &mut Criterion) {
     group.sample_size(10).measurement_time(Duration::from_secs(12)).warm_up_time(Duration::from_secs(2));
     let configs = [
         ("ideal_1substep_4pgs", SimConfig::ideal()),
-        ("ideal_4substeps_1pgs", SimConfig { solver_iterations: 4, pgs_iterations: 1, ..SimConfig::ideal() }),
+        (
+            "ideal_4substeps_1pgs",
+            SimConfig {
+                solver: biped_sim::SolverOptions { solver_iterations: 4, pgs_iterations: 1, ..Default::default() },
+                ..SimConfig::ideal()
+            },
+        ),
     ];
     run_group(&mut group, &robot, &p, &configs);
     group.finish();

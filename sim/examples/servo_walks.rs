@@ -44,7 +44,16 @@ fn main() {
     };
     let dt_s = std::env::var("DT_MS").ok().map_or(1e-3, |v| v.parse::<f64>().unwrap() * 1e-3);
     let pgs = std::env::var("PGS").ok().map_or(4, |v| v.parse::<usize>().unwrap());
-    let run = simulate(&robot, &p, &SimConfig { servo, dt_s, pgs_iterations: pgs, ..SimConfig::default() }).unwrap();
+    let run = simulate(
+        &robot,
+        &p,
+        &SimConfig {
+            servo,
+            solver: biped_sim::SolverOptions { dt_s, pgs_iterations: pgs, ..Default::default() },
+            ..SimConfig::default()
+        },
+    )
+    .unwrap();
     let r = &run.report;
     let mut worst: f64 = 0.0;
     for smp in run.samples.iter().filter(|s| s.phase != biped_sim::Phase::Settle) {

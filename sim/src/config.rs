@@ -81,6 +81,42 @@ impl Disturbance {
     }
 }
 
+/// How the physics is integrated (rapier's settings, as MuJoCo's `mjOption`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolverOptions {
+    /// Physics time step (s).
+    pub dt_s: f64,
+    /// rapier solver iterations per step (each one a substep of `dt_s / solver_iterations`).
+    pub solver_iterations: usize,
+    /// PGS iterations per solver iteration (rapier's `num_internal_pgs_iterations`).
+    pub pgs_iterations: usize,
+    /// Friction in the solver's penetration-recovery pass too (rapier's `friction_in_bias_pass`).
+    pub friction_in_bias_pass: bool,
+    /// Unbiased relax passes per substep (rapier's `num_internal_stabilization_iterations`).
+    pub stabilization_iterations: usize,
+    /// Continuous collision detection (nothing here moves fast enough to need it).
+    pub ccd: bool,
+    /// rapier's `length_unit` (m): scales contact tolerances.
+    pub length_unit_m: f64,
+    /// What counts as a numerical blow-up.
+    pub limits: BlowUpLimits,
+}
+
+impl Default for SolverOptions {
+    fn default() -> Self {
+        Self {
+            dt_s: 1e-3,
+            solver_iterations: 1,
+            pgs_iterations: 4,
+            friction_in_bias_pass: false,
+            stabilization_iterations: 1,
+            ccd: false,
+            length_unit_m: 0.1,
+            limits: BlowUpLimits::default(),
+        }
+    }
+}
+
 /// The experiment done with the robot: how long it stands before and after the
 /// walk, where it starts, and the pushes (as MuJoCo keeps the task apart from
 /// the model). Walk-time seconds.
@@ -113,10 +149,10 @@ impl Default for Protocol {
 ///
 /// | field | default | why |
 /// |---|---|---|
-/// | `dt_s` | 1 ms | 20 physics steps per 20 ms plan sample; converged (halving it changes the walk by about 1 %, a test) |
-/// | `solver_iterations` | 1 | each is a substep of `dt_s`; see the crate docs' speed notes |
-/// | `pgs_iterations` | 4 | converged: 20 change the walk by < 0.5 mm |
-/// | `length_unit_m` | 0.1 m | the size of a foot: 0.5 mm allowed error, 2 mm contact prediction |
+/// | `solver.dt_s` | 1 ms | 20 physics steps per 20 ms plan sample; converged (halving it changes the walk by about 1 %, a test) |
+/// | `solver.solver_iterations` | 1 | each is a substep of `dt_s`; see the crate docs' speed notes |
+/// | `solver.pgs_iterations` | 4 | converged: 20 change the walk by < 0.5 mm |
+/// | `solver.length_unit_m` | 0.1 m | the size of a foot: 0.5 mm allowed error, 2 mm contact prediction |
 /// | `friction` | 0.8 | rubber-like sole on a hard floor |
 /// | `servo` | twelve DX-117s at their defaults ([`crate::servo`]) | the robot's actual actuator, commanded as the robot is |
 /// | `protocol.settle_s` | 1 s | the contact springs and the servos come to rest in ~0.3 s |
@@ -127,20 +163,8 @@ impl Default for Protocol {
 /// | `criteria.support_debounce_s` | 50 ms | 2.5 plan samples: shorter mismatches are touch-down/lift-off timing |
 #[derive(Clone, Debug, PartialEq)]
 pub struct SimConfig {
-    /// Physics time step (s).
-    pub dt_s: f64,
-    /// rapier solver iterations per step (each one a substep of `dt_s / solver_iterations`).
-    pub solver_iterations: usize,
-    /// PGS iterations per solver iteration (rapier's `num_internal_pgs_iterations`).
-    pub pgs_iterations: usize,
-    /// Friction in the solver's penetration-recovery pass too (rapier's `friction_in_bias_pass`).
-    pub friction_in_bias_pass: bool,
-    /// Unbiased relax passes per substep (rapier's `num_internal_stabilization_iterations`).
-    pub stabilization_iterations: usize,
-    /// Continuous collision detection (nothing here moves fast enough to need it).
-    pub ccd: bool,
-    /// rapier's `length_unit` (m): scales contact tolerances.
-    pub length_unit_m: f64,
+    /// How the physics is integrated: step, solver iterations, tolerances, blow-up limits.
+    pub solver: SolverOptions,
     /// Ground friction coefficient (Coulomb, static = kinetic).
     pub friction: f64,
     /// Strips of the ground along world x with their own friction.
@@ -170,20 +194,12 @@ pub struct SimConfig {
     /// order): added to the plan's first configuration where the robot is
     /// built; the servos then pull the joints to the plan.
     pub start_pose_error_rad: [f64; 12],
-    /// What counts as a numerical blow-up.
-    pub limits: BlowUpLimits,
 }
 
 impl Default for SimConfig {
     fn default() -> Self {
         Self {
-            dt_s: 1e-3,
-            solver_iterations: 1,
-            pgs_iterations: 4,
-            friction_in_bias_pass: false,
-            stabilization_iterations: 1,
-            ccd: false,
-            length_unit_m: 0.1,
+            solver: SolverOptions::default(),
             friction: 0.8,
             ground_regions: Vec::new(),
             sole_friction: [None, None],
@@ -201,7 +217,6 @@ impl Default for SimConfig {
             floor_tilt_rad: 0.0,
             floor_tilt_direction_rad: 0.0,
             start_pose_error_rad: [0.0; 12],
-            limits: BlowUpLimits::default(),
         }
     }
 }
@@ -229,17 +244,22 @@ impl SimConfig {
 
     /// Checks every value's range; the error names the field.
     pub fn validate(&self) -> Result<(), SimError> {
-        check(self.dt_s.is_finite() && self.dt_s > 0.0 && self.dt_s <= 0.01, "dt_s", self.dt_s, "0 < dt_s <= 10 ms")?;
         check(
-            (1..=100).contains(&self.solver_iterations),
+            self.solver.dt_s.is_finite() && self.solver.dt_s > 0.0 && self.solver.dt_s <= 0.01,
+            "dt_s",
+            self.solver.dt_s,
+            "0 < dt_s <= 10 ms",
+        )?;
+        check(
+            (1..=100).contains(&self.solver.solver_iterations),
             "solver_iterations",
-            self.solver_iterations as f64,
+            self.solver.solver_iterations as f64,
             "1..=100",
         )?;
         check(
-            self.length_unit_m.is_finite() && self.length_unit_m > 0.0,
+            self.solver.length_unit_m.is_finite() && self.solver.length_unit_m > 0.0,
             "length_unit_m",
-            self.length_unit_m,
+            self.solver.length_unit_m,
             "> 0 m",
         )?;
         finite_non_negative("friction", self.friction)?;
@@ -321,13 +341,13 @@ impl SimConfig {
     /// The physics world these settings stand for.
     pub fn world_config(&self) -> crate::WorldConfig {
         crate::WorldConfig {
-            dt_s: self.dt_s,
-            solver_iterations: self.solver_iterations,
-            pgs_iterations: self.pgs_iterations,
-            friction_in_bias_pass: self.friction_in_bias_pass,
-            stabilization_iterations: self.stabilization_iterations,
-            ccd: self.ccd,
-            length_unit_m: self.length_unit_m,
+            dt_s: self.solver.dt_s,
+            solver_iterations: self.solver.solver_iterations,
+            pgs_iterations: self.solver.pgs_iterations,
+            friction_in_bias_pass: self.solver.friction_in_bias_pass,
+            stabilization_iterations: self.solver.stabilization_iterations,
+            ccd: self.solver.ccd,
+            length_unit_m: self.solver.length_unit_m,
             contact_recycling: false,
             ground: match self.base {
                 Base::Floating => Some(crate::GroundConfig {
@@ -337,7 +357,7 @@ impl SimConfig {
                 }),
                 Base::FixedInAir { .. } => None,
             },
-            limits: self.limits.clone(),
+            limits: self.solver.limits.clone(),
             gravity_m_per_s2: crate::world::gravity_for_floor_tilt(self.floor_tilt_rad, self.floor_tilt_direction_rad),
         }
     }
@@ -398,7 +418,8 @@ mod tests {
             ..SimConfig::default()
         };
         assert!(matches!(cfg.validate(), Err(SimError::InvalidConfig { field: "disturbances.duration_s", .. })));
-        let cfg = SimConfig { dt_s: f64::NAN, ..SimConfig::default() };
+        let cfg =
+            SimConfig { solver: SolverOptions { dt_s: f64::NAN, ..SolverOptions::default() }, ..SimConfig::default() };
         assert!(cfg.validate().unwrap_err().to_string().contains("dt_s"));
     }
 

@@ -313,7 +313,9 @@ pub mod trajectory;
 pub mod world;
 
 pub use actuation::{JointServoReport, ServoHinge, ServoReadout};
-pub use config::{DEFAULT_KD_NM_S_PER_RAD, DEFAULT_KP_NM_PER_RAD, Disturbance, MotorGains, Protocol, SimConfig};
+pub use config::{
+    DEFAULT_KD_NM_S_PER_RAD, DEFAULT_KP_NM_PER_RAD, Disturbance, MotorGains, Protocol, SimConfig, SolverOptions,
+};
 pub use contact::{ContactPoint, center_of_pressure, total_force_in_world};
 pub use error::SimError;
 pub use joint::{BACKLASH_BODY_MASS_KG, DX117_STALL_TORQUE_NM, JointDynamics, PdMotor, RevoluteSpec};

@@ -97,7 +97,7 @@ pub fn step_rapier(
 ) -> Result<Trace, SimError> {
     cfg.validate()?;
     let trajectory = JointTrajectory::from_plan(plan)?;
-    let dt = cfg.dt_s;
+    let dt = cfg.solver.dt_s;
     let t0 = trajectory.start_s();
     let t_end = trajectory.end_s();
     let fixed = matches!(cfg.base, Base::FixedInAir { .. });
@@ -212,7 +212,7 @@ pub fn step_rapier(
             servo_joints: actuators.report(&joint_names),
             joint_names,
             servo: cfg.servo.clone(),
-            solver_iterations: cfg.solver_iterations,
+            solver_iterations: cfg.solver.solver_iterations,
             wall_time_s,
             plan_fingerprint: plan_fingerprint(plan),
             setup_fingerprint: setup,

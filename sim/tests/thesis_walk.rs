@@ -81,7 +81,11 @@ fn thesis_walk_static_prediction_fails_by_rocking_not_by_falling() {
 #[test]
 fn halving_the_timestep_keeps_the_outcome() {
     let coarse = &default_run().report;
-    let fine = run(&SimConfig { dt_s: 0.5e-3, ..SimConfig::ideal() }).report;
+    let fine = run(&SimConfig {
+        solver: biped_sim::SolverOptions { dt_s: 0.5e-3, ..Default::default() },
+        ..SimConfig::ideal()
+    })
+    .report;
     let change = (fine.distance_mm - coarse.distance_mm) / coarse.distance_mm;
     println!(
         "dt 1 ms: fell {}, {:.2} mm; dt 0.5 ms: fell {}, {:.2} mm ({:+.2} %); max tilt {:.2} / {:.2} deg",

@@ -262,7 +262,7 @@ pub fn prepare(
         return Err(CrosscheckError::Unsupported { reason: "the torso is fixed in the air (no walk)".into() });
     }
     let trajectory = JointTrajectory::from_plan(plan)?;
-    let dt = cfg.dt_s;
+    let dt = cfg.solver.dt_s;
     let t0 = trajectory.start_s();
     let t_end = trajectory.end_s();
     let (q0, _) = trajectory.at(t0);
@@ -392,10 +392,14 @@ pub fn prepare(
         columns: columns(),
         meta,
         dt_s: dt,
-        drive_substep_s: dt / cfg.solver_iterations as f64,
+        drive_substep_s: dt / cfg.solver.solver_iterations as f64,
         t0_s: t0,
         stop_tilt_rad: cfg.criteria.fall_tilt_rad,
-        limits: [cfg.limits.max_speed_m_per_s, cfg.limits.max_angular_speed_rad_per_s, cfg.limits.max_distance_m],
+        limits: [
+            cfg.solver.limits.max_speed_m_per_s,
+            cfg.solver.limits.max_angular_speed_rad_per_s,
+            cfg.solver.limits.max_distance_m,
+        ],
         names,
         torso_qpos: [0.0, 0.0, height, 1.0, 0.0, 0.0, 0.0],
         q_start,
