@@ -69,19 +69,7 @@ pub fn pfall_map(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &st
         .y_label_area_size(70)
         .build_cartesian_2d(-0.5f64..xs.len() as f64 - 0.5, -0.5f64..ys.len() as f64 - 0.5)
         .map_err(pe)?;
-    let (xl, yl) = (xs.clone(), ys.clone());
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc(x_key)
-        .y_desc(y_key)
-        .x_labels(xs.len().min(20))
-        .y_labels(ys.len().min(20))
-        .x_label_formatter(&move |v| xl.get(v.round().max(0.0) as usize).map_or(String::new(), |x| format!("{x}")))
-        .y_label_formatter(&move |v| yl.get(v.round().max(0.0) as usize).map_or(String::new(), |y| format!("{y}")))
-        .label_style((FONT, 15))
-        .draw()
-        .map_err(pe)?;
+    crate::sweep::plots::draw_cell_axes(&mut chart, &xs, &ys, x_key, y_key)?;
     let labels = xs.len() <= 12 && ys.len() <= 16;
     for (&(i, j), &(falls, verdicts)) in &cells {
         let (x, y) = (i as f64, j as f64);

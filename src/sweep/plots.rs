@@ -152,6 +152,32 @@ pub fn predictor_boundaries(
 /// ([`boundary_edges`]), a line in its colour over a white halo, shifted by
 /// its offset so that coinciding boundaries stay visible; each gets a legend
 /// entry (drawn by the caller's `configure_series_labels`), also when it
+
+/// The axes of a map in cell coordinates: cell `i` of an axis at `i`, labelled
+/// with the axis value, the keys as axis titles (the class, P(fall) and MuJoCo maps).
+pub fn draw_cell_axes<DB: DrawingBackend>(
+    chart: &mut MapChart<'_, '_, DB>,
+    xs: &[f64],
+    ys: &[f64],
+    x_key: &str,
+    y_key: &str,
+) -> Result<()> {
+    let (xl, yl) = (xs.to_vec(), ys.to_vec());
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(x_key)
+        .y_desc(y_key)
+        .x_labels(xs.len().min(20))
+        .y_labels(ys.len().min(20))
+        .x_label_formatter(&move |v| xl.get(v.round().max(0.0) as usize).map_or(String::new(), |x| format!("{x}")))
+        .y_label_formatter(&move |v| yl.get(v.round().max(0.0) as usize).map_or(String::new(), |y| format!("{y}")))
+        .label_style((FONT, 15))
+        .draw()
+        .map_err(pe)?;
+    Ok(())
+}
+
 /// has no edge on this map ("no boundary" then).
 pub fn draw_predictor_boundaries<DB: DrawingBackend>(
     chart: &mut MapChart<'_, '_, DB>,
@@ -215,20 +241,7 @@ pub fn class_map(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &st
         .y_label_area_size(70)
         .build_cartesian_2d(-0.5f64..nx - 0.5, -0.5f64..ny - 0.5)
         .map_err(pe)?;
-    let xl = xs.clone();
-    let yl = ys.clone();
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc(x_key)
-        .y_desc(y_key)
-        .x_labels(xs.len().min(20))
-        .y_labels(ys.len().min(20))
-        .x_label_formatter(&move |v| xl.get(v.round().max(0.0) as usize).map_or(String::new(), |x| format!("{x}")))
-        .y_label_formatter(&move |v| yl.get(v.round().max(0.0) as usize).map_or(String::new(), |y| format!("{y}")))
-        .label_style((FONT, 15))
-        .draw()
-        .map_err(pe)?;
+    draw_cell_axes(&mut chart, xs, ys, x_key, y_key)?;
     for (&(i, j), (counts, _)) in &cells {
         let (class, _) = counts.iter().max_by_key(|(c, n)| (**n, std::cmp::Reverse(**c))).expect("non-empty cell");
         let (x, y) = (i as f64, j as f64);
