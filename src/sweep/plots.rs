@@ -147,12 +147,6 @@ pub fn predictor_boundaries(
         .collect())
 }
 
-/// Draws each predictor's boundary on `chart` (map coordinates, see
-/// [`MapChart`]): every cell edge where its verdict changes
-/// ([`boundary_edges`]), a line in its colour over a white halo, shifted by
-/// its offset so that coinciding boundaries stay visible; each gets a legend
-/// entry (drawn by the caller's `configure_series_labels`), also when it
-
 /// The axes of a map in cell coordinates: cell `i` of an axis at `i`, labelled
 /// with the axis value, the keys as axis titles (the class, P(fall) and MuJoCo maps).
 pub fn draw_cell_axes<DB: DrawingBackend>(
@@ -178,6 +172,11 @@ pub fn draw_cell_axes<DB: DrawingBackend>(
     Ok(())
 }
 
+/// Draws each predictor's boundary on `chart` (map coordinates, see
+/// [`MapChart`]): every cell edge where its verdict changes
+/// ([`boundary_edges`]), a line in its colour over a white halo, shifted by
+/// its offset so that coinciding boundaries stay visible; each gets a legend
+/// entry (drawn by the caller's `configure_series_labels`), also when it
 /// has no edge on this map ("no boundary" then).
 pub fn draw_predictor_boundaries<DB: DrawingBackend>(
     chart: &mut MapChart<'_, '_, DB>,
