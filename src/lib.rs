@@ -19,4 +19,5 @@ pub mod report;
 pub mod robustness;
 pub mod runner;
 pub mod scenario;
+pub mod store;
 pub mod sweep;

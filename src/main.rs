@@ -213,6 +213,11 @@ fn exit_code(e: &anyhow::Error) -> u8 {
                 return EXIT_ENVIRONMENT;
             }
         }
+        if let Some(s) = cause.downcast_ref::<biped::store::StoreError>()
+            && s.is_environment()
+        {
+            return EXIT_ENVIRONMENT;
+        }
         if let Some(c) = cause.downcast_ref::<biped::crosscheck::CrosscheckError>() {
             if matches!(c, biped::crosscheck::CrosscheckError::MujocoMissing { .. }) {
                 return EXIT_MUJOCO_MISSING;

@@ -315,7 +315,7 @@ fn a_second_sweep_on_the_same_folder_exits_naming_the_holder() {
     let o = sweep_cmd(&d, "1").output().unwrap();
     assert_eq!(o.status.code(), Some(6), "{}", text(&o));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains(&format!("pid {pid}")) && err.contains("in use by another sweep"), "{err}");
+    assert!(err.contains(&format!("pid {pid}")) && err.contains("in use by another run"), "{err}");
     // The first one is not disturbed: it finishes with every row once.
     let status = first.0.wait().unwrap();
     assert_eq!(status.code(), Some(0));

@@ -3,8 +3,8 @@
 
 use anyhow::{Context, Result, bail};
 use biped::robustness::{self, RobustnessSpec, files};
+use biped::sweep::Shard;
 use biped::sweep::run as sweep_run;
-use biped::sweep::{self, Shard};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -94,9 +94,9 @@ pub fn robustness(cmd: &RobustnessCmd) -> Result<ExitCode> {
 pub(crate) fn merge(dirs: &[PathBuf], out: &Path, no_plots: bool) -> Result<ExitCode> {
     // No shard may still be writing, and no other merge into the same folder.
     for d in dirs {
-        sweep::check_not_locked(d)?;
+        biped::store::check_not_locked(d)?;
     }
-    let _lock = sweep::lock_folder(out)?;
+    let _lock = biped::store::lock_folder(out)?;
     let finished = robustness::finalize(dirs, out)?;
     report(&finished, out, no_plots)?;
     Ok(ExitCode::SUCCESS)
@@ -150,7 +150,7 @@ fn run(args: &RunArgs) -> Result<ExitCode> {
         args.seed,
         args.out.display()
     );
-    let lock = sweep::lock_folder(&args.out)?;
+    let lock = biped::store::lock_folder(&args.out)?;
     let out = lock.folder();
     let done = robustness::prepare(out, &setup)?;
     let writer = robustness::open_rows(out, &setup, crate::cli::sweep::fsync_from_env()?)?;

@@ -320,7 +320,7 @@ pub fn simulate(gait: &GaitArgs, physics: &PhysicsArgs, opts: &SimOptions) -> Re
                 let mut bytes = Vec::new();
                 let path = opts.out.join("trace.csv");
                 biped_sim::trace::write_trace(&trace, &mut bytes, &path.display().to_string())?;
-                biped::sweep::write_atomic(&path, &bytes)?;
+                biped::store::write_atomic(&path, &bytes)?;
             }
             (trace, cfg)
         }

@@ -155,9 +155,9 @@ pub fn sweep(cmd: &SweepCmd) -> Result<ExitCode> {
             }
             // No shard may still be writing, and no other merge into the same folder.
             for d in dirs {
-                sweep::check_not_locked(d)?;
+                biped::store::check_not_locked(d)?;
             }
-            let _lock = sweep::lock_folder(out)?;
+            let _lock = biped::store::lock_folder(out)?;
             let (spec, rows) = sweep::finalize(dirs, out)?;
             report(&spec, &rows, out, plots)?;
             Ok(ExitCode::SUCCESS)
@@ -276,7 +276,7 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
     );
     let start = Instant::now();
     let opts = sweep_run::RunOptions { jobs, fsync: fsync_from_env()?, stop: Some(stop_on_ctrl_c()) };
-    let lock = sweep::lock_folder(&args.out)?;
+    let lock = biped::store::lock_folder(&args.out)?;
     let stats = sweep_run::run(&spec, &toml, shard, opts, &lock, |variant, i| {
         let origin = format!("{source} variant {i}");
         let mut r = run_variant(&robot, variant, &origin, dir.as_deref(), args.engine);

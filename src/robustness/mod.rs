@@ -8,8 +8,8 @@
 //! ([`Uncertainty::sample`](crate::scenario::uncertainty::Uncertainty::sample)), so the
 //! rows are the same for any number of threads, any shard split and a resumed
 //! run. The machinery is the sweep's: the folder lock, rows appended, flushed
-//! and fsynced one by one ([`crate::sweep::RowWriter`]), resume from `rows.csv`,
-//! whole-or-nothing writes of the final files ([`crate::sweep::write_atomic`]),
+//! and fsynced one by one ([`crate::store::RowWriter`]), resume from `rows.csv`,
+//! whole-or-nothing writes of the final files ([`crate::store::write_atomic`]),
 //! shards joined by [`finalize`] (`biped robustness merge`) into the bytes a
 //! single run writes.
 //!
@@ -25,7 +25,8 @@ pub mod stats;
 use crate::runner::simulate_physics;
 use crate::scenario::uncertainty::{Dist, Uncertainty, perturbation_table, resolve_perturbation, resolve_uncertainty};
 use crate::scenario::{ExpectToml, Scenario, ScenarioToml};
-use crate::sweep::{self, SweepError};
+use crate::store::{self, StoreError};
+use crate::sweep::SweepError;
 use biped_gait::Plan;
 use biped_model::Robot;
 use serde::{Deserialize, Serialize};
@@ -259,7 +260,7 @@ pub fn run_sample(setup: &Setup, i: usize) -> (Vec<String>, String) {
 }
 
 fn io_err(path: &Path, e: impl std::fmt::Display) -> SweepError {
-    SweepError::Io { path: path.display().to_string(), message: e.to_string() }
+    StoreError::io(path, e).into()
 }
 
 /// Prepares an output folder: writes the spec, or checks that the one there is
@@ -279,7 +280,7 @@ pub fn prepare(out: &Path, setup: &Setup) -> Result<std::collections::BTreeSet<u
         }
     } else {
         let text = serde_json::to_string_pretty(&setup.spec).expect("a spec serialises") + "\n";
-        sweep::write_atomic(&spec_path, text.as_bytes())?;
+        store::write_atomic(&spec_path, text.as_bytes())?;
     }
     let rows = out.join(files::ROWS);
     if !rows.exists() {
@@ -291,10 +292,8 @@ pub fn prepare(out: &Path, setup: &Setup) -> Result<std::collections::BTreeSet<u
 fn read_spec(dir: &Path) -> Result<RobustnessSpec, SweepError> {
     let p = dir.join(files::SPEC);
     let bytes = std::fs::read(&p).map_err(|e| io_err(&p, e))?;
-    serde_json::from_slice(&bytes).map_err(|e| SweepError::Data {
-        path: p.display().to_string(),
-        message: format!("{e} (not a robustness spec this program wrote)"),
-    })
+    serde_json::from_slice(&bytes)
+        .map_err(|e| StoreError::data(&p, format!("{e} (not a robustness spec this program wrote)")).into())
 }
 
 /// The rows of a rows file, by sample, each checked against its sample's parameters.
@@ -304,11 +303,10 @@ pub fn read_rows(path: &Path, setup: &Setup) -> Result<BTreeMap<usize, Vec<Strin
     let class_col = want.iter().position(|h| h == "class").expect("a class column");
     let mut out = BTreeMap::new();
     for (line, i, rec) in
-        sweep::read_numbered_rows(path, &want, setup.spec.samples, ("sample", "run", "robustness run"))?
+        store::read_numbered_rows(path, &want, setup.spec.samples, ("sample", "run", "robustness run"))?
     {
-        let bad = |what: String| SweepError::Data {
-            path: path.display().to_string(),
-            message: format!("line {line}: {what} (not a row of this run)"),
+        let bad = |what: String| -> SweepError {
+            StoreError::data(path, format!("line {line}: {what} (not a row of this run)")).into()
         };
         let params = parameter_fields(u, setup.spec.seed, i);
         if rec[1..1 + params.len()] != params[..] {
@@ -327,8 +325,8 @@ pub fn read_rows(path: &Path, setup: &Setup) -> Result<BTreeMap<usize, Vec<Strin
 }
 
 /// Opens the rows file of a locked folder for appending (the header written if new).
-pub fn open_rows(out: &Path, setup: &Setup, fsync: bool) -> Result<sweep::RowWriter, SweepError> {
-    sweep::open_rows_with_header(&out.join(files::ROWS), &header(&setup.scenario.uncertainty), fsync)
+pub fn open_rows(out: &Path, setup: &Setup, fsync: bool) -> Result<store::RowWriter, SweepError> {
+    Ok(store::open_rows(&out.join(files::ROWS), &header(&setup.scenario.uncertainty), fsync)?)
 }
 
 /// The finished run's rows, by sample, and the setup they belong to.
@@ -394,18 +392,18 @@ pub fn finalize(dirs: &[PathBuf], out: &Path) -> anyhow::Result<Finished> {
     }
     std::fs::create_dir_all(out).map_err(|e| io_err(out, e))?;
     let spec_text = serde_json::to_string_pretty(&setup.spec)? + "\n";
-    sweep::write_atomic(&out.join(files::SPEC), spec_text.as_bytes())?;
+    store::write_atomic(&out.join(files::SPEC), spec_text.as_bytes())?;
     let rows: Vec<Vec<String>> = rows.into_values().collect();
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(header(&setup.scenario.uncertainty))?;
     for r in &rows {
         w.write_record(r)?;
     }
-    sweep::write_atomic(&out.join(files::ROWS), &w.into_inner().map_err(|e| e.into_error())?)?;
+    store::write_atomic(&out.join(files::ROWS), &w.into_inner().map_err(|e| e.into_error())?)?;
     let summary = summary(&setup, &rows);
-    sweep::write_atomic(&out.join(files::JSON), (serde_json::to_string_pretty(&summary)? + "\n").as_bytes())?;
+    store::write_atomic(&out.join(files::JSON), (serde_json::to_string_pretty(&summary)? + "\n").as_bytes())?;
     if let Some(i) = worst(&setup, &rows) {
-        sweep::write_atomic(&out.join(files::WORST), worst_scenario(&setup, i, &rows[i])?.as_bytes())?;
+        store::write_atomic(&out.join(files::WORST), worst_scenario(&setup, i, &rows[i])?.as_bytes())?;
     } else {
         let _ = std::fs::remove_file(out.join(files::WORST));
     }

@@ -1,8 +1,8 @@
 //! Running a sweep: variants in parallel (rayon), rows streamed as they finish,
 //! progress on a terminal (indicatif) or as plain lines otherwise.
 //!
-//! The output folder is locked for the run ([`sweep::lock_folder`]); each row is
-//! appended, flushed and fsynced as its variant finishes ([`sweep::RowWriter`]);
+//! The output folder is locked for the run ([`crate::store::lock_folder`]); each row is
+//! appended, flushed and fsynced as its variant finishes ([`crate::store::RowWriter`]);
 //! a stop flag (set by Ctrl-C in the program) ends the run between rows.
 
 use crate::scenario::ScenarioToml;
@@ -39,8 +39,8 @@ pub struct RunOptions<'a> {
 }
 
 /// Runs the variants of `shard` not yet in `rows.csv` of the locked output folder
-/// (the lock, from [`sweep::lock_folder`], is held by the caller for as long as it
-/// writes there, so a second process on the folder gets [`SweepError::Locked`]);
+/// (the lock, from [`crate::store::lock_folder`], is held by the caller for as long as it
+/// writes there, so a second process on the folder gets [`StoreError::Locked`](crate::store::StoreError::Locked));
 /// each finished row is appended, flushed and fsynced at once. `runner` plans and
 /// simulates one variant; it must be deterministic in its input.
 pub fn run<F>(
@@ -48,7 +48,7 @@ pub fn run<F>(
     base: &ScenarioToml,
     shard: Shard,
     opts: RunOptions<'_>,
-    out: &sweep::FolderLock,
+    out: &crate::store::FolderLock,
     runner: F,
 ) -> Result<RunStats, SweepError>
 where
@@ -57,7 +57,7 @@ where
     let out = out.folder();
     let grid: &Grid = &spec.grid;
     let done = sweep::prepare(out, spec)?;
-    let writer = sweep::open_rows_with_header(&out.join(sweep::files::ROWS), &sweep::header_for(spec), opts.fsync)?;
+    let writer = crate::store::open_rows(&out.join(sweep::files::ROWS), &sweep::header_for(spec), opts.fsync)?;
     run_rows(grid.len(), &done, shard, opts, writer, &out.join(sweep::files::ROWS), "variants", |i| {
         let result = runner(&grid.apply(base, i), i);
         (sweep::row(grid, i, &result), result.class().name().to_string())
@@ -75,7 +75,7 @@ pub fn run_rows<W>(
     done: &std::collections::BTreeSet<usize>,
     shard: Shard,
     opts: RunOptions<'_>,
-    writer: sweep::RowWriter,
+    writer: crate::store::RowWriter,
     rows: &std::path::Path,
     what: &'static str,
     work: W,
@@ -103,7 +103,7 @@ where
             let (record, word) = work(i);
             let appended = writer.lock().expect("no panics while holding").append(&record);
             if let Err(e) = appended {
-                failure.lock().expect("no panics while holding").get_or_insert(e);
+                failure.lock().expect("no panics while holding").get_or_insert(e.into());
                 return;
             }
             written.fetch_add(1, Ordering::SeqCst);
