@@ -56,7 +56,7 @@ fn write_report(scenario: &biped::scenario::Scenario, plan: &biped_gait::Plan, r
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let checks = expect::check(&scenario.expect, &outcome(plan, Some(&run.report)));
     run.write_csv(dir.join("sim.csv"))?;
-    write_json(&dir.join("report.json"), &crate::cli::simulate::report_json(scenario, run, &checks))
+    write_json(&dir.join("report.json"), &biped::report::sim::report_json(scenario, run, &checks))
 }
 
 /// Runs `biped crosscheck`.

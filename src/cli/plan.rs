@@ -157,59 +157,7 @@ pub fn plan(args: &GaitArgs, opts: &PlanOptions) -> Result<ExitCode> {
 fn print_summary(scenario: &Scenario, plan: &Plan, zmp: Option<&[biped_gait::ZmpSample]>, out: &Path, plots: bool) {
     println!("plan `{}` ({})", scenario.name, scenario.source);
     println!("  {} every {} ms, knee {}", plan_out::gait_line(plan), plan.config.dt_s * 1e3, plan.config.knee);
-    println!("  {} samples; {}", plan.samples.len(), plan.sampling_note);
-    println!(
-        "\n  {:<8} {:>8} {:>22} {:>22} {:>24}",
-        "support", "samples", "stable_x min..max", "stable_y min..max", "margin [mm] min..max"
-    );
-    for st in plan.phase_stats() {
-        let r =
-            |x: Option<(f64, f64)>, s: f64| x.map_or("-".to_string(), |(a, b)| format!("{:.3} .. {:.3}", a * s, b * s));
-        println!(
-            "  {:<8} {:>8} {:>22} {:>22} {:>24}",
-            st.support.to_string(),
-            st.samples,
-            r(st.stable_x, 1.0),
-            r(st.stable_y, 1.0),
-            r(st.margin_m, 1e3)
-        );
-    }
-    println!();
-    let yes = |b: bool| if b { "yes" } else { "NO" };
-    println!("  IK solved everywhere:      {}", yes(plan.ik_ok()));
-    println!("  joints inside their range: {}", yes(plan.limits_ok()));
-    println!(
-        "  statically stable:         {} (min margin {:.2} mm)",
-        yes(plan.statically_stable()),
-        plan.min_margin_m() * 1e3
-    );
-    match zmp {
-        Some(z) => println!(
-            "  planned ZMP in the polygon: {} (min margin {:.2} mm, |zmp - cog| up to {:.2} mm)",
-            yes(biped_gait::zmp_stable(z)),
-            biped_gait::zmp::min_zmp_margin_m(z) * 1e3,
-            z.iter().map(|z| z.gap_m).fold(0.0, f64::max) * 1e3
-        ),
-        None => println!("  planned ZMP:               - (no interpolation, no accelerations)"),
-    }
-    let intervals = plan_out::violation_intervals(plan);
-    if !intervals.is_empty() {
-        println!("\n  violations ({} samples, {} intervals):", plan.violations.len(), intervals.len());
-        for iv in intervals.iter().take(12) {
-            println!(
-                "    {:>7.3}..{:<7.3} s  {:<20} {:<6} {:<16} {}",
-                iv.t_start_s,
-                iv.t_end_s,
-                iv.kind,
-                iv.leg.map_or("", |s| s.name()),
-                iv.joint.as_deref().unwrap_or(""),
-                iv.detail
-            );
-        }
-        if intervals.len() > 12 {
-            println!("    ... {} more in plan.json", intervals.len() - 12);
-        }
-    }
+    print!("{}", biped::report::summary::text(&biped::report::summary::plan_sections(plan, zmp)));
     let files = if plots { "plan.csv, plan.json, stability.png, feet.png, joints.png" } else { "plan.csv, plan.json" };
     println!("\n  wrote {}/{{{files}}}", out.display());
 }

@@ -2,12 +2,12 @@
 
 use crate::cli::plan::GaitArgs;
 use anyhow::{Context, Result};
+use biped::report::summary;
 use biped::runner::outcome;
 use biped::scenario::expect;
 use biped::scenario::{PhysicsToml, Scenario};
 use biped_gait::Plan;
-use biped_sim::{SimReport, SimRun};
-use serde_json::json;
+use biped_sim::SimReport;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -332,7 +332,7 @@ pub fn simulate(gait: &GaitArgs, physics: &PhysicsArgs, opts: &SimOptions) -> Re
     })?;
     run.write_csv(opts.out.join("sim.csv"))?;
     let checks = expect::check(&scenario.expect, &outcome(&plan, Some(&run.report)));
-    let report = report_json(&scenario, &run, &checks);
+    let report = biped::report::sim::report_json(&scenario, &run, &checks);
     let path = opts.out.join("report.json");
     std::fs::write(&path, serde_json::to_string_pretty(&report)? + "\n")
         .with_context(|| format!("cannot write {}", path.display()))?;
@@ -353,122 +353,12 @@ pub fn simulate(gait: &GaitArgs, physics: &PhysicsArgs, opts: &SimOptions) -> Re
     })
 }
 
-/// `report.json`: the sim crate's report with the scenario and the checked expectations.
-pub fn report_json(scenario: &Scenario, run: &SimRun, checks: &[expect::Check]) -> serde_json::Value {
-    let mut v = serde_json::to_value(&run.report).expect("the report serialises");
-    let obj = v.as_object_mut().expect("the report is an object");
-    obj.insert(
-        "scenario".into(),
-        json!({"name": scenario.name, "source": scenario.source, "description": scenario.description}),
-    );
-    obj.insert("expectations".into(), serde_json::to_value(checks).expect("checks serialise"));
-    obj.insert("expectations_hold".into(), json!(expect::all_hold(checks)));
-    v
-}
-
 fn print_summary(scenario: &Scenario, plan: &Plan, r: &SimReport, checks: &[expect::Check], out: &Path) {
     println!("simulate `{}` ({})", scenario.name, scenario.source);
     if !scenario.description.is_empty() {
         println!("  {}", scenario.description);
     }
-    println!(
-        "  gait: {}; physics: dt {} ms, {} solver iterations",
-        biped::report::plan::gait_line(plan),
-        r.dt_s * 1e3,
-        r.solver_iterations
-    );
-    let yes = |b: bool| if b { "yes" } else { "no" };
-    let opt_s = |t: Option<f64>| t.map_or("-".to_string(), |t| format!("{t:.3} s"));
-    let rows: Vec<(&str, String)> = vec![
-        (
-            "statically stable (plan)",
-            format!("{} (min margin {:.1} mm)", yes(r.predicted_statically_stable), r.predicted_min_margin_mm),
-        ),
-        ("fell", format!("{}{}", yes(r.fell), r.fall_time_s.map_or(String::new(), |t| format!(" at {t:.3} s")))),
-        ("numerical failure", yes(r.numerical_failure).to_string()),
-        ("distance walked", format!("{:.1} mm (planned {:.1} mm)", r.distance_mm, r.predicted_distance_mm)),
-        ("lateral drift / yaw drift", format!("{:.1} mm / {:.2} deg", r.lateral_drift_mm, r.yaw_drift_deg)),
-        ("max torso tilt", format!("{:.2} deg", r.max_tilt_deg)),
-        ("max slip left / right", format!("{:.2} / {:.2} mm", r.max_slip_mm.left, r.max_slip_mm.right)),
-        ("simulated min margin", r.simulated_min_margin_mm.map_or("-".into(), |m| format!("{m:.1} mm"))),
-        ("prediction held", yes(r.prediction_held).to_string()),
-        (
-            "first disagreement",
-            format!(
-                "{}{}",
-                opt_s(r.first_disagreement_s),
-                r.first_disagreement.as_ref().map_or(String::new(), |d| format!(" ({d})"))
-            ),
-        ),
-        ("servo", servo_line(&r.servo)),
-        ("tracking error max / rms", format!("{:.2} / {:.2} deg", r.max_tracking_error_deg, r.rms_tracking_error_deg)),
-        (
-            "torque saturation",
-            format!("{:.1} % of joint-steps (max {:.2} N m)", r.torque_saturation_ratio * 100.0, r.max_torque_nm),
-        ),
-        (
-            "settle",
-            format!(
-                "{:.1} s: sank {:.2} mm, tilt {:.2} deg, both feet down: {}",
-                r.settle.settle_s,
-                r.settle.sink_mm,
-                r.settle.tilt_deg,
-                yes(r.settle.both_feet_down)
-            ),
-        ),
-        (
-            "speed",
-            format!(
-                "{:.2} s simulated in {:.2} s wall ({:.1}x real time)",
-                r.sim_time_s, r.wall_time_s, r.realtime_factor
-            ),
-        ),
-    ];
-    println!();
-    for (k, v) in rows {
-        println!("  {k:<26} {v}");
-    }
-    if !checks.is_empty() {
-        println!("\n  expectations:");
-        for c in checks {
-            let mark = match c.ok {
-                Some(true) => "ok  ",
-                Some(false) => "FAIL",
-                None => "--  ",
-            };
-            println!("    {mark} {:<26} expected {:<14} got {}", c.key, c.expected, c.actual);
-        }
-    }
+    println!("  gait: {}", biped::report::plan::gait_line(plan));
+    print!("{}", summary::text(&summary::sim_sections(r, checks)));
     println!("\n  wrote {}/report.json and sim.csv", out.display());
-}
-
-/// The actuator configuration in one line.
-pub fn servo_line(model: &biped_sim::ServoModel) -> String {
-    match model {
-        biped_sim::ServoModel::Ideal(g) => format!(
-            "ideal PD: {} N m/rad, {} N m s/rad on the tracking error, velocity fed forward",
-            g.kp_nm_per_rad, g.kd_nm_s_per_rad
-        ),
-        biped_sim::ServoModel::Dx117 { servos, command_period_s, latency_s } => {
-            let s = &servos[0];
-            let c = &s.control;
-            let same = servos.iter().all(|x| x == s);
-            format!(
-                "DX-117{} at {} V: slope {}/{}, margin {}/{}, punch {}, limit {}; backlash {:.2} deg, armature {} kg m^2, friction {} N m; goals every {}, latency {} ms",
-                if same { " x12" } else { " (per group; first shown)" },
-                s.supply_v,
-                c.cw_slope,
-                c.ccw_slope,
-                c.cw_margin,
-                c.ccw_margin,
-                c.punch,
-                c.torque_limit,
-                s.backlash_rad.to_degrees(),
-                s.armature_kg_m2,
-                s.coulomb_friction_nm,
-                command_period_s.map_or("plan sample".to_string(), |p| format!("{} ms", p * 1e3)),
-                latency_s * 1e3
-            )
-        }
-    }
 }

@@ -2,15 +2,12 @@
 //! first, then the scenario, its parameters and the verdicts.
 
 use super::{FORCE_ARROW_M_PER_N, MARKING_LIFT_M};
-use crate::report::plan::ViolationInterval;
+use crate::report::summary;
 use crate::scenario::Scenario;
-use biped_gait::Plan;
+use crate::scenario::expect;
+use biped_gait::{Plan, ZmpSample};
 use biped_sim::SimRun;
 use std::fmt::Write as _;
-
-fn fmt_opt(v: Option<f64>, digits: usize) -> String {
-    v.map(|x| format!("{x:.digits$}")).unwrap_or_else(|| "—".into())
-}
 
 /// A joint's URDF name as words for a legend: `l_hip_roll` -> `hip roll`.
 pub fn joint_words(name: &str) -> String {
@@ -119,67 +116,12 @@ fn header_md(scenario: &Scenario, sim: bool, note: &str) -> String {
     md
 }
 
-/// One violation interval as a line: "0.20..0.40 s: joint range, left leg, l_knee (11 samples, worst 3.1) ...".
-pub(super) fn violation_line(iv: &ViolationInterval) -> String {
-    format!(
-        "{:.2}..{:.2} s: {}{}{} ({} samples, worst {}) {}",
-        iv.t_start_s,
-        iv.t_end_s,
-        iv.kind,
-        iv.leg.map(|s| format!(", {s} leg")).unwrap_or_default(),
-        iv.joint.as_ref().map(|j| format!(", {j}")).unwrap_or_default(),
-        iv.samples,
-        fmt_opt(iv.worst, 1),
-        iv.detail
-    )
-}
-
-/// The plan's verdicts, its per-phase stability table and its violations.
-fn plan_verdicts_md(plan: &Plan) -> String {
-    let mut md = String::new();
-    let t_end = plan.samples.last().map_or(0.0, |s| s.t_s);
-    let _ = writeln!(md, "\n## Plan\n");
-    let _ = writeln!(md, "* {} samples over {t_end:.3} s; {}", plan.samples.len(), plan.sampling_note);
-    let _ = writeln!(
-        md,
-        "* statically stable: **{}**, IK ok: **{}**, joints in range: **{}**, smallest margin {:.1} mm",
-        plan.statically_stable(),
-        plan.ik_ok(),
-        plan.limits_ok(),
-        plan.min_margin_m() * 1e3
-    );
-    let _ = writeln!(md, "\n| support | samples | stable_x | stable_y | margin (mm) |\n|---|---|---|---|---|");
-    for st in plan.phase_stats() {
-        let r = |r: Option<(f64, f64)>, s: f64, d: usize| {
-            r.map(|(a, b)| format!("{} .. {}", fmt_opt(Some(a * s), d), fmt_opt(Some(b * s), d)))
-                .unwrap_or_else(|| "—".into())
-        };
-        let _ = writeln!(
-            md,
-            "| {} | {} | {} | {} | {} |",
-            st.support,
-            st.samples,
-            r(st.stable_x, 1.0, 2),
-            r(st.stable_y, 1.0, 2),
-            r(st.margin_m, 1e3, 1)
-        );
-    }
-    let intervals = crate::report::plan::violation_intervals(plan);
-    let _ = writeln!(md, "\n## Violations\n");
-    if intervals.is_empty() {
-        let _ = writeln!(md, "None.");
-    }
-    for iv in &intervals {
-        let _ = writeln!(md, "* {}", violation_line(iv));
-    }
-    md
-}
-
 /// The legend, the scenario, its parameters and the plan's verdicts as markdown: what the recording shows.
-pub fn plan_markdown(plan: &Plan, scenario: &Scenario) -> String {
+/// `zmp`: the planned ZMP, when the plan has one.
+pub fn plan_markdown(plan: &Plan, zmp: Option<&[ZmpSample]>, scenario: &Scenario) -> String {
     let mut md = header_md(scenario, false, "The kinematic robot follows the planned joints (no physics).");
     md.push_str(&gait_table_md(plan));
-    md.push_str(&plan_verdicts_md(plan));
+    md.push_str(&summary::markdown(&summary::plan_sections(plan, zmp)));
     md.push_str(&physics_md(scenario, "Physics settings (for the simulation)"));
     let _ = writeln!(
         md,
@@ -193,8 +135,8 @@ pub fn plan_markdown(plan: &Plan, scenario: &Scenario) -> String {
 }
 
 /// The legend, the scenario, its parameters, the simulation's verdicts and the plan's as markdown.
-pub fn sim_markdown(plan: &Plan, run: &SimRun, scenario: &Scenario) -> String {
-    let r = &run.report;
+/// The scenario's `[expect]` block is checked here as `biped simulate` checks it.
+pub fn sim_markdown(plan: &Plan, zmp: Option<&[ZmpSample]>, run: &SimRun, scenario: &Scenario) -> String {
     let mut md = header_md(
         scenario,
         true,
@@ -203,56 +145,9 @@ pub fn sim_markdown(plan: &Plan, run: &SimRun, scenario: &Scenario) -> String {
     );
     md.push_str(&gait_table_md(plan));
     md.push_str(&physics_md(scenario, "Physics settings"));
-    let yes = |b: bool| if b { "yes" } else { "no" };
-    let opt_s = |t: Option<f64>| t.map_or("—".to_string(), |t| format!("{t:.3} s"));
-    let _ = writeln!(md, "\n## Simulation\n\n| | |\n|---|---|");
-    for (k, v) in [
-        ("prediction held", format!("**{}**", yes(r.prediction_held))),
-        ("fell", format!("**{}**{}", yes(r.fell), r.fall_time_s.map_or(String::new(), |t| format!(" at {t:.3} s")))),
-        ("fall cause", r.fall_cause.clone().unwrap_or_else(|| "—".into())),
-        (
-            "numerical failure",
-            format!("**{}** {}", yes(r.numerical_failure), r.numerical_failure_message.as_deref().unwrap_or("")),
-        ),
-        (
-            "first disagreement",
-            format!("{} {}", opt_s(r.first_disagreement_s), r.first_disagreement.as_deref().unwrap_or("")),
-        ),
-        ("first tipping / scuffing", format!("{} / {}", opt_s(r.first_tip_s), opt_s(r.first_scuff_s))),
-        ("tipping / scuffing time", format!("{:.2} s / {:.2} s", r.tip_time_s, r.scuff_time_s)),
-        ("distance walked", format!("{:.1} mm (predicted {:.1} mm)", r.distance_mm, r.predicted_distance_mm)),
-        ("lateral / yaw drift", format!("{:.1} mm / {:.2} deg", r.lateral_drift_mm, r.yaw_drift_deg)),
-        ("max torso tilt", format!("{:.2} deg", r.max_tilt_deg)),
-        ("max slip left / right", format!("{:.2} / {:.2} mm", r.max_slip_mm.left, r.max_slip_mm.right)),
-        (
-            "min margin predicted / simulated",
-            format!("{:.1} mm / {}", r.predicted_min_margin_mm, fmt_opt(r.simulated_min_margin_mm, 1) + " mm"),
-        ),
-        ("max COG error / CoP offset", format!("{:.1} mm / {:.1} mm", r.max_cog_error_mm, r.max_cop_offset_mm)),
-        ("tracking error max / rms", format!("{:.2} / {:.2} deg", r.max_tracking_error_deg, r.rms_tracking_error_deg)),
-        (
-            "torque max / saturated",
-            format!("{:.2} N m / {:.1} % of joint-steps", r.max_torque_nm, r.torque_saturation_ratio * 100.0),
-        ),
-        (
-            "settle",
-            format!("{:.2} s, sank {:.2} mm, tilt {:.2} deg", r.settle.settle_s, r.settle.sink_mm, r.settle.tilt_deg),
-        ),
-        (
-            "physics",
-            format!(
-                "dt {} ms, {} solver iterations, {} steps, {:.3} s simulated",
-                r.dt_s * 1e3,
-                r.solver_iterations,
-                r.steps,
-                r.sim_time_s
-            ),
-        ),
-        ("mass simulated / planned", format!("{:.3} kg / {:.3} kg", r.mass_kg, r.plan_mass_kg)),
-    ] {
-        let _ = writeln!(md, "| {k} | {v} |");
-    }
-    md.push_str(&plan_verdicts_md(plan));
+    let checks = expect::check(&scenario.expect, &crate::runner::outcome(plan, Some(&run.report)));
+    md.push_str(&summary::markdown(&summary::sim_sections(&run.report, &checks)));
+    md.push_str(&summary::markdown(&summary::plan_sections(plan, zmp)));
     let _ = writeln!(
         md,
         "\n## Reading the recording\n\n\

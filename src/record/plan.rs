@@ -126,7 +126,8 @@ pub fn record_plan(
     let camera = camera_on(world_from_ukks.iter().map(|w| Point3::from(w.translation.vector)));
 
     let rec = Recorder::create(path, &format!("plan: {}", scenario.name), &default_blueprint(&camera))?;
-    rec.log_markdown(paths::SCENARIO_DOC, &doc::plan_markdown(plan, scenario))?;
+    let zmp = biped_gait::planned_zmp(robot, plan).ok().flatten();
+    rec.log_markdown(paths::SCENARIO_DOC, &doc::plan_markdown(plan, zmp.as_deref(), scenario))?;
     rec.log_static_scene(&Ground::around(foot_paths.iter().flatten().copied(), 0.15))?;
     rec.log_robot_geometry(layer, robot, Look::Urdf(1.0), true)?;
     rec.log_foot_paths(layer, &foot_paths[0], &foot_paths[1])?;
@@ -181,7 +182,7 @@ pub fn record_plan(
             rec.mark_event(
                 layer,
                 EventLevel::Warn,
-                &format!("t = {}", doc::violation_line(&intervals[next_interval])),
+                &format!("t = {}", crate::report::summary::violation_line(&intervals[next_interval])),
             )?;
             next_interval += 1;
         }

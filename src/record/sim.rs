@@ -82,7 +82,8 @@ pub fn record_sim(
     let camera = camera_on(run.samples.iter().filter(|s| s.phase != Phase::Settle).map(|s| s.torso_in_world));
 
     let rec = Recorder::create(path, &format!("simulate: {}", scenario.name), &sim_blueprint(&camera))?;
-    rec.log_markdown(paths::SCENARIO_DOC, &doc::sim_markdown(plan, run, scenario))?;
+    let zmp = biped_gait::planned_zmp(robot, plan).ok().flatten();
+    rec.log_markdown(paths::SCENARIO_DOC, &doc::sim_markdown(plan, zmp.as_deref(), run, scenario))?;
     let all_feet = planned_feet.iter().chain(&sim_feet).flatten().copied();
     rec.log_static_scene(&Ground::around(all_feet, 0.15))?;
     rec.log_robot_geometry(Layer::Sim, robot, Look::Urdf(1.0), true)?;
