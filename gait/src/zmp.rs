@@ -181,7 +181,7 @@ pub fn planned_ukks_origins(robot: &Robot, plan: &Plan, start: Point3<f64>) -> V
         Side::BOTH.map(|side| {
             let leg = robot.leg(side);
             let s = plan.samples[i].leg(side);
-            leg.ukks_from_bbks * leg.foot_in_bbks(&s.q) * Point3::origin()
+            leg.ukks_from_bbks * leg.bbks_from_foot(&s.q) * Point3::origin()
         })
     };
     if plan.samples.is_empty() {

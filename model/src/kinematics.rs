@@ -96,12 +96,6 @@ impl Leg {
         self.frames(q).bbks_from_foot
     }
 
-    /// The old name of [`Leg::bbks_from_foot`], kept until every caller is renamed.
-    #[doc(hidden)]
-    pub fn foot_in_bbks(&self, q: &LegJoints) -> Isometry3<f64> {
-        self.bbks_from_foot(q)
-    }
-
     /// The foot pose in BBKS as position + roll/pitch/yaw (3.21-3.23).
     pub fn foot_pose(&self, q: &LegJoints) -> FootPose {
         FootPose::from_isometry(&self.bbks_from_foot(q))

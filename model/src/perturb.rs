@@ -118,7 +118,7 @@ mod tests {
         assert_eq!(r.leg(Side::Right).links[2], nominal.leg(Side::Right).links[2]);
         assert_eq!(r.leg(Side::Right).joints, nominal.leg(Side::Right).joints);
         let q = LegJoints::new(0.1, 0.0, -0.3, 0.6, -0.3, -0.1);
-        assert_eq!(r.leg(Side::Right).foot_in_bbks(&q), nominal.leg(Side::Right).foot_in_bbks(&q));
+        assert_eq!(r.leg(Side::Right).bbks_from_foot(&q), nominal.leg(Side::Right).bbks_from_foot(&q));
         // The whole-robot mass moved by exactly the link's change.
         assert!((r.total_mass() - nominal.total_mass() - 0.2 * a.mass).abs() < 1e-12);
     }
