@@ -1,6 +1,7 @@
 //! `biped sweep --engine both|mujoco`: MuJoCo's verdict per variant beside
 //! rapier's, the engines' agreement in sweep.csv and sweep.json, and MuJoCo's
-//! class map. The verdicts are characterisations (measured with the command
+//! class map and the map of where they disagree; `--engine mujoco --samples`
+//! runs the samples in MuJoCo. The verdicts are characterisations (measured with the command
 //! below; the README's cross-check table has the heavy-torso B-spline walk):
 //!   biped sweep --scenario scenarios/heavy-torso-bspline.toml \
 //!     --grid torso_mass_scale=1.0,1.2 --engine both --out DIR
@@ -16,7 +17,8 @@ fn sweep(engine: &str, name: &str) -> (std::path::PathBuf, Vec<Vec<String>>, Vec
     let o = Command::new(env!("CARGO_BIN_EXE_biped"))
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .args(["sweep", "--scenario", "scenarios/heavy-torso-bspline.toml", "--grid", "torso_mass_scale=1.0,1.2"])
-        .args(["--engine", engine, "--no-plots", "--out", out.to_str().unwrap()])
+        .args(["--grid", "friction=0.8", "--map", "torso_mass_scale,friction"])
+        .args(["--engine", engine, "--out", out.to_str().unwrap()])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -43,6 +45,11 @@ fn engine_both_counts_where_the_engines_agree() {
     let json: Value = serde_json::from_str(&std::fs::read_to_string(out.join("sweep.json")).unwrap()).unwrap();
     let a = &json["engines"]["agreement"];
     assert_eq!((a["agree"].as_u64(), a["disagree"].as_u64(), a["no_verdict"].as_u64()), (Some(1), Some(1), Some(0)));
+    // The maps: rapier's classes, MuJoCo's, and where they disagree.
+    for map in ["map_", "map_mujoco_", "map_engines_"] {
+        let png = out.join(format!("{map}torso_mass_scale_friction.png"));
+        assert!(std::fs::metadata(&png).is_ok_and(|m| m.len() > 1000), "{} missing", png.display());
+    }
     std::fs::remove_dir_all(&out).ok();
 }
 
@@ -57,4 +64,55 @@ fn engine_mujoco_classifies_by_mujoco() {
     assert_eq!(rows[0][class], "predicted_stable_upright");
     assert_eq!(rows[1][class], "predicted_stable_fell");
     std::fs::remove_dir_all(&out).ok();
+}
+
+#[test]
+fn samples_with_engine_both_are_refused_not_run_in_rapier() {
+    // P(fall) of two engines side by side does not exist; it used to run the
+    // samples in rapier silently. Refused before MuJoCo is looked for.
+    let o = Command::new(env!("CARGO_BIN_EXE_biped"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["sweep", "--scenario", "scenarios/heavy-torso-bspline.toml", "--grid", "torso_mass_scale=1.0"])
+        .args(["--engine", "both", "--samples", "2", "--uncertainty", "scenarios/uncertainty/thesis-robot.toml"])
+        .args([
+            "--out",
+            std::env::temp_dir().join(format!("biped-both-samples-{}", std::process::id())).to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--samples with --engine both") && err.contains("--engine mujoco"), "{err}");
+}
+
+#[test]
+fn engine_mujoco_runs_its_samples_in_mujoco() {
+    if !mujoco_support::mujoco_available() {
+        return;
+    }
+    // The torso 20 % heavier: rapier walks, MuJoCo falls (the test above). Two
+    // samples whose only perturbation is a COM shift of at most 0.01 mm, far
+    // below anything that changes a verdict: expected before the run, both
+    // fall in MuJoCo (rapier's samples would both walk).
+    let dir = std::env::temp_dir().join(format!("biped-mujoco-samples-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let u = dir.join("tiny.toml");
+    std::fs::write(&u, "[uncertainty]\ncom_offset_mm = { min = -0.01, max = 0.01 }\n").unwrap();
+    let out = dir.join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_biped"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["sweep", "--scenario", "scenarios/heavy-torso-bspline.toml", "--grid", "torso_mass_scale=1.2"])
+        .args(["--engine", "mujoco", "--samples", "2", "--uncertainty", u.to_str().unwrap()])
+        .args(["--no-plots", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut r = csv::Reader::from_path(out.join("sweep.csv")).unwrap();
+    let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    let rows: Vec<Vec<String>> = r.records().map(|x| x.unwrap().iter().map(String::from).collect()).collect();
+    let col = |n: &str| header.iter().position(|h| h == n).unwrap_or_else(|| panic!("no column {n}"));
+    assert_eq!(rows[0][col("fell")], "1", "the nominal robot falls in MuJoCo");
+    assert_eq!((rows[0][col("sample_verdicts")].as_str(), rows[0][col("sample_falls")].as_str()), ("2", "2"));
+    std::fs::remove_dir_all(&dir).ok();
 }

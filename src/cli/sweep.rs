@@ -5,12 +5,9 @@ use crate::cli::simulate::THESIS_WALK_TOML;
 use anyhow::{Context, Result, bail};
 use biped::runner::robot_for;
 use biped::scenario::{Scenario, ScenarioToml};
-use biped::sweep::{
-    self, Class, Grid, SampleCounts, Shard, SimFields, SweepFile, SweepSpec, VariantError, VariantResult,
-};
+use biped::sweep::variant::{uncertainty_table, with_uncertainty};
+use biped::sweep::{self, Class, Engine, Grid, Shard, SweepFile, SweepSpec, run_samples, run_variant};
 use biped::sweep::{plots as sweep_plots, run as sweep_run};
-use biped_gait::ViolationKind;
-use biped_model::Robot;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -105,7 +102,8 @@ struct SweepArgs {
     #[arg(long, default_value = "out/sweep", value_name = "DIR")]
     out: PathBuf,
     /// Also run N perturbed robots per variant (the base scenario's [uncertainty], or
-    /// --uncertainty's): sweep.csv gets P(fall) with its interval, and a P(fall) map.
+    /// --uncertainty's), in the --engine's physics (not with --engine both): sweep.csv
+    /// gets P(fall) with its interval, and a P(fall) map.
     #[arg(long, value_name = "N")]
     samples: Option<usize>,
     /// Seed of the perturbed robots' draws (sample j is the same robot in every variant).
@@ -116,7 +114,8 @@ struct SweepArgs {
     uncertainty: Option<PathBuf>,
     /// The physics engine of every variant: rapier; mujoco (the Python package mujoco 4.1.0,
     /// as `biped crosscheck` runs it); both (rapier's verdict in the usual columns, MuJoCo's
-    /// beside it, and the engines' agreement in sweep.csv and sweep.json).
+    /// beside it, the engines' agreement in sweep.csv and sweep.json, and a map of where
+    /// they disagree).
     #[arg(long, value_enum, default_value = "rapier")]
     engine: SweepEngine,
     #[command(flatten)]
@@ -134,13 +133,12 @@ enum SweepEngine {
     Both,
 }
 
-impl SweepEngine {
-    /// The spec's `engine` (`None` for rapier: a spec as before the option).
-    fn spec_name(self) -> Option<String> {
-        match self {
-            SweepEngine::Rapier => None,
-            SweepEngine::Mujoco => Some("mujoco".into()),
-            SweepEngine::Both => Some("both".into()),
+impl From<SweepEngine> for Engine {
+    fn from(e: SweepEngine) -> Engine {
+        match e {
+            SweepEngine::Rapier => Engine::Rapier,
+            SweepEngine::Mujoco => Engine::Mujoco,
+            SweepEngine::Both => Engine::Both,
         }
     }
 }
@@ -236,6 +234,12 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
                 .transpose()?,
         }),
     };
+    if samples.is_some() && args.engine == SweepEngine::Both {
+        bail!(
+            "--samples with --engine both: P(fall) of two engines side by side is not implemented; \
+             run the sweep twice, with --engine rapier and with --engine mujoco (both take --samples)"
+        );
+    }
     let uncertainty = uncertainty_table(samples.as_ref())?;
     if args.engine != SweepEngine::Rapier {
         biped::crosscheck::check_mujoco(&biped::crosscheck::python())?;
@@ -264,7 +268,7 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
         base_toml: text,
         grid,
         samples: samples.clone(),
-        engine: args.engine.spec_name(),
+        engine: Engine::from(args.engine).spec_name(),
     };
     eprintln!(
         "sweep: {} variants over {} (shard {}/{}), {jobs} threads, base {source}, out {}",
@@ -279,9 +283,17 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
     let lock = biped::store::lock_folder(&args.out)?;
     let stats = sweep_run::run(&spec, &toml, shard, opts, &lock, |variant, i| {
         let origin = format!("{source} variant {i}");
-        let mut r = run_variant(&robot, variant, &origin, dir.as_deref(), args.engine);
+        let mut r = run_variant(&robot, variant, &origin, dir.as_deref(), args.engine.into());
         if let Some(s) = &samples {
-            r.samples = Some(run_samples(&robot, variant, &origin, dir.as_deref(), s, uncertainty.as_ref()));
+            r.samples = Some(run_samples(
+                &robot,
+                variant,
+                &origin,
+                dir.as_deref(),
+                s,
+                uncertainty.as_ref(),
+                args.engine.into(),
+            ));
         }
         r
     })?;
@@ -341,182 +353,6 @@ pub(crate) fn cores() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
-/// Plans and simulates one variant. Deterministic in its input: no clock, no
-/// thread identity reaches the result.
-fn run_variant(
-    robot: &Robot,
-    toml: &ScenarioToml,
-    origin: &str,
-    dir: Option<&Path>,
-    engine: SweepEngine,
-) -> VariantResult {
-    let failed = |e: String| VariantResult { error: Some(VariantError::Plan(e)), ..Default::default() };
-    let scenario = match Scenario::resolve(toml.clone(), origin, dir) {
-        Ok(s) => s,
-        Err(e) => return failed(e.to_string()),
-    };
-    let plan = match biped_gait::plan(robot, &scenario.plan) {
-        Ok(p) => p,
-        Err(e) => return failed(format!("{origin}: {e}")),
-    };
-    let min = |f: fn(&biped_gait::Stability) -> Option<f64>| {
-        plan.samples.iter().filter_map(|s| f(&s.stability)).reduce(f64::min)
-    };
-    let mut r = VariantResult {
-        predicted_statically_stable: plan.statically_stable(),
-        predicted_min_margin_mm: plan.min_margin_m() * 1e3,
-        min_stable_x: min(|s| s.stable_x),
-        min_stable_y: min(|s| s.stable_y),
-        ik_violations: plan.violations.iter().filter(|v| matches!(v.kind, ViolationKind::Ik { .. })).count(),
-        range_violations: plan.violations.iter().filter(|v| matches!(v.kind, ViolationKind::JointRange { .. })).count(),
-        sim: None,
-        error: None,
-        samples: None,
-        mujoco: (engine == SweepEngine::Both).then_some(None),
-    };
-    if !plan.feasible() {
-        // IK failures or joint ranges: the robot cannot follow this plan; no physics.
-        return r;
-    }
-    if engine != SweepEngine::Mujoco {
-        match biped::runner::simulate_physics(robot, &plan, &scenario.physics, None) {
-            Ok(run) => r.sim = Some(sim_fields(&run.report)),
-            Err(e) => r.error = Some(VariantError::Simulation(format!("{origin}: {e}"))),
-        }
-    }
-    if engine != SweepEngine::Rapier {
-        let mujoco = simulate_mujoco(robot, &plan, &scenario.physics);
-        match (engine, mujoco) {
-            (SweepEngine::Both, Ok(s)) => r.mujoco = Some(Some(s)),
-            (SweepEngine::Both, Err(_)) => {} // no MuJoCo verdict: empty columns
-            (_, Ok(s)) => r.sim = Some(s),
-            (_, Err(e)) => r.error = Some(VariantError::Simulation(format!("{origin}: MuJoCo: {e}"))),
-        }
-    }
-    r
-}
-
-/// The rows with the class MuJoCo's outcome gives (`--engine both`), for its map.
-fn mujoco_class_rows(spec: &SweepSpec, rows: &[Vec<String>]) -> Vec<Vec<String>> {
-    let h = sweep::header_for(spec);
-    let col = |name: &str| h.iter().position(|c| c == name).expect("known column");
-    let (ci, si, fi, ni) =
-        (col("class"), col("predicted_statically_stable"), col("mujoco_fell"), col("mujoco_numerical_failure"));
-    rows.iter()
-        .map(|r| {
-            let mut r = r.clone();
-            let class = match (r[si].as_str(), r[fi].as_str(), r[ni].as_str()) {
-                _ if r[ci] == Class::InfeasiblePlan.name() => Class::InfeasiblePlan,
-                (_, "", _) => Class::SimulationError,
-                (_, _, "1") => Class::NumericalFailure,
-                ("1", "0", _) => Class::PredictedStableUpright,
-                ("1", _, _) => Class::PredictedStableFell,
-                (_, "0", _) => Class::PredictedUnstableUpright,
-                _ => Class::PredictedUnstableFell,
-            };
-            r[ci] = class.name().to_string();
-            r
-        })
-        .collect()
-}
-
-/// A run's sweep columns.
-fn sim_fields(s: &biped_sim::SimReport) -> SimFields {
-    SimFields {
-        fell: s.fell,
-        fall_time_s: s.fall_time_s,
-        numerical_failure: s.numerical_failure,
-        distance_mm: s.distance_mm,
-        max_tilt_deg: s.max_tilt_deg,
-        max_slip_mm: s.max_slip_mm.left.max(s.max_slip_mm.right),
-        simulated_min_margin_mm: s.simulated_min_margin_mm,
-        prediction_held: s.prediction_held,
-    }
-}
-
-/// A variant in MuJoCo ([`biped::crosscheck::simulate_mujoco`]), its files in a
-/// temporary folder removed afterwards.
-fn simulate_mujoco(
-    robot: &Robot,
-    plan: &biped_gait::Plan,
-    physics: &biped::scenario::PhysicsSpec,
-) -> Result<SimFields, biped::crosscheck::CrosscheckError> {
-    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let n = NEXT.fetch_add(1, Ordering::SeqCst);
-    let dir = std::env::temp_dir().join(format!("biped-sweep-mujoco-{}-{n}", std::process::id()));
-    let run = biped::crosscheck::simulate_mujoco(robot, plan, physics, &Default::default(), &dir);
-    let _ = std::fs::remove_dir_all(&dir);
-    Ok(sim_fields(&run?.0.report))
-}
-
-type UncertaintyTable = std::collections::BTreeMap<String, biped::scenario::uncertainty::DistToml>;
-
-/// The `--uncertainty` file's table, if one is given.
-fn uncertainty_table(samples: Option<&sweep::SweepSamples>) -> Result<Option<UncertaintyTable>> {
-    match samples {
-        Some(sweep::SweepSamples { uncertainty_source: Some(src), uncertainty_toml: Some(text), .. }) => {
-            Ok(Some(biped::robustness::uncertainty_file(src, text)?))
-        }
-        _ => Ok(None),
-    }
-}
-
-/// A variant's uncertainty: its own `[uncertainty]`, or the `--uncertainty` file's.
-fn with_uncertainty(
-    variant: &mut Scenario,
-    samples: &sweep::SweepSamples,
-    table: Option<&UncertaintyTable>,
-) -> Result<(), biped::scenario::ScenarioError> {
-    match (table, &samples.uncertainty_source) {
-        (Some(t), Some(src)) => biped::robustness::use_uncertainty_file(variant, src, t),
-        _ => Ok(()),
-    }
-}
-
-/// The perturbed robots of one variant (sample j drawn from (seed, j), the same in
-/// every variant), each walking the variant's plan for the nominal robot. A
-/// variant with no executable plan has no verdicts.
-fn run_samples(
-    robot: &Robot,
-    toml: &ScenarioToml,
-    origin: &str,
-    dir: Option<&Path>,
-    samples: &sweep::SweepSamples,
-    table: Option<&UncertaintyTable>,
-) -> SampleCounts {
-    let mut counts = SampleCounts { samples: samples.samples, ..Default::default() };
-    let Ok(mut scenario) = Scenario::resolve(toml.clone(), origin, dir) else { return counts };
-    if with_uncertainty(&mut scenario, samples, table).is_err() {
-        return counts;
-    }
-    let Ok(plan) = biped_gait::plan(robot, &scenario.plan) else { return counts };
-    if !plan.feasible() {
-        return counts;
-    }
-    // The samples of a variant in parallel too (in the sweep's thread pool): a
-    // grid with fewer variants than threads keeps every thread busy. The counts
-    // are sums, the same in any order.
-    use rayon::prelude::*;
-    let (verdicts, falls) = (0..samples.samples)
-        .into_par_iter()
-        .map(|j| {
-            let origin = format!("{origin} sample {j}");
-            let Ok(physics) =
-                biped::robustness::sample_physics(&scenario, toml.perturbation.as_ref(), samples.seed, j, &origin)
-            else {
-                return (0, 0);
-            };
-            match biped::runner::simulate_physics(robot, &plan, &physics, None) {
-                Ok(run) if !run.report.numerical_failure => (1, usize::from(run.report.fell)),
-                _ => (0, 0),
-            }
-        })
-        .reduce(|| (0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
-    counts.verdicts = verdicts;
-    counts.falls = falls;
-    counts
-}
-
 /// The two axis keys of a `--map X,Y`, checked against the grid.
 fn map_axes<'a>(grid: &Grid, spec: &'a str) -> Result<(&'a str, &'a str)> {
     let Some((x, y)) = spec.split_once(',') else {
@@ -569,10 +405,13 @@ fn report(spec: &SweepSpec, rows: &[Vec<String>], out: &Path, plots: &PlotArgs) 
         if spec.engine.as_deref() == Some("both") {
             // MuJoCo's classes on the same axes: the cells where the two maps differ are
             // where the engines disagree.
-            let rows_m = mujoco_class_rows(spec, rows);
+            let rows_m = sweep::mujoco_class_rows(spec, rows);
             for (x, y) in &maps {
                 let name = format!("map_mujoco_{x}_{y}.png");
                 sweep_plots::class_map(spec, &rows_m, x, y, &out.join(&name))?;
+                written.push(name);
+                let name = format!("map_engines_{x}_{y}.png");
+                sweep_plots::engines_map(spec, rows, x, y, &out.join(&name))?;
                 written.push(name);
             }
         }

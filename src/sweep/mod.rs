@@ -22,7 +22,8 @@
 //! |---|---|
 //! | [`grid`] | axes, variants, a variant as a scenario, sweep files |
 //! | [`shard`] | which variants this process owns (`--shard`, Slurm, Kubernetes) |
-//! | [`run`] | one variant planned and simulated; the parallel run loop |
+//! | [`variant`] | one variant planned and simulated (rapier, MuJoCo or both), and its perturbed samples |
+//! | [`run`] | the parallel run loop: rows streamed as variants finish, resumable |
 //! | [`rows`] | a variant's result, its class, the CSV columns, reading rows back |
 //! | `folder` | an output folder prepared (resume) and finalized (merge) |
 //! | `summary` | `sweep.json` |
@@ -39,15 +40,18 @@ pub mod rows;
 pub mod run;
 pub mod shard;
 mod summary;
+pub mod variant;
 
 pub use folder::{finalize, prepare};
 pub use grid::{Axis, Grid, KEYS, MAX_VARIANTS, SweepFile, parse_axis};
 pub use rows::{
     Class, ENGINE_COLUMNS, RESULT_COLUMNS, SAMPLE_COLUMNS, SampleCounts, SimFields, SweepSamples, SweepSpec,
-    VariantError, VariantResult, column, engines_agree, header, header_for, open_rows, read_rows, read_rows_for, row,
+    VariantError, VariantResult, column, engines_agree, header, header_for, mujoco_class_rows, open_rows, read_rows,
+    read_rows_for, row,
 };
 pub use shard::Shard;
 pub use summary::summary_json;
+pub use variant::{Engine, run_samples, run_variant};
 
 use crate::store::StoreError;
 use thiserror::Error;

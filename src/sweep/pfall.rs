@@ -62,14 +62,8 @@ pub fn pfall_map(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &st
     let root = BitMapBackend::new(path, (1100, 850)).into_drawing_area();
     root.fill(&WHITE).map_err(pe)?;
     let n = spec.samples.as_ref().map_or(0, |s| s.samples);
-    let mut chart = ChartBuilder::on(&root)
-        .caption(format!("P(fall) over {x_key} x {y_key}, {n} perturbed robots per variant"), (FONT, 24))
-        .margin(15)
-        .x_label_area_size(50)
-        .y_label_area_size(70)
-        .build_cartesian_2d(-0.5f64..xs.len() as f64 - 0.5, -0.5f64..ys.len() as f64 - 0.5)
-        .map_err(pe)?;
-    crate::sweep::plots::draw_cell_axes(&mut chart, &xs, &ys, x_key, y_key)?;
+    let title = format!("P(fall) over {x_key} x {y_key}, {n} perturbed robots per variant");
+    let mut chart = crate::sweep::plots::cell_chart(&root, &title, &xs, &ys, x_key, y_key)?;
     let labels = xs.len() <= 12 && ys.len() <= 16;
     for (&(i, j), &(falls, verdicts)) in &cells {
         let (x, y) = (i as f64, j as f64);

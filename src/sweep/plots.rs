@@ -1,6 +1,6 @@
 //! Sweep pictures: a class map over two axes with every predictor's boundary
-//! ([`draw_predictor_boundaries`]), and the static margin against the
-//! simulated outcome.
+//! ([`draw_predictor_boundaries`]), where two engines disagree
+//! ([`engines_map`]), and the static margin against the simulated outcome.
 
 use crate::report::plots::{pe, register_font};
 use crate::sweep::predictors::{PREDICTORS, verdicts};
@@ -172,6 +172,28 @@ pub fn draw_cell_axes<DB: DrawingBackend>(
     Ok(())
 }
 
+/// A map's chart on `area`: cell `i` of the x axis at `i` (from `i - 0.5` to
+/// `i + 0.5`), the same for y, with `title` and the axes ([`draw_cell_axes`]).
+pub fn cell_chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    title: &str,
+    xs: &[f64],
+    ys: &[f64],
+    x_key: &str,
+    y_key: &str,
+) -> Result<MapChart<'a, 'a, DB>> {
+    let (nx, ny) = (xs.len() as f64, ys.len() as f64);
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, (FONT, 24))
+        .margin(15)
+        .x_label_area_size(50)
+        .y_label_area_size(70)
+        .build_cartesian_2d(-0.5f64..nx - 0.5, -0.5f64..ny - 0.5)
+        .map_err(pe)?;
+    draw_cell_axes(&mut chart, xs, ys, x_key, y_key)?;
+    Ok(chart)
+}
+
 /// Draws each predictor's boundary on `chart` (map coordinates, see
 /// [`MapChart`]): every cell edge where its verdict changes
 /// ([`boundary_edges`]), a line in its colour over a white halo, shifted by
@@ -232,15 +254,8 @@ pub fn class_map(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &st
     let root = BitMapBackend::new(path, (1500, 850)).into_drawing_area();
     root.fill(&WHITE).map_err(pe)?;
     let (cells_area, legend_area) = root.split_horizontally(1090);
-    let (nx, ny) = (xs.len() as f64, ys.len() as f64);
-    let mut chart = ChartBuilder::on(&cells_area)
-        .caption(format!("Prediction vs physics over {x_key} x {y_key}"), (FONT, 24))
-        .margin(15)
-        .x_label_area_size(50)
-        .y_label_area_size(70)
-        .build_cartesian_2d(-0.5f64..nx - 0.5, -0.5f64..ny - 0.5)
-        .map_err(pe)?;
-    draw_cell_axes(&mut chart, xs, ys, x_key, y_key)?;
+    let mut chart =
+        cell_chart(&cells_area, &format!("Prediction vs physics over {x_key} x {y_key}"), xs, ys, x_key, y_key)?;
     for (&(i, j), (counts, _)) in &cells {
         let (class, _) = counts.iter().max_by_key(|(c, n)| (**n, std::cmp::Reverse(**c))).expect("non-empty cell");
         let (x, y) = (i as f64, j as f64);
@@ -277,6 +292,94 @@ fn legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, classes: &[Class], 
         area.draw(&text(&format!("{}{suffix}", p.label), y, 16)).map_err(pe)?;
         y += 30;
     }
+    Ok(())
+}
+
+/// Cell colours of [`engines_map`]: every variant agrees, some disagree, none has
+/// a verdict from both engines.
+const AGREE: RGBColor = RGBColor(46, 160, 67);
+const DISAGREE: RGBColor = RGBColor(214, 39, 40);
+const NO_VERDICT: RGBColor = RGBColor(150, 150, 150);
+
+/// Per map cell (axes `xa`, `ya` of the grid): how many variants the engines
+/// agree on, disagree on, and have no verdict from both for (the
+/// `engines_agree` column: `1`, `0`, empty).
+pub fn engine_cells(
+    spec: &SweepSpec,
+    rows: &[Vec<String>],
+    xa: usize,
+    ya: usize,
+) -> Result<BTreeMap<CellIndex, [usize; 3]>> {
+    let h = crate::sweep::header_for(spec);
+    let Some(ai) = h.iter().position(|c| c == "engines_agree") else {
+        bail!("an engines map needs a sweep run with --engine both");
+    };
+    let mut cells: BTreeMap<CellIndex, [usize; 3]> = BTreeMap::new();
+    for r in rows {
+        let k = match r[ai].as_str() {
+            "1" => 0,
+            "0" => 1,
+            _ => 2,
+        };
+        cells.entry(cell_of(&spec.grid, r, xa, ya)?).or_default()[k] += 1;
+    }
+    Ok(cells)
+}
+
+/// Where the engines disagree (`--engine both`): per cell of `x_key` x `y_key`,
+/// green when every variant with a verdict from both engines agrees, red when
+/// any disagrees (the cell says how many of how many), grey when no variant has
+/// a verdict from both (an infeasible plan, a failed run). Agreement is the
+/// `engines_agree` column ([`crate::sweep::engines_agree`]).
+pub fn engines_map(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &str, path: &Path) -> Result<()> {
+    register_font();
+    let grid = &spec.grid;
+    let (xa, ya) = map_axes(grid, x_key, y_key)?;
+    let (xs, ys) = (&grid.axes[xa].values, &grid.axes[ya].values);
+    let cells = engine_cells(spec, rows, xa, ya)?;
+    let root = BitMapBackend::new(path, (1500, 850)).into_drawing_area();
+    root.fill(&WHITE).map_err(pe)?;
+    let (cells_area, legend_area) = root.split_horizontally(1090);
+    let mut chart = cell_chart(&cells_area, &format!("rapier vs MuJoCo over {x_key} x {y_key}"), xs, ys, x_key, y_key)?;
+    let label_size = (28.0 - 1.2 * xs.len().max(ys.len()) as f64).clamp(11.0, 22.0) as u32;
+    for (&(i, j), &[agree, disagree, _no_verdict]) in &cells {
+        let colour = match (agree, disagree) {
+            (_, d) if d > 0 => DISAGREE,
+            (a, _) if a > 0 => AGREE,
+            _ => NO_VERDICT,
+        };
+        let (x, y) = (i as f64, j as f64);
+        chart
+            .draw_series([Rectangle::new([(x - 0.5, y - 0.5), (x + 0.5, y + 0.5)], colour.mix(0.85).filled())])
+            .map_err(pe)?;
+        let judged = agree + disagree;
+        let text = if judged == 0 { "-".to_string() } else { format!("{agree}/{judged}") };
+        let style =
+            TextStyle::from((FONT, label_size).into_font()).color(&WHITE).pos(plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Center,
+                plotters::style::text_anchor::VPos::Center,
+            ));
+        chart.draw_series([Text::new(text, (x, y), style)]).map_err(pe)?;
+    }
+    let text = |s: &str, y: i32, size: u32| Text::new(s.to_string(), (44, y - 8), (FONT, size).into_font());
+    let mut y = 70;
+    legend_area.draw(&Text::new("cell: the engines' verdicts", (10, y - 30), (FONT, 17).into_font())).map_err(pe)?;
+    for (c, label) in [(AGREE, "all agree"), (DISAGREE, "some disagree"), (NO_VERDICT, "no verdict from both")] {
+        legend_area.draw(&Rectangle::new([(10, y - 9), (34, y + 9)], c.mix(0.85).filled())).map_err(pe)?;
+        legend_area.draw(&text(label, y, 16)).map_err(pe)?;
+        y += 30;
+    }
+    y += 20;
+    for line in [
+        "number: variants that agree /",
+        "variants with both verdicts",
+        "agree: same fell, no blow-up,",
+        "fall times within 0.25 s",
+    ] {
+        legend_area.draw(&Text::new(line, (10, y), (FONT, 16).into_font())).map_err(pe)?;
+        y += 22;
+    }
+    root.present().map_err(pe)?;
     Ok(())
 }
 
@@ -381,5 +484,44 @@ mod tests {
         // One verdict everywhere: no boundary.
         let uniform: BTreeMap<CellIndex, bool> = cells.keys().map(|&c| (c, false)).collect();
         assert!(boundary_edges(&uniform).is_empty());
+    }
+
+    #[test]
+    fn engine_cells_count_agreement_per_cell() {
+        // A 2 x 2 grid with a third axis of two values, so each cell holds two
+        // variants; agreement set by hand per variant.
+        let grid =
+            Grid::parse(&["friction=0.5,0.8".into(), "torso_mass_scale=1.0,1.2".into(), "steps=1,2".into()]).unwrap();
+        let spec = SweepSpec {
+            base_source: "test".into(),
+            base_toml: String::new(),
+            grid: grid.clone(),
+            samples: None,
+            engine: Some("both".into()),
+        };
+        let h = crate::sweep::header_for(&spec);
+        let ai = h.iter().position(|c| c == "engines_agree").unwrap();
+        // Variant order: friction slowest, steps fastest.
+        let agree = ["1", "1", "1", "0", "", "", "0", ""];
+        let rows: Vec<Vec<String>> = (0..grid.len())
+            .map(|v| {
+                let mut r = vec![String::new(); h.len()];
+                r[0] = v.to_string();
+                for (k, x) in grid.variant(v).iter().enumerate() {
+                    r[1 + k] = x.to_string();
+                }
+                r[ai] = agree[v].to_string();
+                r
+            })
+            .collect();
+        let cells = engine_cells(&spec, &rows, 0, 1).unwrap();
+        // Cell (friction index, torso index): [agree, disagree, no verdict].
+        assert_eq!(cells[&(0, 0)], [2, 0, 0]);
+        assert_eq!(cells[&(0, 1)], [1, 1, 0]);
+        assert_eq!(cells[&(1, 0)], [0, 0, 2]);
+        assert_eq!(cells[&(1, 1)], [0, 1, 1]);
+        // Without --engine both there is nothing to map.
+        let rapier = SweepSpec { engine: None, ..spec };
+        assert!(engine_cells(&rapier, &rows, 0, 1).is_err());
     }
 }

@@ -377,6 +377,30 @@ pub fn open_rows(out: &Path, grid: &Grid, fsync: bool) -> Result<RowWriter, Swee
     Ok(store::open_rows(&out.join(files::ROWS), &header(grid), fsync)?)
 }
 
+/// The rows with the class MuJoCo's outcome gives (`--engine both`), for its map.
+pub fn mujoco_class_rows(spec: &SweepSpec, rows: &[Vec<String>]) -> Vec<Vec<String>> {
+    let h = header_for(spec);
+    let col = |name: &str| h.iter().position(|c| c == name).expect("known column");
+    let (ci, si, fi, ni) =
+        (col("class"), col("predicted_statically_stable"), col("mujoco_fell"), col("mujoco_numerical_failure"));
+    rows.iter()
+        .map(|r| {
+            let mut r = r.clone();
+            let class = match (r[si].as_str(), r[fi].as_str(), r[ni].as_str()) {
+                _ if r[ci] == Class::InfeasiblePlan.name() => Class::InfeasiblePlan,
+                (_, "", _) => Class::SimulationError,
+                (_, _, "1") => Class::NumericalFailure,
+                ("1", "0", _) => Class::PredictedStableUpright,
+                ("1", _, _) => Class::PredictedStableFell,
+                (_, "0", _) => Class::PredictedUnstableUpright,
+                _ => Class::PredictedUnstableFell,
+            };
+            r[ci] = class.name().to_string();
+            r
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,0 +1,200 @@
+//! One variant of a sweep, planned and simulated: the library half of `biped
+//! sweep`, deterministic in its input (no clock, no thread identity reaches a
+//! result), so a library test reaches every verdict a sweep row carries.
+//!
+//! [`run_variant`] plans the variant, counts its IK and joint-range violations and,
+//! when the plan is executable, simulates it in the [`Engine`] asked for;
+//! [`run_samples`] walks the same plan with N perturbed robots (`--samples`).
+
+use super::{SampleCounts, SimFields, SweepSamples, VariantError, VariantResult};
+use crate::scenario::{Scenario, ScenarioToml};
+use anyhow::Result;
+use biped_gait::ViolationKind;
+use biped_model::Robot;
+use std::path::Path;
+use std::sync::atomic::Ordering;
+
+/// The physics engine of a sweep's variants (`biped sweep --engine`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Engine {
+    /// rapier3d (the default).
+    #[default]
+    Rapier,
+    /// MuJoCo (the Python package, as `biped crosscheck` runs it).
+    Mujoco,
+    /// Both: rapier's verdict in the usual columns, MuJoCo's beside it.
+    Both,
+}
+
+impl Engine {
+    /// The sweep spec's `engine` (`None` for rapier: a spec as before the option).
+    pub fn spec_name(self) -> Option<String> {
+        match self {
+            Engine::Rapier => None,
+            Engine::Mujoco => Some("mujoco".into()),
+            Engine::Both => Some("both".into()),
+        }
+    }
+}
+
+/// Plans and simulates one variant. Deterministic in its input: no clock, no
+/// thread identity reaches the result.
+pub fn run_variant(
+    robot: &Robot,
+    toml: &ScenarioToml,
+    origin: &str,
+    dir: Option<&Path>,
+    engine: Engine,
+) -> VariantResult {
+    let failed = |e: String| VariantResult { error: Some(VariantError::Plan(e)), ..Default::default() };
+    let scenario = match Scenario::resolve(toml.clone(), origin, dir) {
+        Ok(s) => s,
+        Err(e) => return failed(e.to_string()),
+    };
+    let plan = match biped_gait::plan(robot, &scenario.plan) {
+        Ok(p) => p,
+        Err(e) => return failed(format!("{origin}: {e}")),
+    };
+    let min = |f: fn(&biped_gait::Stability) -> Option<f64>| {
+        plan.samples.iter().filter_map(|s| f(&s.stability)).reduce(f64::min)
+    };
+    let mut r = VariantResult {
+        predicted_statically_stable: plan.statically_stable(),
+        predicted_min_margin_mm: plan.min_margin_m() * 1e3,
+        min_stable_x: min(|s| s.stable_x),
+        min_stable_y: min(|s| s.stable_y),
+        ik_violations: plan.violations.iter().filter(|v| matches!(v.kind, ViolationKind::Ik { .. })).count(),
+        range_violations: plan.violations.iter().filter(|v| matches!(v.kind, ViolationKind::JointRange { .. })).count(),
+        sim: None,
+        error: None,
+        samples: None,
+        mujoco: (engine == Engine::Both).then_some(None),
+    };
+    if !plan.feasible() {
+        // IK failures or joint ranges: the robot cannot follow this plan; no physics.
+        return r;
+    }
+    if engine != Engine::Mujoco {
+        match crate::runner::simulate_physics(robot, &plan, &scenario.physics, None) {
+            Ok(run) => r.sim = Some(sim_fields(&run.report)),
+            Err(e) => r.error = Some(VariantError::Simulation(format!("{origin}: {e}"))),
+        }
+    }
+    if engine != Engine::Rapier {
+        let mujoco = simulate_mujoco(robot, &plan, &scenario.physics);
+        match (engine, mujoco) {
+            (Engine::Both, Ok(s)) => r.mujoco = Some(Some(s)),
+            (Engine::Both, Err(_)) => {} // no MuJoCo verdict: empty columns
+            (_, Ok(s)) => r.sim = Some(s),
+            (_, Err(e)) => r.error = Some(VariantError::Simulation(format!("{origin}: MuJoCo: {e}"))),
+        }
+    }
+    r
+}
+
+/// A run's sweep columns.
+pub fn sim_fields(s: &biped_sim::SimReport) -> SimFields {
+    SimFields {
+        fell: s.fell,
+        fall_time_s: s.fall_time_s,
+        numerical_failure: s.numerical_failure,
+        distance_mm: s.distance_mm,
+        max_tilt_deg: s.max_tilt_deg,
+        max_slip_mm: s.max_slip_mm.left.max(s.max_slip_mm.right),
+        simulated_min_margin_mm: s.simulated_min_margin_mm,
+        prediction_held: s.prediction_held,
+    }
+}
+
+/// A variant in MuJoCo ([`crate::crosscheck::simulate_mujoco`]), its files in a
+/// temporary folder removed afterwards.
+pub fn simulate_mujoco(
+    robot: &Robot,
+    plan: &biped_gait::Plan,
+    physics: &crate::scenario::PhysicsSpec,
+) -> Result<SimFields, crate::crosscheck::CrosscheckError> {
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = NEXT.fetch_add(1, Ordering::SeqCst);
+    let dir = std::env::temp_dir().join(format!("biped-sweep-mujoco-{}-{n}", std::process::id()));
+    let run = crate::crosscheck::simulate_mujoco(robot, plan, physics, &Default::default(), &dir);
+    let _ = std::fs::remove_dir_all(&dir);
+    Ok(sim_fields(&run?.0.report))
+}
+
+/// An `--uncertainty` file's `[uncertainty]` table, by parameter.
+pub type UncertaintyTable = std::collections::BTreeMap<String, crate::scenario::uncertainty::DistToml>;
+
+/// The `--uncertainty` file's table, if one is given.
+pub fn uncertainty_table(samples: Option<&SweepSamples>) -> Result<Option<UncertaintyTable>> {
+    match samples {
+        Some(SweepSamples { uncertainty_source: Some(src), uncertainty_toml: Some(text), .. }) => {
+            Ok(Some(crate::robustness::uncertainty_file(src, text)?))
+        }
+        _ => Ok(None),
+    }
+}
+
+/// A variant's uncertainty: its own `[uncertainty]`, or the `--uncertainty` file's.
+pub fn with_uncertainty(
+    variant: &mut Scenario,
+    samples: &SweepSamples,
+    table: Option<&UncertaintyTable>,
+) -> Result<(), crate::scenario::ScenarioError> {
+    match (table, &samples.uncertainty_source) {
+        (Some(t), Some(src)) => crate::robustness::use_uncertainty_file(variant, src, t),
+        _ => Ok(()),
+    }
+}
+
+/// The perturbed robots of one variant (sample j drawn from (seed, j), the same in
+/// every variant), each walking the variant's plan for the nominal robot, in
+/// `engine` (MuJoCo for [`Engine::Mujoco`]; rapier for [`Engine::Both`], which
+/// `biped sweep` refuses with samples). A variant with no executable plan has no
+/// verdicts.
+pub fn run_samples(
+    robot: &Robot,
+    toml: &ScenarioToml,
+    origin: &str,
+    dir: Option<&Path>,
+    samples: &SweepSamples,
+    table: Option<&UncertaintyTable>,
+    engine: Engine,
+) -> SampleCounts {
+    let mut counts = SampleCounts { samples: samples.samples, ..Default::default() };
+    let Ok(mut scenario) = Scenario::resolve(toml.clone(), origin, dir) else { return counts };
+    if with_uncertainty(&mut scenario, samples, table).is_err() {
+        return counts;
+    }
+    let Ok(plan) = biped_gait::plan(robot, &scenario.plan) else { return counts };
+    if !plan.feasible() {
+        return counts;
+    }
+    // The samples of a variant in parallel too (in the sweep's thread pool): a
+    // grid with fewer variants than threads keeps every thread busy. The counts
+    // are sums, the same in any order.
+    use rayon::prelude::*;
+    let (verdicts, falls) = (0..samples.samples)
+        .into_par_iter()
+        .map(|j| {
+            let origin = format!("{origin} sample {j}");
+            let Ok(physics) =
+                crate::robustness::sample_physics(&scenario, toml.perturbation.as_ref(), samples.seed, j, &origin)
+            else {
+                return (0, 0);
+            };
+            let outcome = match engine {
+                Engine::Mujoco => simulate_mujoco(robot, &plan, &physics).ok(),
+                Engine::Rapier | Engine::Both => crate::runner::simulate_physics(robot, &plan, &physics, None)
+                    .ok()
+                    .map(|run| sim_fields(&run.report)),
+            };
+            match outcome {
+                Some(s) if !s.numerical_failure => (1, usize::from(s.fell)),
+                _ => (0, 0),
+            }
+        })
+        .reduce(|| (0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+    counts.verdicts = verdicts;
+    counts.falls = falls;
+    counts
+}
