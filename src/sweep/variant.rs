@@ -198,3 +198,42 @@ pub fn run_samples(
     counts.falls = falls;
     counts
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sweep::Class;
+
+    fn thesis_walk_with(extra_gait: &str) -> ScenarioToml {
+        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/thesis-walk.toml")).unwrap();
+        let mut t = ScenarioToml::parse(&text, "thesis-walk.toml").unwrap();
+        let g = ScenarioToml::parse(&format!("[gait]\n{extra_gait}\n"), "test").unwrap();
+        t.gait.overlay(&g.gait);
+        t
+    }
+
+    #[test]
+    fn an_unreachable_step_is_an_infeasible_plan_and_is_not_simulated() {
+        // The stretched leg is 266.5 mm from hip to sole (eqs. 5.3-5.5); with the
+        // thesis walk's 40 mm lowering the hip stands ~226 mm above the ground, so
+        // a 300 mm step (a foot 150 mm ahead of the hip or more) is at least
+        // sqrt(150^2 + 226^2) = 271 mm away: out of reach. IK fails, no physics runs.
+        let robot = Robot::thesis();
+        let r = run_variant(&robot, &thesis_walk_with("step_length_mm = 300.0"), "test", None, Engine::Rapier);
+        assert!(r.ik_violations > 0, "{r:?}");
+        assert_eq!(r.sim, None);
+        assert_eq!(r.class(), Class::InfeasiblePlan);
+    }
+
+    #[test]
+    fn a_variant_gives_the_same_result_twice() {
+        // Two steps of the thesis walk, simulated twice in one process: the row
+        // depends only on the variant (no clock, no thread identity).
+        let robot = Robot::thesis();
+        let t = thesis_walk_with("steps = 1");
+        let a = run_variant(&robot, &t, "test", None, Engine::Rapier);
+        let b = run_variant(&robot, &t, "test", None, Engine::Rapier);
+        assert!(a.sim.is_some(), "{a:?}");
+        assert_eq!(a, b);
+    }
+}
