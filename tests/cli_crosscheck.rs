@@ -73,11 +73,24 @@ fn thesis_walk_falls_in_both_engines_at_about_the_same_time() {
     same_report_shape(&out);
     let c = &v["comparison"];
     // Characterisation (README table): both fall sideways, rapier at 0.886 s,
-    // MuJoCo at 0.754 s; the engines agree by the stated criteria.
+    // MuJoCo at 0.805 s (0.754 s before the backlash stops were made stiff);
+    // the engines agree by the stated criteria.
     assert_eq!(c["fell"]["rapier"], true);
     assert_eq!(c["fell"]["mujoco"], true);
     assert!((num(&c["fall_time_s"]["rapier"]) - 0.886).abs() < 0.02, "{}", c["fall_time_s"]);
-    assert!((num(&c["fall_time_s"]["mujoco"]) - 0.754).abs() < 0.02, "{}", c["fall_time_s"]);
+    assert!((num(&c["fall_time_s"]["mujoco"]) - 0.805).abs() < 0.02, "{}", c["fall_time_s"]);
+    // The backlash is the servo's +-b/2 of free play in MuJoCo too: with MuJoCo's
+    // default soft limits the play hinges travelled up to 6.9 deg against
+    // b/2 = 0.165 deg (src/crosscheck/mjcf.rs, `limit_attrs`). The bar, 1.5 b/2,
+    // was set after measuring 0.17-0.21 deg with the stiff stops: it is there to
+    // catch the soft-stop error (20-40 times the play), not to pin the overshoot.
+    let timing = read_json(&out.join("mujoco/timing.json"));
+    let half_b = 0.33f64.to_radians() / 2.0;
+    let play: Vec<f64> = timing["max_play_rad"].as_array().expect("max_play_rad").iter().map(num).collect();
+    assert_eq!(play.len(), 12);
+    for (k, p) in play.iter().enumerate() {
+        assert!(*p >= 0.9 * half_b && *p <= 1.5 * half_b, "joint {k}: play {:.3} deg, b/2 = 0.165 deg", p.to_degrees());
+    }
     assert_eq!(c["agree"], true, "{}", c["criteria"]);
     assert_eq!(code, 0);
 

@@ -32,9 +32,23 @@
 //! MuJoCo settings (explicit here, documented in the README): timestep = the
 //! rapier step, `implicitfast` integrator, elliptic friction cones, condim 3
 //! (no torsional or rolling friction: rapier has none), MuJoCo's default
-//! solver (Newton), `solref`/`solimp` defaults.
+//! solver (Newton), `solref`/`solimp` defaults for contacts; stiff joint stops
+//! (see `limit_attrs`: MuJoCo's default soft limits let the backlash hinges
+//! travel 20-40 times their free play).
 
 use std::fmt::Write as _;
+
+/// The stops of a hinge (the backlash's `+-b/2`, a joint's range): MuJoCo's
+/// stiffest stable soft limit, `solreflimit` time constant `2 dt` (MuJoCo's
+/// stability floor) and `solimplimit` 0.99..0.999. With MuJoCo's default limit
+/// (time constant 20 ms, impedance 0.9..0.95) the thesis walk's backlash
+/// hinges, free through +-0.165 deg, travelled up to 6.9 deg (the knees and
+/// ankles 3-7 deg, 20-40 times the play); with these, at most 0.21 deg
+/// (`tests/cli_crosscheck.rs` checks it). rapier's stops hold to 4 % of the play
+/// on the servo bench (`sim/tests/servo_bench.rs`).
+fn limit_attrs(dt_s: f64) -> String {
+    format!(r#" solreflimit="{} 1" solimplimit="0.99 0.999 0.001 0.5 2""#, 2.0 * dt_s)
+}
 
 use biped_model::{LinkInertial, Robot, Shape, Side};
 use nalgebra::{Isometry3, Matrix3, Point3};
@@ -189,7 +203,9 @@ pub fn mjcf(robot: &Robot, o: &MjcfOptions) -> (String, MjcfNames) {
             let (j, link) = (&leg.joints[k], &leg.links[k]);
             let [armature, damping, friction, backlash] = o.dynamics[i];
             let axis = v3(j.axis.as_slice());
-            let range = if o.joint_limits { format!(r#" range="{} {}""#, j.lower, j.upper) } else { String::new() };
+            let stops = limit_attrs(o.dt_s);
+            let range =
+                if o.joint_limits { format!(r#" range="{} {}"{stops}"#, j.lower, j.upper) } else { String::new() };
             let motor = format!(
                 r#"<joint name="{}" type="hinge" axis="{axis}"{range} armature="{armature}" damping="{damping}" frictionloss="{friction}"/>"#,
                 j.name
@@ -205,7 +221,7 @@ pub fn mjcf(robot: &Robot, o: &MjcfOptions) -> (String, MjcfNames) {
                 let name = format!("{}_play", j.name);
                 let _ = writeln!(
                     x,
-                    r#"<joint name="{name}" type="hinge" axis="{axis}" range="{} {}"/>"#,
+                    r#"<joint name="{name}" type="hinge" axis="{axis}" range="{} {}"{stops}/>"#,
                     -0.5 * backlash,
                     0.5 * backlash
                 );

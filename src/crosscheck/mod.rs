@@ -487,7 +487,7 @@ pub fn run_mujoco(
     Ok((trace, timing))
 }
 
-/// The runner's timing (`timing.json`): not deterministic.
+/// The runner's timing (`timing.json`: not deterministic) and the backlash play it saw.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MujocoTiming {
     /// MuJoCo's version.
@@ -498,6 +498,11 @@ pub struct MujocoTiming {
     pub loop_wall_s: f64,
     /// Wall time inside `mj_step` alone (s).
     pub mj_step_wall_s: f64,
+    /// Per joint (left leg then right, thesis order): the largest |angle| of
+    /// its backlash hinge over the run (rad; 0 without backlash): how far the
+    /// stops at `+-b/2` let the play go.
+    #[serde(default)]
+    pub max_play_rad: Vec<f64>,
 }
 
 /// A scenario's physics stepped in MuJoCo and judged by the same monitors as

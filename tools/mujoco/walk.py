@@ -187,6 +187,8 @@ def main(path):
 
     # The state as Python floats, read once per step (numpy scalars are slow one by one).
     state = {}
+    # Per joint: the largest |play| seen (rad), how far the backlash stops let it go.
+    max_play = [0.0] * 12
 
     def read_state():
         qp = d.qpos.tolist()
@@ -195,6 +197,9 @@ def main(path):
         state["vm"] = [qv[a] for a in motor_v]
         state["ql"] = [qp[a] + (qp[b] if b >= 0 else 0.0) for a, b in zip(motor_q, play_q)]
         state["vl"] = [qv[a] + (qv[b] if b >= 0 else 0.0) for a, b in zip(motor_v, play_v)]
+        for k, b in enumerate(play_q):
+            if b >= 0 and abs(qp[b]) > max_play[k]:
+                max_play[k] = abs(qp[b])
 
     def q_link(i):
         return state["ql"][i]
@@ -497,7 +502,14 @@ def main(path):
             f.write(",".join(cell(x) for x in row) + "\n")
     with open(os.path.join(folder, inp["timing_file"]), "w") as f:
         json.dump(
-            {"mujoco_version": mujoco.__version__, "steps": n, "loop_wall_s": wall, "mj_step_wall_s": step_s}, f
+            {
+                "mujoco_version": mujoco.__version__,
+                "steps": n,
+                "loop_wall_s": wall,
+                "mj_step_wall_s": step_s,
+                "max_play_rad": max_play,
+            },
+            f,
         )
 
 
