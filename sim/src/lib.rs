@@ -124,13 +124,14 @@
 //! is the motor's back-EMF damping, `tau_stall / omega_no_load = 3.6 N m /
 //! (60 deg per 0.1 s) = 0.34 N m s/rad`. The 3.6 N m clamp is the stall torque.
 //! The choice matters: on the thesis walk the measured outcome against `kp`
-//! (same `kd`) is
+//! (same `kd`; `biped sweep --scenario scenarios/thesis-walk-ideal-servo.toml
+//! --grid kp_nm_per_rad=22,44,88,176,352,704`, re-run in issue 9) is
 //!
 //! | kp (N m/rad) | DX-117 compliance slope | thesis walk (t = 2 s) |
 //! |---|---|---|
 //! | 22 | 32 (factory default) | falls sideways at t = 0.85 s |
 //! | 44 / 88 | 16 / 8 | falls at 0.92 / 1.07 s (88 also falls at t = 3 s and 4 s per step) |
-//! | 176 | 4 | falls at 3.2 s |
+//! | 176 | 4 | falls at 3.1 s |
 //! | 352 (default) / 704 | 2 / - | walks, 90.6 / 92.2 mm, max tilt 4.4 / 4.2 deg |
 //!
 //! A compliant servo lets the stance leg lean under the shifted weight; the
@@ -141,7 +142,7 @@
 //!
 //! Every physics step: each foot's ground contacts (points, normal and
 //! friction force, centre of pressure); a foot is **in contact** when they
-//! carry more than [`SimConfig::contact_threshold_n`] (0.3 N, 1 % of the
+//! carry more than [`Criteria::contact_threshold_n`] (0.3 N, 1 % of the
 //! weight). **Slip** per contact episode (an episode survives gaps up to the
 //! debounce): `slip` is the length of the summed horizontal displacements of
 //! the sole centre over the steps spent in contact, `slip_path` the summed
@@ -167,11 +168,11 @@
 //!
 //! # Falls, disagreements, blow-ups
 //!
-//! * **Fall**: the torso's z axis tilts more than [`SimConfig::fall_tilt_rad`]
+//! * **Fall**: the torso's z axis tilts more than [`Criteria::fall_tilt_rad`]
 //!   (45 deg) from the vertical, or a non-sole collider (thigh, shin, upper
 //!   body) carries load from the ground. The run stops there.
 //! * **Disagreement** with the plan: a foot whose contact differs from the
-//!   plan's support schedule for longer than [`SimConfig::support_debounce_s`]
+//!   plan's support schedule for longer than [`Criteria::support_debounce_s`]
 //!   (50 ms: 2.5 plan samples; shorter mismatches are touch-down and lift-off
 //!   timing), counted from its start: a planned stance foot off the ground is
 //!   **tipping**, a planned swing foot on it **scuffing**; or a fall.
@@ -194,7 +195,8 @@
 //!
 //! # The thesis walk, measured
 //!
-//! At the defaults, friction 0.8 (`tests/thesis_walk.rs`): the robot walks
+//! On the ideal PD servo ([`SimConfig::ideal`]; the DX-117 default falls at
+//! 0.89 s), friction 0.8 (`tests/thesis_walk.rs`): the robot walks
 //! 90.6 mm (plan: 90 mm), 1.5 mm sideways, 0.5 deg of yaw, servos at most
 //! 1.8 N m (never saturated), 0.09 deg RMS tracking error. But the static
 //! prediction does not hold, for two properties of the natural cubic spline:
@@ -272,7 +274,7 @@
 //!   controller runs at the physics rate (the real loop rate is not
 //!   published); the drive is a PWM duty (measured for the MX series, not
 //!   documented for the DX). At standstill it hunts: with slope 2, or with
-//!   backlash, the whole robot's CoP swings by up to ~35-50 mm about the COG
+//!   backlash, the whole robot's CoP swings by up to ~34-48 mm about the COG
 //!   (a limit cycle of the quantised dead-band controller; the same at
 //!   dt 0.25-1 ms and 4-20 PGS iterations, so not numerical).
 //! * Backlash is a second hinge per joint (24 joint DOFs instead of 12): the
