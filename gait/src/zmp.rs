@@ -428,7 +428,7 @@ fn for_each_body(robot: &Robot, m: &RobotMotion, biases: &[LegBias; 2], mut f: i
 /// them as violations anyway).
 ///
 /// Errors: re-sampling the plan's support points fails (only for a plan not
-/// made by [`crate::plan`]), or gives another number of samples.
+/// made by [`crate::plan()`]), or gives another number of samples.
 pub fn planned_zmp(robot: &Robot, plan: &Plan) -> Result<Option<Vec<ZmpSample>>, GaitError> {
     if !plan.has_velocities() {
         return Ok(None);

@@ -3,7 +3,7 @@ use thiserror::Error;
 /// Everything that can go wrong loading or validating a robot model.
 ///
 /// Each variant names the URDF element and the offending value, so a message
-/// reads like "joint `l_knee`: origin xyz[2] = NaN, expected a finite number".
+/// reads like "joint `l_knee`: origin `xyz[2]` = NaN, expected a finite number".
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum ModelError {

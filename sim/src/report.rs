@@ -58,7 +58,7 @@ impl<T: Copy> PerFoot<T> {
 /// One foot at one instant.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FootState {
-    /// Its ground contacts carry more than [`crate::SimConfig::contact_threshold_n`].
+    /// Its ground contacts carry more than [`crate::Criteria::contact_threshold_n`].
     pub contact: bool,
     /// The contact points with the ground (world, m).
     pub contact_points_in_world: Vec<Point3<f64>>,
@@ -171,7 +171,7 @@ pub struct SimReport {
     pub plan_mass_kg: f64,
     /// The run reached the end of the hold without a fall or a blow-up.
     pub completed: bool,
-    /// The robot fell: torso tilt beyond [`crate::SimConfig::fall_tilt_rad`], or a
+    /// The robot fell: torso tilt beyond [`crate::Criteria::fall_tilt_rad`], or a
     /// non-sole collider on the ground.
     pub fell: bool,
     /// When (walk time, s).
@@ -219,7 +219,7 @@ pub struct SimReport {
     pub prediction_held: bool,
     /// When physics first disagreed with the plan (walk time, s): the start of
     /// the first support mismatch (a foot's contact differing from the plan's
-    /// for longer than [`crate::SimConfig::support_debounce_s`]), or a fall, whichever
+    /// for longer than [`crate::Criteria::support_debounce_s`]), or a fall, whichever
     /// came first.
     pub first_disagreement_s: Option<f64>,
     /// What that disagreement was.

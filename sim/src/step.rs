@@ -87,7 +87,7 @@ impl Meter<'_> {
 /// commanded by `stream` (DX-117; `None` = the plan's own stream).
 ///
 /// Stops after the hold, at a blow-up (in [`TraceMeta::failure`]), or when the
-/// torso tilts beyond [`SimConfig::fall_tilt_rad`] or a non-sole link touches
+/// torso tilts beyond [`Criteria::fall_tilt_rad`](crate::Criteria::fall_tilt_rad) or a non-sole link touches
 /// the ground (the fall stop; the monitors decide what it was).
 pub fn step_rapier(
     robot: &Robot,
