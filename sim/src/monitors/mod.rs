@@ -12,7 +12,7 @@
 //!   ZMP, when balance was lost.
 //!
 //! [`judge`] runs them all over a trace and gives the [`SimRun`] that
-//! [`crate::simulate`] returns.
+//! [`crate::simulate()`] returns.
 
 pub mod slip;
 pub mod support;
