@@ -75,6 +75,12 @@ impl StoreError {
 
 use StoreError as E;
 
+/// A number in a rows file: six decimals (`inf` / `NaN` as Rust writes them), so
+/// rows compare byte for byte whatever the platform's shortest representation.
+pub fn fixed6(v: f64) -> String {
+    if v.is_finite() { format!("{v:.6}") } else { v.to_string() }
+}
+
 /// Writes `bytes` to `path` whole or not at all: into `path` + `.tmp` beside it,
 /// flushed and fsynced, then renamed over `path`, and the folder fsynced (Unix), so
 /// a kill or a crash at any moment leaves the old file or the new one.

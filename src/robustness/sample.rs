@@ -7,6 +7,7 @@ use super::setup::Setup;
 use crate::runner::simulate_physics;
 use crate::scenario::Scenario;
 use crate::scenario::uncertainty::{Uncertainty, perturbation_table, resolve_perturbation};
+use crate::store::fixed6 as num;
 use std::collections::BTreeMap;
 
 /// Sample `i`'s `[perturbation]` table: the scenario's own, with the sampled keys replaced.
@@ -41,10 +42,6 @@ pub fn sample_physics(
     let mut physics = scenario.physics.clone();
     physics.perturbation = Some(p);
     Ok(physics)
-}
-
-fn num(v: f64) -> String {
-    if v.is_finite() { format!("{v:.6}") } else { v.to_string() }
 }
 
 /// Plans nothing (the plan is shared), simulates sample `i`: its row and its class.

@@ -4,6 +4,7 @@
 
 use super::grid::tidy;
 use super::{Grid, SweepError, files};
+use crate::store::fixed6 as num;
 use crate::store::{self, RowWriter};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -228,11 +229,6 @@ pub fn header(grid: &Grid) -> Vec<String> {
     h.extend(grid.axes.iter().map(|a| a.key.clone()));
     h.extend(RESULT_COLUMNS.iter().map(|s| s.to_string()));
     h
-}
-
-/// Fixed-precision formatting so rows compare byte for byte whatever the platform's shortest repr.
-fn num(v: f64) -> String {
-    if v.is_finite() { format!("{:.6}", v) } else { v.to_string() }
 }
 
 /// One CSV row.
