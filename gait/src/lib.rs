@@ -95,6 +95,7 @@
 pub mod error;
 pub mod interp;
 pub mod params;
+pub mod placement;
 pub mod plan;
 pub mod polygon;
 pub mod support;
@@ -106,10 +107,11 @@ pub use interp::{
     NOTE_CUBIC_CLAMPED, NOTE_NONE, NaturalCubicSpline, sample,
 };
 pub use params::{GaitParams, MAX_STEPS, Support};
+pub use placement::planned_ukks_origins;
 pub use plan::{LegSample, PhaseStats, Plan, PlanConfig, Sample, Violation, ViolationKind, plan};
 pub use polygon::{
     BOUNDARY_TOLERANCE_M, COLLINEAR_TOLERANCE, Stability, convex_hull, static_stability, static_stability_of_feet,
     support_polygon,
 };
 pub use support::{LEG_LENGTH, SupportPoints, ZERO_POSE_FOOT_LEFT, ZERO_POSE_FOOT_RIGHT, support_at, support_points};
-pub use zmp::{ZmpSample, planned_ukks_origins, planned_zmp, zmp_stable};
+pub use zmp::{ZmpSample, planned_zmp, zmp_stable};

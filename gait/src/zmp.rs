@@ -73,7 +73,11 @@
 use biped_model::{Leg, LegFrames, LegJoints, Robot, Side};
 use nalgebra::{Matrix3, Point2, Point3, Vector3, Vector6};
 
-use crate::{GaitError, LegSample, Plan, Support, static_stability};
+use crate::{GaitError, LegSample, Plan, static_stability};
+
+/// The plan carried into the world ([`crate::placement`]), re-exported here
+/// where it was first defined.
+pub use crate::placement::{planned_ukks_origins, planted_feet, planted_of};
 
 /// Gravity used for the ZMP, m/s^2 (the simulation's too: `(0, 0, -9.81)`).
 pub const GRAVITY_M_PER_S2: f64 = 9.81;
@@ -152,61 +156,6 @@ pub fn cart_table_zmp(com: &Point3<f64>, com_acc: &Vector3<f64>, g: f64) -> Poin
 /// (about its COM, world axes), angular velocity `omega` and acceleration `alpha`.
 pub fn angular_momentum_rate(inertia_world: &Matrix3<f64>, omega: &Vector3<f64>, alpha: &Vector3<f64>) -> Vector3<f64> {
     mat_vec(inertia_world, alpha) + omega.cross(&mat_vec(inertia_world, omega))
-}
-
-/// Which feet are planted at plan sample `i`: down now and at the sample
-/// before (the first sample: down now); if none is, those down now.
-pub fn planted_feet(plan: &Plan, i: usize) -> [bool; 2] {
-    planted_of(plan.samples[i].support, i.checked_sub(1).map(|j| plan.samples[j].support))
-}
-
-/// [`planted_feet`] from the support now and at the sample before (`None`: the first sample).
-pub fn planted_of(now: Support, before: Option<Support>) -> [bool; 2] {
-    let down = |sup: Support| [sup.left_down(), sup.right_down()];
-    let now = down(now);
-    let before = before.map_or(now, down);
-    let both = [now[0] && before[0], now[1] && before[1]];
-    if both.iter().any(|&b| b) { both } else { now }
-}
-
-/// The world pose of UKKS the plan implies, if planted feet never slip: per
-/// plan sample, the UKKS origin in the world (m), starting from `start`.
-///
-/// A foot the plan has down at this sample and the previous one is planted
-/// ([`planted_feet`]): UKKS sits where that foot's plan position (UKKS) meets
-/// its world position (the mean over planted feet). Feet not planted follow
-/// UKKS. The first sample plants the feet it has down.
-pub fn planned_ukks_origins(robot: &Robot, plan: &Plan, start: Point3<f64>) -> Vec<Point3<f64>> {
-    let feet_in_ukks = |i: usize| -> [Point3<f64>; 2] {
-        Side::BOTH.map(|side| {
-            let leg = robot.leg(side);
-            let s = plan.samples[i].leg(side);
-            leg.ukks_from_bbks * leg.bbks_from_foot(&s.q) * Point3::origin()
-        })
-    };
-    if plan.samples.is_empty() {
-        return Vec::new();
-    }
-    let f0 = feet_in_ukks(0);
-    let mut feet_in_world = [start + f0[0].coords, start + f0[1].coords];
-    let mut origins = Vec::with_capacity(plan.samples.len());
-    let mut origin = start;
-    for i in 0..plan.samples.len() {
-        let f = feet_in_ukks(i);
-        let planted = planted_feet(plan, i);
-        let count = planted.iter().filter(|&&p| p).count();
-        if count > 0 {
-            let sum: Vector3<f64> = (0..2).filter(|&s| planted[s]).map(|s| feet_in_world[s] - f[s]).sum();
-            origin = Point3::from(sum / count as f64);
-        }
-        for s in 0..2 {
-            if !planted[s] {
-                feet_in_world[s] = origin + f[s].coords;
-            }
-        }
-        origins.push(origin);
-    }
-    origins
 }
 
 /// One leg at (q, qd), the part of the forward recursion (module docs) that
