@@ -77,3 +77,41 @@ pub fn planned_ukks_origins(robot: &Robot, plan: &Plan, start: Point3<f64>) -> V
     }
     origins
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::PlanConfig;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn planted_feet_carry_the_thesis_plan_90_mm_forward() {
+        let robot = Robot::thesis();
+        let p = crate::plan(&robot, &PlanConfig::thesis()).unwrap();
+        let origins = planned_ukks_origins(&robot, &p, Point3::new(0.0, 0.0, 0.2));
+        let last = origins[origins.len() - 1];
+        // (steps - 1) l = 3 x 30 mm forward, back to the middle sideways.
+        assert_relative_eq!(last.x, 0.090, epsilon = 1e-9);
+        assert_relative_eq!(last.y, 0.0, epsilon = 1e-9);
+        // Never backwards; sideways by the weight shift s = 50 mm, which the
+        // natural cubic spline overshoots by 3.2 mm.
+        assert!(origins.windows(2).all(|w| w[1].x >= w[0].x - 1e-9));
+        let max_y = origins.iter().map(|o| o.y.abs()).fold(0.0, f64::max);
+        assert!((0.050..0.054).contains(&max_y), "max sideways {max_y}");
+    }
+
+    #[test]
+    fn a_foot_is_planted_when_it_was_down_before_too() {
+        use Support::{Both, Left, Right};
+        // [left, right], by the rule: down now and at the sample before.
+        assert_eq!(planted_of(Both, None), [true, true]);
+        assert_eq!(planted_of(Both, Some(Both)), [true, true]);
+        // The right foot has just touched down: not planted yet.
+        assert_eq!(planted_of(Both, Some(Left)), [true, false]);
+        // The left foot has just lifted: only the right is planted.
+        assert_eq!(planted_of(Right, Some(Both)), [false, true]);
+        // No foot down at both samples (a jump from left to right support):
+        // those down now.
+        assert_eq!(planted_of(Right, Some(Left)), [false, true]);
+    }
+}

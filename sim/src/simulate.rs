@@ -57,27 +57,3 @@ pub fn simulate_traced(
 pub fn rejudge(robot: &Robot, plan: &Plan, trace: &Trace, criteria: &Criteria) -> Result<SimRun, SimError> {
     judge(robot, plan, trace, criteria)
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use approx::assert_relative_eq;
-    use biped_gait::PlanConfig;
-    use nalgebra::Point3;
-
-    #[test]
-    fn planted_feet_carry_the_thesis_plan_90_mm_forward() {
-        let robot = Robot::thesis();
-        let p = biped_gait::plan(&robot, &PlanConfig::thesis()).unwrap();
-        let origins = planned_ukks_origins(&robot, &p, Point3::new(0.0, 0.0, 0.2));
-        let last = origins[origins.len() - 1];
-        // (steps - 1) l = 3 x 30 mm forward, back to the middle sideways.
-        assert_relative_eq!(last.x, 0.090, epsilon = 1e-9);
-        assert_relative_eq!(last.y, 0.0, epsilon = 1e-9);
-        // Never backwards; sideways by the weight shift s = 50 mm, which the
-        // natural cubic spline overshoots by 3.2 mm.
-        assert!(origins.windows(2).all(|w| w[1].x >= w[0].x - 1e-9));
-        let max_y = origins.iter().map(|o| o.y.abs()).fold(0.0, f64::max);
-        assert!((0.050..0.054).contains(&max_y), "max sideways {max_y}");
-    }
-}
