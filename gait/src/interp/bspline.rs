@@ -459,10 +459,8 @@ mod tests {
         ));
     }
 
-    /// Chain rule: at the ends dx/dt = (P_1 - P_0) / (t_1 - t_0), by hand
-    /// (0, -50 mm / 0.5 s, 0) for both feet at the start and the end; inside
-    /// against central differences of the re-sampled curve in time (step
-    /// 1e-5 s, tolerance 1e-8 m/s).
+    /// The second derivative in the curve parameter against central
+    /// differences of the first (step 1e-6, relative tolerance 1e-5).
     #[test]
     fn bspline_second_derivative_matches_central_differences() {
         let (_, l, r) = thesis_curves();

@@ -451,6 +451,10 @@ mod tests {
         assert!(natural.left_vel.unwrap()[0].norm() > 0.1);
     }
 
+    /// Chain rule: at the ends dx/dt = (P_1 - P_0) / (t_1 - t_0), by hand
+    /// (0, -50 mm / 0.5 s, 0) for both feet at the start and the end; inside
+    /// against central differences of the re-sampled curve in time (step
+    /// 1e-5 s, tolerance 1e-8 m/s).
     #[test]
     fn bspline_velocities_follow_the_chain_rule() {
         let (sp, l, r) = thesis_curves();
