@@ -45,7 +45,7 @@ mod worst;
 pub use folder::{Finished, finalize, prepare};
 pub use rows::{OUTCOME_COLUMNS, RowOutcome, column, header, open_rows, outcome, parameter_fields, read_rows};
 pub use sample::{perturbation_of, run_sample, sample_physics, sample_table};
-pub use setup::{RobustnessSpec, Setup, setup, uncertainty_file, use_uncertainty_file};
+pub use setup::{RobustnessSpec, Setup, setup};
 pub use summary::{SENSITIVITY_METHOD, Sensitivity, sensitivity, severity, summary};
 pub use worst::{worst, worst_scenario};
 

@@ -105,9 +105,11 @@ pub fn column(u: &Uncertainty, name: &str) -> usize {
 
 /// The outcome of a row.
 pub fn outcome(u: &Uncertainty, r: &[String]) -> RowOutcome {
-    let f = |name: &str| r[column(u, name)].parse::<f64>().ok();
-    let flag = |name: &str| r[column(u, name)] == "1";
-    let class = &r[column(u, "class")];
+    let h = header(u);
+    let cell = |name: &str| &r[h.iter().position(|c| c == name).expect("a known column")];
+    let f = |name: &str| cell(name).parse::<f64>().ok();
+    let flag = |name: &str| cell(name) == "1";
+    let class = cell("class");
     RowOutcome {
         verdict: class == "upright" || class == "fell",
         fell: class == "fell",

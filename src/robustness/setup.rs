@@ -3,12 +3,11 @@
 //! once and checked ([`Setup`]: the scenario, the nominal robot, its plan); an
 //! `--uncertainty` file's table in place of the scenario's.
 
-use crate::scenario::uncertainty::resolve_uncertainty;
+use crate::scenario::uncertainty::{uncertainty_file, use_uncertainty_file};
 use crate::scenario::{Scenario, ScenarioToml};
 use biped_gait::Plan;
 use biped_model::Robot;
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 /// What identifies a robustness run; shards of one run have the same spec.
@@ -81,27 +80,4 @@ pub fn setup(spec: RobustnessSpec) -> anyhow::Result<Result<Setup, String>> {
         )));
     }
     Ok(Ok(Setup { spec, toml, scenario, robot, plan }))
-}
-
-/// The `[uncertainty]` table of an `--uncertainty` file (any scenario file; only
-/// this table is used).
-pub fn uncertainty_file(
-    src: &str,
-    text: &str,
-) -> anyhow::Result<BTreeMap<String, crate::scenario::uncertainty::DistToml>> {
-    match ScenarioToml::parse(text, src)?.uncertainty {
-        Some(t) => Ok(t),
-        None => anyhow::bail!("{src}: no [uncertainty] table (expected one, for --uncertainty)"),
-    }
-}
-
-/// Gives `scenario` the uncertainty of an `--uncertainty` file's `table`,
-/// validated against the scenario's servo with that file's name in the messages.
-pub fn use_uncertainty_file(
-    scenario: &mut Scenario,
-    src: &str,
-    table: &BTreeMap<String, crate::scenario::uncertainty::DistToml>,
-) -> Result<(), crate::scenario::ScenarioError> {
-    scenario.uncertainty = resolve_uncertainty(src, table, &scenario.physics.servo.model)?;
-    Ok(())
 }

@@ -128,7 +128,7 @@ pub type UncertaintyTable = std::collections::BTreeMap<String, crate::scenario::
 pub fn uncertainty_table(samples: Option<&SweepSamples>) -> Result<Option<UncertaintyTable>> {
     match samples {
         Some(SweepSamples { uncertainty_source: Some(src), uncertainty_toml: Some(text), .. }) => {
-            Ok(Some(crate::robustness::uncertainty_file(src, text)?))
+            Ok(Some(crate::scenario::uncertainty::uncertainty_file(src, text)?))
         }
         _ => Ok(None),
     }
@@ -141,7 +141,7 @@ pub fn with_uncertainty(
     table: Option<&UncertaintyTable>,
 ) -> Result<(), crate::scenario::ScenarioError> {
     match (table, &samples.uncertainty_source) {
-        (Some(t), Some(src)) => crate::robustness::use_uncertainty_file(variant, src, t),
+        (Some(t), Some(src)) => crate::scenario::uncertainty::use_uncertainty_file(variant, src, t),
         _ => Ok(()),
     }
 }

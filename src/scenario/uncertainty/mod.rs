@@ -51,13 +51,16 @@
 //! | `dist` | one distribution: as written, validated, one draw |
 //! | `sampling` | the `[uncertainty]` table validated; sample `i` of it |
 //! | `perturbation` | the `[perturbation]` table: written from a draw, validated, applied to the robot and the `SimConfig` |
+//! | `file` | `--uncertainty FILE`: another file's `[uncertainty]` used for this scenario |
 
 mod dist;
+mod file;
 mod keys;
 mod perturbation;
 mod sampling;
 
 pub use dist::{Dist, DistToml};
+pub use file::{uncertainty_file, use_uncertainty_file};
 pub use keys::{KEYS, Key, Shape, key};
 pub use perturbation::{Perturbation, perturbation_table, resolve_perturbation};
 pub use sampling::{Uncertainty, resolve_uncertainty};
