@@ -54,63 +54,12 @@ impl NaturalCubicSpline {
     /// Needs at least 2 points (two give the straight line), equally many
     /// times and values, finite values and strictly increasing finite times.
     pub fn new(t: &[f64], y: &[f64]) -> Result<Self, GaitError> {
-        const WHAT: &str = "natural cubic spline";
-        if t.len() != y.len() {
-            return Err(GaitError::LengthMismatch {
-                what: WHAT,
-                left_name: "t",
-                left_len: t.len(),
-                right_name: "y",
-                right_len: y.len(),
-            });
-        }
-        if t.len() < 2 {
-            return Err(GaitError::TooFewPoints { what: WHAT, got: t.len(), min: 2 });
-        }
-        check_times("spline knots", t)?;
-        check_finite("spline values", y)?;
-
+        check_points("natural cubic spline", t, y)?;
         let n = t.len() - 1;
         let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
-        let a = y.to_vec();
-        let mut c = vec![0.0; n + 1];
-
-        // Thomas algorithm on the tridiagonal system for c_1..c_{n-1} (3.6-3.13).
-        if n >= 2 {
-            let m = n - 1;
-            let mut sup_prime = vec![0.0; m];
-            let mut rhs_prime = vec![0.0; m];
-            for k in 0..m {
-                let i = k + 1;
-                let sub = h[i - 1];
-                let diag = 2.0 * (h[i - 1] + h[i]);
-                let sup = h[i];
-                let rhs = 3.0 / h[i] * (a[i + 1] - a[i]) - 3.0 / h[i - 1] * (a[i] - a[i - 1]);
-                if k == 0 {
-                    sup_prime[k] = sup / diag;
-                    rhs_prime[k] = rhs / diag;
-                } else {
-                    let denom = diag - sub * sup_prime[k - 1];
-                    sup_prime[k] = sup / denom;
-                    rhs_prime[k] = (rhs - sub * rhs_prime[k - 1]) / denom;
-                }
-            }
-            c[m] = rhs_prime[m - 1];
-            for k in (0..m - 1).rev() {
-                c[k + 1] = rhs_prime[k] - sup_prime[k] * c[k + 2];
-            }
-        }
-
-        // b_i and d_i from the c_i (3.6-3.13).
-        let b: Vec<f64> = (0..n).map(|i| (a[i + 1] - a[i]) / h[i] - h[i] * (c[i + 1] + 2.0 * c[i]) / 3.0).collect();
-        let d: Vec<f64> = (0..n).map(|i| (c[i + 1] - c[i]) / (3.0 * h[i])).collect();
-
-        // Knot spacings near the limits of f64 can overflow 3/h.
-        check_finite("spline coefficients b", &b)?;
-        check_finite("spline coefficients c", &c)?;
-        check_finite("spline coefficients d", &d)?;
-
-        Ok(Self { t: t.to_vec(), a, b, c, d })
+        // Natural end conditions c_0 = c_n = 0 as the end rows of the system
+        // (3.6-3.13), the rows between them the spline's continuity.
+        Self::from_rows(t, y, |i| if i == 0 || i == n { (0.0, 1.0, 0.0, 0.0) } else { interior_row(&h, y, i) })
     }
 
     /// The *clamped* cubic spline through (t\[i\], y\[i\]) with prescribed end
@@ -134,37 +83,30 @@ impl NaturalCubicSpline {
     /// # Ok::<(), biped_gait::GaitError>(())
     /// ```
     pub fn clamped(t: &[f64], y: &[f64], v0: f64, vn: f64) -> Result<Self, GaitError> {
-        const WHAT: &str = "clamped cubic spline";
-        if t.len() != y.len() {
-            return Err(GaitError::LengthMismatch {
-                what: WHAT,
-                left_name: "t",
-                left_len: t.len(),
-                right_name: "y",
-                right_len: y.len(),
-            });
-        }
-        if t.len() < 2 {
-            return Err(GaitError::TooFewPoints { what: WHAT, got: t.len(), min: 2 });
-        }
-        check_times("spline knots", t)?;
-        check_finite("spline values", y)?;
+        check_points("clamped cubic spline", t, y)?;
         check_finite("spline end slopes", &[v0, vn])?;
+        let n = t.len() - 1;
+        let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+        Self::from_rows(t, y, |i| {
+            if i == 0 {
+                (0.0, 2.0 * h[0], h[0], 3.0 * (y[1] - y[0]) / h[0] - 3.0 * v0)
+            } else if i == n {
+                (h[n - 1], 2.0 * h[n - 1], 0.0, 3.0 * vn - 3.0 * (y[n] - y[n - 1]) / h[n - 1])
+            } else {
+                interior_row(&h, y, i)
+            }
+        })
+    }
 
+    /// The spline through (t\[i\], y\[i\]) whose c_0..c_n solve the tridiagonal
+    /// system with rows `row(i) = (sub, diag, sup, rhs)`, i = 0..=n, by the
+    /// Thomas algorithm (strictly diagonally dominant: no pivoting); b_i and
+    /// d_i follow from the c_i (3.6-3.13). Knot spacings near the limits of
+    /// f64 can overflow 3/h: the coefficients are checked.
+    fn from_rows(t: &[f64], y: &[f64], row: impl Fn(usize) -> (f64, f64, f64, f64)) -> Result<Self, GaitError> {
         let n = t.len() - 1;
         let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
         let a = y.to_vec();
-        // Rows 0..=n of the tridiagonal system: sub, diag, sup, rhs.
-        let row = |i: usize| -> (f64, f64, f64, f64) {
-            if i == 0 {
-                (0.0, 2.0 * h[0], h[0], 3.0 * (a[1] - a[0]) / h[0] - 3.0 * v0)
-            } else if i == n {
-                (h[n - 1], 2.0 * h[n - 1], 0.0, 3.0 * vn - 3.0 * (a[n] - a[n - 1]) / h[n - 1])
-            } else {
-                let rhs = 3.0 / h[i] * (a[i + 1] - a[i]) - 3.0 / h[i - 1] * (a[i] - a[i - 1]);
-                (h[i - 1], 2.0 * (h[i - 1] + h[i]), h[i], rhs)
-            }
-        };
         let mut sup_prime = vec![0.0; n + 1];
         let mut rhs_prime = vec![0.0; n + 1];
         for i in 0..=n {
@@ -251,6 +193,33 @@ impl NaturalCubicSpline {
             None => 0.0,
         }
     }
+}
+
+/// Row i (0 < i < n) of the spline's tridiagonal system (3.6-3.13):
+/// h_{i-1} c_{i-1} + 2 (h_{i-1} + h_i) c_i + h_i c_{i+1}
+/// = 3/h_i (a_{i+1} - a_i) - 3/h_{i-1} (a_i - a_{i-1}).
+fn interior_row(h: &[f64], a: &[f64], i: usize) -> (f64, f64, f64, f64) {
+    let rhs = 3.0 / h[i] * (a[i + 1] - a[i]) - 3.0 / h[i - 1] * (a[i] - a[i - 1]);
+    (h[i - 1], 2.0 * (h[i - 1] + h[i]), h[i], rhs)
+}
+
+/// The spline's input: equally many times and values, at least 2 (two give
+/// the straight line), finite values and strictly increasing finite times.
+fn check_points(what: &'static str, t: &[f64], y: &[f64]) -> Result<(), GaitError> {
+    if t.len() != y.len() {
+        return Err(GaitError::LengthMismatch {
+            what,
+            left_name: "t",
+            left_len: t.len(),
+            right_name: "y",
+            right_len: y.len(),
+        });
+    }
+    if t.len() < 2 {
+        return Err(GaitError::TooFewPoints { what, got: t.len(), min: 2 });
+    }
+    check_times("spline knots", t)?;
+    check_finite("spline values", y)
 }
 
 fn check_finite(what: &'static str, values: &[f64]) -> Result<(), GaitError> {
