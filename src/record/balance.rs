@@ -20,11 +20,16 @@ impl Recorder {
     /// point `c + c'/omega` (purple), the series of the planned |zmp - cog|,
     /// |CoP - planned ZMP| and the capture margin, and the balance-lost event.
     /// A run without a planned ZMP (no interpolation) gets the capture point and
-    /// its margin only.
-    pub fn log_balance(&self, robot: &Robot, plan: &Plan, run: &SimRun) -> Result<(), RecordError> {
+    /// its margin only. `zmp`: the plan's ZMP ([`biped_gait::planned_zmp`]).
+    pub fn log_balance(
+        &self,
+        robot: &Robot,
+        plan: &Plan,
+        zmp: Option<&[biped_gait::ZmpSample]>,
+        run: &SimRun,
+    ) -> Result<(), RecordError> {
         use biped_sim::balance::{BalanceConfig, balance_rows, balance_samples};
-        let zmp = biped_gait::planned_zmp(robot, plan).ok().flatten();
-        let samples = balance_samples(robot, plan, zmp.as_deref(), &run.samples);
+        let samples = balance_samples(robot, plan, zmp, &run.samples);
         let rows = balance_rows(&samples, &BalanceConfig::default());
         let (gap, error, margin) = (paths::ZMP_GAP_MM, paths::ZMP_ERROR_MM, paths::CAPTURE_MARGIN_MM);
         self.style_series(gap, "|zmp - cog| planned (mm)", ZMP_COLOUR)?;
@@ -45,7 +50,7 @@ impl Recorder {
                         .with_show_labels(false),
                 )?;
                 let i = plan.samples.partition_point(|p| p.t_s <= s.t_s + 1e-9).max(1) - 1;
-                if let Some(zs) = zmp.as_ref().and_then(|z| z.get(i)) {
+                if let Some(zs) = zmp.and_then(|z| z.get(i)) {
                     self.log_scalar(gap, zs.gap_m * 1e3)?;
                 }
             }

@@ -181,7 +181,7 @@ pub fn record_sim(
         }
     }
     log_sim_events(&rec, plan, run)?;
-    rec.log_balance(robot, plan, run)?;
+    rec.log_balance(robot, plan, zmp.as_deref(), run)?;
     let bytes = rec.finish()?;
     Ok(RecordingSummary {
         path: path.to_path_buf(),

@@ -59,7 +59,7 @@ impl NaturalCubicSpline {
         let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
         // Natural end conditions c_0 = c_n = 0 as the end rows of the system
         // (3.6-3.13), the rows between them the spline's continuity.
-        Self::from_rows(t, y, |i| if i == 0 || i == n { (0.0, 1.0, 0.0, 0.0) } else { interior_row(&h, y, i) })
+        Self::from_rows(t, y, &h, |i| if i == 0 || i == n { (0.0, 1.0, 0.0, 0.0) } else { interior_row(&h, y, i) })
     }
 
     /// The *clamped* cubic spline through (t\[i\], y\[i\]) with prescribed end
@@ -87,7 +87,7 @@ impl NaturalCubicSpline {
         check_finite("spline end slopes", &[v0, vn])?;
         let n = t.len() - 1;
         let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
-        Self::from_rows(t, y, |i| {
+        Self::from_rows(t, y, &h, |i| {
             if i == 0 {
                 (0.0, 2.0 * h[0], h[0], 3.0 * (y[1] - y[0]) / h[0] - 3.0 * v0)
             } else if i == n {
@@ -98,14 +98,18 @@ impl NaturalCubicSpline {
         })
     }
 
-    /// The spline through (t\[i\], y\[i\]) whose c_0..c_n solve the tridiagonal
+    /// The spline through (t\[i\], y\[i\]) (knot spacings `h`) whose c_0..c_n solve the tridiagonal
     /// system with rows `row(i) = (sub, diag, sup, rhs)`, i = 0..=n, by the
     /// Thomas algorithm (strictly diagonally dominant: no pivoting); b_i and
     /// d_i follow from the c_i (3.6-3.13). Knot spacings near the limits of
     /// f64 can overflow 3/h: the coefficients are checked.
-    fn from_rows(t: &[f64], y: &[f64], row: impl Fn(usize) -> (f64, f64, f64, f64)) -> Result<Self, GaitError> {
+    fn from_rows(
+        t: &[f64],
+        y: &[f64],
+        h: &[f64],
+        row: impl Fn(usize) -> (f64, f64, f64, f64),
+    ) -> Result<Self, GaitError> {
         let n = t.len() - 1;
-        let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
         let a = y.to_vec();
         let mut sup_prime = vec![0.0; n + 1];
         let mut rhs_prime = vec![0.0; n + 1];
