@@ -1,17 +1,16 @@
 //! `biped crosscheck`, run as a user runs it: the thesis walk (DX-117, falls in
 //! rapier at 0.89 s) and the ideal-servo thesis walk (walks in rapier) in both
-//! engines, the reports' shape, determinism of the MuJoCo side, and the
-//! message and exit code without MuJoCo.
+//! engines, the reports' shape, determinism of the MuJoCo side (feature
+//! `mujoco`); and, without the feature, the message and exit code.
 //!
-//! The verdicts asserted here (which scenario the engines agree on, fall times)
-//! are **characterisations**: measured with `biped crosscheck SCENARIO` and
+//! The verdicts asserted here (which scenario the engines agree on) are
+//! **characterisations**: measured with `biped crosscheck SCENARIO` and
 //! pinned, with the README's *Cross-check (MuJoCo)* table as their record; the
 //! agreement criteria themselves were stated before the first run
-//! (`src/crosscheck/compare.rs`). If a change moves them, re-measure with that
-//! command and update both the README table and these values.
+//! (`src/crosscheck/compare.rs`). Fall times and distances are pinned in
+//! `tests/characterisation.rs`.
 
-mod mujoco_support;
-
+#[cfg(feature = "mujoco")]
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -30,11 +29,13 @@ fn temp(name: &str) -> PathBuf {
     dir
 }
 
+#[cfg(feature = "mujoco")]
 fn read_json(path: &Path) -> Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))).unwrap()
 }
 
 /// Runs the cross-check of a scenario; returns (exit code, crosscheck.json, out dir).
+#[cfg(feature = "mujoco")]
 fn crosscheck(scenario: &str, name: &str) -> (i32, Value, PathBuf) {
     let out = temp(name);
     let o = biped(&["crosscheck", scenario, "--out", out.to_str().unwrap(), "--json"]);
@@ -47,6 +48,7 @@ fn crosscheck(scenario: &str, name: &str) -> (i32, Value, PathBuf) {
 
 /// Both reports have the same fields (computed the same way: MuJoCo's trace
 /// judged by the same monitors), and MuJoCo's trace says it is MuJoCo's.
+#[cfg(feature = "mujoco")]
 fn same_report_shape(out: &Path) {
     let r = read_json(&out.join("rapier/report.json"));
     let m = read_json(&out.join("mujoco/report.json"));
@@ -55,33 +57,42 @@ fn same_report_shape(out: &Path) {
     let trace = std::fs::read_to_string(out.join("mujoco/trace.csv")).unwrap();
     let meta: Value = serde_json::from_str(trace.lines().next().unwrap().strip_prefix("# ").unwrap()).unwrap();
     assert_eq!(meta["engine"], "mujoco");
-    for f in ["model.xml", "input.json", "walk.py", "sim.csv"] {
+    for f in ["model.xml", "timing.json", "trace.csv", "sim.csv"] {
         assert!(out.join("mujoco").join(f).is_file(), "mujoco/{f} missing");
     }
 }
 
+#[cfg(feature = "mujoco")]
 fn num(v: &Value) -> f64 {
     v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
 }
 
+/// The MuJoCo trace's rows (the metadata line holds wall times).
+#[cfg(feature = "mujoco")]
+fn trace_rows(out: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(out.join("mujoco/trace.csv")).unwrap();
+    text.lines().skip(1).map(String::from).collect()
+}
+
+#[cfg(feature = "mujoco")]
 #[test]
 fn thesis_walk_falls_in_both_engines_at_about_the_same_time() {
-    if !mujoco_support::mujoco_available() {
-        return;
-    }
     let (code, v, out) = crosscheck("scenarios/thesis-walk.toml", "thesis");
     same_report_shape(&out);
     let c = &v["comparison"];
-    // Characterisation (README table): both fall sideways, rapier at 0.886 s,
-    // MuJoCo at 0.805 s (0.754 s before the backlash stops were made stiff);
-    // the engines agree by the stated criteria.
+    // Expected before the run (the README table's verdicts, stated by the
+    // agreement criteria of src/crosscheck/compare.rs): both fall sideways
+    // early, within the fall-time window of each other, and agree. The fall
+    // times themselves are characterisations, in tests/characterisation.rs.
     assert_eq!(c["fell"]["rapier"], true);
     assert_eq!(c["fell"]["mujoco"], true);
-    assert!((num(&c["fall_time_s"]["rapier"]) - 0.886).abs() < 0.02, "{}", c["fall_time_s"]);
-    assert!((num(&c["fall_time_s"]["mujoco"]) - 0.805).abs() < 0.02, "{}", c["fall_time_s"]);
+    for engine in ["rapier", "mujoco"] {
+        let t = num(&c["fall_time_s"][engine]);
+        assert!(t > 0.3 && t < 1.5, "{engine} falls at {t} s: the factory-set DX-117 walk falls in its first step");
+    }
     // The backlash is the servo's +-b/2 of free play in MuJoCo too: with MuJoCo's
     // default soft limits the play hinges travelled up to 6.9 deg against
-    // b/2 = 0.165 deg (src/crosscheck/mjcf.rs, `limit_attrs`). The bar, 1.5 b/2,
+    // b/2 = 0.165 deg (sim/src/engine/mjcf.rs, `limit_attrs`). The bar, 1.5 b/2,
     // was set after measuring 0.17-0.21 deg with the stiff stops: it is there to
     // catch the soft-stop error (20-40 times the play), not to pin the overshoot.
     let timing = read_json(&out.join("mujoco/timing.json"));
@@ -94,55 +105,41 @@ fn thesis_walk_falls_in_both_engines_at_about_the_same_time() {
     assert_eq!(c["agree"], true, "{}", c["criteria"]);
     assert_eq!(code, 0);
 
-    // Determinism: the MuJoCo run repeated from its own files gives the same rows.
-    let mj = out.join("mujoco");
-    let before = std::fs::read_to_string(mj.join("trace.csv")).unwrap();
-    let o =
-        Command::new(biped::crosscheck::python()).arg(mj.join("walk.py")).arg(mj.join("input.json")).output().unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let after = std::fs::read_to_string(mj.join("trace.csv")).unwrap();
-    let rows = |s: &str| s.lines().skip(1).map(String::from).collect::<Vec<_>>();
-    assert!(rows(&before) == rows(&after), "the MuJoCo run is not deterministic");
+    // Determinism: the same cross-check again gives the same MuJoCo rows.
+    let (_, _, again) = crosscheck("scenarios/thesis-walk.toml", "thesis-again");
+    assert!(trace_rows(&out) == trace_rows(&again), "the MuJoCo run is not deterministic");
     std::fs::remove_dir_all(&out).ok();
+    std::fs::remove_dir_all(&again).ok();
 }
 
+#[cfg(feature = "mujoco")]
 #[test]
 fn ideal_servo_walk_walks_in_rapier_and_falls_in_mujoco() {
-    if !mujoco_support::mujoco_available() {
-        return;
-    }
     let (code, v, out) = crosscheck("scenarios/thesis-walk-ideal-servo.toml", "ideal");
     same_report_shape(&out);
     let c = &v["comparison"];
-    // Characterisation (README table and its analysis): with MuJoCo's default
-    // contact softness the robot falls sideways at 0.875 s; rapier walks 90.6 mm.
+    // Characterisation (README table and its analysis, issue 21): with MuJoCo's
+    // default contact softness the robot falls sideways; rapier walks. Fall
+    // time and distance are pinned in tests/characterisation.rs.
     assert_eq!(c["fell"]["rapier"], false);
     assert_eq!(c["fell"]["mujoco"], true);
-    assert!((num(&c["fall_time_s"]["mujoco"]) - 0.875).abs() < 0.02, "{}", c["fall_time_s"]);
-    assert!((num(&c["distance_mm"]["rapier"]) - 90.6).abs() < 1.0, "{}", c["distance_mm"]);
     assert_eq!(c["agree"], false);
     assert_eq!(code, 4, "disagreement is exit 4");
     std::fs::remove_dir_all(&out).ok();
 }
 
+#[cfg(not(feature = "mujoco"))]
 #[test]
-fn without_mujoco_it_says_how_to_install_it_and_exits_7() {
-    // A `mujoco` module that fails to import stands for the missing package.
-    let fake = temp("no-mujoco");
-    std::fs::write(fake.join("mujoco.py"), "raise ImportError('No module named mujoco (test stand-in)')\n").unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_biped"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("PYTHONPATH", &fake)
-        .args(["crosscheck", "scenarios/thesis-walk.toml", "--out", fake.join("out").to_str().unwrap()])
-        .output()
-        .unwrap();
+fn without_mujoco_it_says_how_to_build_with_it_and_exits_7() {
+    let out = temp("no-mujoco");
+    let o = biped(&["crosscheck", "scenarios/thesis-walk.toml", "--out", out.join("out").to_str().unwrap()]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(7), "{err}");
-    assert!(err.contains("python3 -m pip install mujoco==4.1.0"), "{err}");
-    assert!(err.contains("No module named mujoco"), "{err}");
+    assert!(err.contains("--features mujoco"), "{err}");
+    assert!(err.contains("install-mujoco.sh"), "{err}");
     // Nothing was computed: MuJoCo is checked first.
-    assert!(!fake.join("out").exists());
-    std::fs::remove_dir_all(&fake).ok();
+    assert!(!out.join("out").exists());
+    std::fs::remove_dir_all(&out).ok();
 }
 
 #[test]

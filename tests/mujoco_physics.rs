@@ -2,10 +2,12 @@
 //! comes to rest at the same height (within 1 mm, and each within 1 mm of its
 //! half height, the rigid answer), a pendulum swings with the same period
 //! (within 1 %, and each within 1 % of the closed form). The MuJoCo side is
-//! `tools/mujoco/checks.py`, with the walk's settings (1 ms, implicitfast,
+//! `mujoco_support` (through the engine's bindings), with the walk's settings (1 ms, implicitfast,
 //! elliptic cones, default solref/solimp); the rapier side the sim crate's
 //! `PhysicsWorld` with the walk's world settings. Run with `--nocapture` to see
-//! the numbers.
+//! the numbers. Needs the `mujoco` feature.
+
+#![cfg(feature = "mujoco")]
 
 mod mujoco_support;
 
@@ -19,9 +21,6 @@ use rapier3d::math::Vector;
 
 #[test]
 fn a_dropped_box_rests_at_the_same_height_in_both_engines() {
-    if !mujoco_support::mujoco_available() {
-        return;
-    }
     // 1 kg, 100 x 100 x 50 mm, dropped from 20 mm (centre at 45 mm), friction 0.8, 1 s.
     let mut world = PhysicsWorld::new(WorldConfig {
         ground: Some(GroundConfig { friction: 0.8, ..GroundConfig::default() }),
@@ -34,7 +33,7 @@ fn a_dropped_box_rests_at_the_same_height_in_both_engines() {
         world.step().unwrap();
     }
     let rapier_z = world.body_pose(body).unwrap().translation.z;
-    let mujoco_z = mujoco_support::checks(&["box"])["rest_height_m"].as_f64().unwrap();
+    let (mujoco_z, _) = mujoco_support::box_rest();
     println!("box rest height: rapier {:.4} mm, MuJoCo {:.4} mm (rigid: 25 mm)", rapier_z * 1e3, mujoco_z * 1e3);
     // 1 mm: the bar; both engines' contacts are soft (rapier's springs,
     // MuJoCo's solref 20 ms), a 1 kg box sinks a fraction of a millimetre.
@@ -46,9 +45,6 @@ fn a_dropped_box_rests_at_the_same_height_in_both_engines() {
 
 #[test]
 fn a_pendulum_swings_with_the_same_period_in_both_engines() {
-    if !mujoco_support::mujoco_available() {
-        return;
-    }
     // 0.5 kg, 20 x 20 x 200 mm, hinge 100 mm above its centre, 5 deg, 6 s.
     let (mass, size, d) = (0.5, [0.02, 0.02, 0.2], 0.1);
     let amplitude = 5f64.to_radians();
@@ -73,7 +69,7 @@ fn a_pendulum_swings_with_the_same_period_in_both_engines() {
         .map(|w| w[0].0 + (w[1].0 - w[0].0) * w[0].1 / (w[0].1 - w[1].1))
         .collect();
     let rapier_t = 2.0 * (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
-    let mujoco_t = mujoco_support::checks(&["pendulum"])["period_s"].as_f64().unwrap();
+    let (mujoco_t, _) = mujoco_support::pendulum_period();
     // Closed form, with the finite-amplitude series.
     let i_pivot = mass * (size[0] * size[0] + size[2] * size[2]) / 12.0 + mass * d * d;
     let t0 = 2.0 * PI * (i_pivot / (mass * GRAVITY_M_PER_S2 * d)).sqrt();

@@ -1,16 +1,16 @@
 //! `biped sweep --engine both|mujoco`: MuJoCo's verdict per variant beside
 //! rapier's, the engines' agreement in sweep.csv and sweep.json, and MuJoCo's
 //! class map and the map of where they disagree; `--engine mujoco --samples`
-//! runs the samples in MuJoCo. The verdicts are characterisations (measured with the command
+//! runs the samples in MuJoCo (feature `mujoco`). The verdicts are characterisations (measured with the command
 //! below; the README's cross-check table has the heavy-torso B-spline walk):
 //!   biped sweep --scenario scenarios/heavy-torso-bspline.toml \
 //!     --grid torso_mass_scale=1.0,1.2 --engine both --out DIR
 
-mod mujoco_support;
-
+#[cfg(feature = "mujoco")]
 use serde_json::Value;
 use std::process::Command;
 
+#[cfg(feature = "mujoco")]
 fn sweep(engine: &str, name: &str) -> (std::path::PathBuf, Vec<Vec<String>>, Vec<String>) {
     let out = std::env::temp_dir().join(format!("biped-mujoco-sweep-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
@@ -28,11 +28,9 @@ fn sweep(engine: &str, name: &str) -> (std::path::PathBuf, Vec<Vec<String>>, Vec
     (out, rows, header)
 }
 
+#[cfg(feature = "mujoco")]
 #[test]
 fn engine_both_counts_where_the_engines_agree() {
-    if !mujoco_support::mujoco_available() {
-        return;
-    }
     let (out, rows, header) = sweep("both", "both");
     let col = |n: &str| header.iter().position(|h| h == n).unwrap_or_else(|| panic!("no column {n}"));
     // Nominal torso: both walk; 20 % heavier: rapier walks, MuJoCo falls at 5.69 s.
@@ -53,11 +51,9 @@ fn engine_both_counts_where_the_engines_agree() {
     std::fs::remove_dir_all(&out).ok();
 }
 
+#[cfg(feature = "mujoco")]
 #[test]
 fn engine_mujoco_classifies_by_mujoco() {
-    if !mujoco_support::mujoco_available() {
-        return;
-    }
     let (out, rows, header) = sweep("mujoco", "mujoco");
     let class = header.iter().position(|h| h == "class").unwrap();
     assert!(!header.iter().any(|h| h == "engines_agree"));
@@ -85,11 +81,9 @@ fn samples_with_engine_both_are_refused_not_run_in_rapier() {
     assert!(err.contains("--samples with --engine both") && err.contains("--engine mujoco"), "{err}");
 }
 
+#[cfg(feature = "mujoco")]
 #[test]
 fn engine_mujoco_runs_its_samples_in_mujoco() {
-    if !mujoco_support::mujoco_available() {
-        return;
-    }
     // The torso 20 % heavier: rapier walks, MuJoCo falls (the test above). Two
     // samples whose only perturbation is a COM shift of at most 0.01 mm, far
     // below anything that changes a verdict: expected before the run, both

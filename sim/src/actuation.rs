@@ -1,7 +1,9 @@
-//! The twelve servos of a run, step by step: what each is commanded, how its
-//! motor is aimed in rapier for the next physics step, and what it gave (the
-//! torque estimate, saturation, speed limit). The laws themselves are in
-//! [`crate::servo`]; this module applies them to the [`SimRobot`].
+//! The twelve servos of a run, step by step: what each is commanded, the
+//! [`Drive`] of its motor side for the next physics step, and what it gave
+//! (the torque estimate, saturation, speed limit), from the [`JointState`] an
+//! engine reports. The laws themselves are in [`crate::servo`]; this module
+//! applies them to twelve joints, the same for every engine
+//! ([`crate::engine`]): no engine has a servo law of its own.
 //!
 //! * [`ServoModel::Ideal`]: targets from the plan re-interpolated every
 //!   physics step ([`JointTrajectory`]), PD on the tracking error with the
@@ -11,20 +13,147 @@
 //!   the set point advances ([`Dx117State::advance`]) and the drive is aimed
 //!   from the sensed (quantised) link position ([`Dx117::drive_motor`]) on the
 //!   motor side's hinge. Armature, back-EMF and gear friction were set on the
-//!   hinge when the robot was built ([`crate::robot::JointDynamics`]).
+//!   hinge when the robot was built ([`crate::JointDynamics`]).
 
 use rapier3d::dynamics::MultibodyJointHandle;
 
-use crate::robot::SimRobot;
 use crate::servo::stream::{ServoStream, joint_from_units, motor_sign, units_from_joint};
 use crate::servo::{Dx117, Dx117State, POSITION_MIDDLE_UNITS, POSITION_UNIT_RAD, ServoModel};
 use crate::trajectory::{JointTrajectory, Joints12};
 use crate::{JointDynamics, PdMotor, PhysicsWorld, SimError};
 
-/// A DX-117 on a hinge, as the simulation drives it: the motor side's hinge
+/// The twelve joints' state as an engine reports it (left leg then right,
+/// thesis order): the link's angle (motor side plus free play) and the motor
+/// side's hinge alone, which is where a drive acts.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct JointState {
+    /// Link angle (rad): motor side plus play.
+    pub q_link_rad: Joints12,
+    /// Link angular velocity (rad/s).
+    pub qd_link_rad_per_s: Joints12,
+    /// The motor side's hinge angle (rad); the link's without backlash.
+    pub q_motor_rad: Joints12,
+    /// The motor side's hinge velocity (rad/s).
+    pub qd_motor_rad_per_s: Joints12,
+}
+
+/// A servo's drive for the next physics step, on the motor side's hinge: the
+/// clamped PD law solved implicitly over the step (rapier's ForceBased motor,
+/// [`PdMotor`]'s docs),
+///
+/// ```text
+/// tau = clamp(kp (target - q_next) + kd (velocity - qd_next), -max, max)
+/// ```
+///
+/// Every engine realises this one law ([`crate::engine::Engine::set_drives`]).
+/// `kp = kd = max = 0` is no drive ([`Drive::OFF`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Drive {
+    /// Target angle of the motor side's hinge (rad).
+    pub target_rad: f64,
+    /// Target velocity (rad/s), fed forward.
+    pub velocity_rad_per_s: f64,
+    /// Stiffness (N m/rad).
+    pub kp_nm_per_rad: f64,
+    /// Damping (N m s/rad).
+    pub kd_nm_s_per_rad: f64,
+    /// Torque limit (N m), symmetric.
+    pub max_torque_nm: f64,
+}
+
+impl Drive {
+    /// No torque.
+    pub const OFF: Drive = Drive {
+        target_rad: 0.0,
+        velocity_rad_per_s: 0.0,
+        kp_nm_per_rad: 0.0,
+        kd_nm_s_per_rad: 0.0,
+        max_torque_nm: 0.0,
+    };
+
+    /// The ideal servo's PD law towards a target angle and velocity.
+    pub fn pd(motor: &PdMotor, target_rad: f64, velocity_rad_per_s: f64) -> Self {
+        Drive {
+            target_rad,
+            velocity_rad_per_s,
+            kp_nm_per_rad: motor.kp_nm_per_rad,
+            kd_nm_s_per_rad: motor.kd_nm_s_per_rad,
+            max_torque_nm: motor.max_torque_nm,
+        }
+    }
+
+    /// The drive's torque at a state before the implicit solve (N m), unclamped:
+    /// `kp (target - q) + kd (velocity - qd)`.
+    pub fn raw_torque_nm(&self, q_rad: f64, qd_rad_per_s: f64) -> f64 {
+        self.kp_nm_per_rad * (self.target_rad - q_rad) + self.kd_nm_s_per_rad * (self.velocity_rad_per_s - qd_rad_per_s)
+    }
+}
+
+/// A DX-117 as the simulation drives it, whatever the engine: the sign
+/// between joint angle and servo position (`units = 512 + sign q / 0.293
+/// deg`; 5.1.4's sigma for the robot). The law is [`Dx117::drive_motor`],
+/// aimed from the sensed (quantised) link position onto the motor side's hinge.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ServoAxis {
+    /// +1 or -1.
+    pub sign: f64,
+}
+
+impl ServoAxis {
+    /// Joint `i`'s axis (left leg then right, thesis order).
+    pub fn of_joint(i: usize) -> Self {
+        Self { sign: motor_sign(i) }
+    }
+
+    /// Servo position (units, unquantised) of a joint angle.
+    pub fn units(&self, q_rad: f64) -> f64 {
+        POSITION_MIDDLE_UNITS + self.sign * q_rad / POSITION_UNIT_RAD
+    }
+
+    /// Joint angle (rad) of a servo position.
+    pub fn joint_rad(&self, units: f64) -> f64 {
+        self.sign * (units - POSITION_MIDDLE_UNITS) * POSITION_UNIT_RAD
+    }
+
+    /// The drive for the next step from the link's and the motor side's angle
+    /// and the set point ([`Dx117::drive_motor`]), on the motor side's hinge.
+    pub fn drive(&self, servo: &Dx117, set_point_units: f64, q_link_rad: f64, q_motor_rad: f64) -> Drive {
+        match servo.drive_motor(set_point_units, self.units(q_link_rad)) {
+            None => Drive::OFF,
+            Some(d) => {
+                // The drive's target as a link angle, moved onto the motor side's hinge.
+                let target_link = self.joint_rad(d.target_units);
+                Drive {
+                    target_rad: q_motor_rad + (target_link - q_link_rad),
+                    velocity_rad_per_s: 0.0,
+                    kp_nm_per_rad: d.kp_nm_per_rad,
+                    kd_nm_s_per_rad: 0.0,
+                    max_torque_nm: d.max_torque_nm,
+                }
+            }
+        }
+    }
+
+    /// The servo's state: `(torque on the joint (N m), drive, motor-side
+    /// speed in servo coordinates (rad/s))`, the torque being the motor's
+    /// `tau_s drive - b omega` before gear friction.
+    pub fn output(
+        &self,
+        servo: &Dx117,
+        set_point_units: f64,
+        q_link_rad: f64,
+        qd_motor_rad_per_s: f64,
+    ) -> (f64, f64, f64) {
+        let sensed = servo.sensed_units(self.units(q_link_rad));
+        let drive = servo.drive(set_point_units - sensed);
+        let omega_m = self.sign * qd_motor_rad_per_s;
+        (self.sign * servo.motor_torque_nm(drive, omega_m), drive, omega_m)
+    }
+}
+
+/// A DX-117 on a rapier hinge (the servo bench's): the motor side's hinge
 /// (which carries the drive, armature, back-EMF and gear friction), the free
-/// play to the link if any, and the sign between joint angle and servo
-/// position (`units = 512 + sign q / 0.293 deg`; 5.1.4's sigma for the robot).
+/// play to the link if any, and its [`ServoAxis`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ServoHinge {
     /// The motor side's hinge.
@@ -47,40 +176,32 @@ impl ServoHinge {
 
     /// Servo position (units, unquantised) of a joint angle.
     pub fn units(&self, q_rad: f64) -> f64 {
-        POSITION_MIDDLE_UNITS + self.sign * q_rad / POSITION_UNIT_RAD
+        ServoAxis { sign: self.sign }.units(q_rad)
     }
 
     /// Joint angle (rad) of a servo position.
     pub fn joint_rad(&self, units: f64) -> f64 {
-        self.sign * (units - POSITION_MIDDLE_UNITS) * POSITION_UNIT_RAD
+        ServoAxis { sign: self.sign }.joint_rad(units)
     }
 
-    /// Aims the drive for the next step from the sensed link position and the
-    /// set point ([`Dx117::drive_motor`]), on the motor side's hinge.
+    /// Aims the drive for the next step ([`ServoAxis::drive`]).
     pub fn aim(&self, world: &mut PhysicsWorld, servo: &Dx117, set_point_units: f64) -> Result<(), SimError> {
         let q_link = self.link_angle_rad(world)?;
         let q_motor = world.joint_angle_rad(self.motor)?;
-        let drive = servo.drive_motor(set_point_units, self.units(q_link)).map(|d| {
-            // The drive's target as a link angle, moved onto the motor side's hinge.
-            let target_link = self.joint_rad(d.target_units);
-            (q_motor + (target_link - q_link), d.kp_nm_per_rad, d.max_torque_nm)
-        });
-        world.set_joint_drive(self.motor, drive)
+        let d = ServoAxis { sign: self.sign }.drive(servo, set_point_units, q_link, q_motor);
+        world.set_drive(self.motor, &d)
     }
 
-    /// The servo's state now: `(torque on the joint (N m), drive, motor-side
-    /// speed in servo coordinates (rad/s))`, the torque being the motor's
-    /// `tau_s drive - b omega` before gear friction.
+    /// The servo's state now ([`ServoAxis::output`]).
     pub fn output(
         &self,
         world: &PhysicsWorld,
         servo: &Dx117,
         set_point_units: f64,
     ) -> Result<(f64, f64, f64), SimError> {
-        let sensed = servo.sensed_units(self.units(self.link_angle_rad(world)?));
-        let drive = servo.drive(set_point_units - sensed);
-        let omega_m = self.sign * world.joint_velocity_rad_per_s(self.motor)?;
-        Ok((self.sign * servo.motor_torque_nm(drive, omega_m), drive, omega_m))
+        let q_link = self.link_angle_rad(world)?;
+        let qd_motor = world.joint_velocity_rad_per_s(self.motor)?;
+        Ok(ServoAxis { sign: self.sign }.output(servo, set_point_units, q_link, qd_motor))
     }
 }
 
@@ -154,11 +275,6 @@ pub(crate) struct Actuators {
     counted: u64,
 }
 
-/// Joint `i`'s servo hinge on the robot.
-fn hinge(sim: &SimRobot, i: usize) -> ServoHinge {
-    ServoHinge { motor: sim.joints[i / 6][i % 6], play: sim.play[i / 6][i % 6], sign: motor_sign(i) }
-}
-
 /// The motor-side dynamics the robot must be built with for this servo model.
 pub(crate) fn joint_dynamics(model: &ServoModel) -> [[JointDynamics; 6]; 2] {
     match model {
@@ -225,28 +341,13 @@ impl Actuators {
         &self.last
     }
 
-    /// Commands the servos for the step `[t_s, t_s + dt_s)` and aims the motors.
-    pub(crate) fn before_step(
-        &mut self,
-        world: &mut PhysicsWorld,
-        sim: &SimRobot,
-        t_s: f64,
-        dt_s: f64,
-    ) -> Result<(), SimError> {
+    /// Commands the servos for the step `[t_s, t_s + dt_s)` from the joints'
+    /// state before it: the drive of every joint's motor side for that step.
+    pub(crate) fn before_step(&mut self, state: &JointState, t_s: f64, dt_s: f64) -> [Drive; 12] {
         self.targets = self.trajectory.at(t_s + dt_s);
         match &mut self.kind {
             Kind::Ideal { motors } => {
-                for s in 0..2 {
-                    for k in 0..6 {
-                        let i = 6 * s + k;
-                        world.set_motor_target(
-                            sim.joints[s][k],
-                            self.targets.0[i],
-                            self.targets.1[i],
-                            &motors[s][k],
-                        )?;
-                    }
-                }
+                std::array::from_fn(|i| Drive::pd(&motors[i / 6][i % 6], self.targets.0[i], self.targets.1[i]))
             }
             Kind::Dx117(run) => {
                 // Commands that have arrived by the start of this step.
@@ -259,25 +360,23 @@ impl Actuators {
                     }
                     run.next += 1;
                 }
-                for i in 0..12 {
+                std::array::from_fn(|i| {
                     run.state[i].advance(dt_s);
-                    hinge(sim, i).aim(world, &run.servos[i], run.state[i].set_point_units)?;
-                }
+                    ServoAxis::of_joint(i).drive(
+                        &run.servos[i],
+                        run.state[i].set_point_units,
+                        state.q_link_rad[i],
+                        state.q_motor_rad[i],
+                    )
+                })
             }
         }
-        Ok(())
     }
 
-    /// Reads what the servos give after the step (state `q`, `qd` of the links)
-    /// and counts it into the report when `count`.
-    pub(crate) fn after_step(
-        &mut self,
-        world: &PhysicsWorld,
-        sim: &SimRobot,
-        q: &Joints12,
-        qd: &Joints12,
-        count: bool,
-    ) -> Result<(), SimError> {
+    /// Reads what the servos give after the step from the joints' state and
+    /// counts it into the report when `count`.
+    pub(crate) fn after_step(&mut self, state: &JointState, count: bool) {
+        let (q, qd) = (&state.q_link_rad, &state.qd_link_rad_per_s);
         let mut out = ServoReadout::default();
         let mut headroom = [f64::INFINITY; 12];
         match &self.kind {
@@ -297,22 +396,21 @@ impl Actuators {
             }
             Kind::Dx117(run) => {
                 for i in 0..12 {
-                    {
-                        let servo = &run.servos[i];
-                        let st = &run.state[i];
-                        let (tau, drive, omega_m) = hinge(sim, i).output(world, servo, st.set_point_units)?;
-                        let tau_m = motor_sign(i) * tau;
-                        out.torque_nm[i] = tau;
-                        let limit = servo.limit_fraction();
-                        out.saturated[i] = limit > 0.0 && drive.abs() >= limit * (1.0 - 1e-9);
-                        out.speed_limited[i] = omega_m.abs() >= 0.9 * limit * servo.no_load_speed_rad_s();
-                        out.goal_rad[i] = joint_from_units(i, st.goal_units);
-                        out.set_point_rad[i] = joint_from_units(i, st.set_point_units);
-                        // Envelope in the direction the motor drives.
-                        let dir = if drive != 0.0 { drive.signum() } else { tau_m.signum() };
-                        let envelope = servo.stall_torque_nm() * limit - servo.back_emf_nm_s_per_rad() * dir * omega_m;
-                        headroom[i] = envelope - tau_m.abs();
-                    }
+                    let servo = &run.servos[i];
+                    let st = &run.state[i];
+                    let (tau, drive, omega_m) =
+                        ServoAxis::of_joint(i).output(servo, st.set_point_units, q[i], state.qd_motor_rad_per_s[i]);
+                    let tau_m = motor_sign(i) * tau;
+                    out.torque_nm[i] = tau;
+                    let limit = servo.limit_fraction();
+                    out.saturated[i] = limit > 0.0 && drive.abs() >= limit * (1.0 - 1e-9);
+                    out.speed_limited[i] = omega_m.abs() >= 0.9 * limit * servo.no_load_speed_rad_s();
+                    out.goal_rad[i] = joint_from_units(i, st.goal_units);
+                    out.set_point_rad[i] = joint_from_units(i, st.set_point_units);
+                    // Envelope in the direction the motor drives.
+                    let dir = if drive != 0.0 { drive.signum() } else { tau_m.signum() };
+                    let envelope = servo.stall_torque_nm() * limit - servo.back_emf_nm_s_per_rad() * dir * omega_m;
+                    headroom[i] = envelope - tau_m.abs();
                 }
             }
         }
@@ -327,7 +425,6 @@ impl Actuators {
             }
         }
         self.last = out;
-        Ok(())
     }
 
     /// Per-joint statistics of the counted steps.

@@ -22,6 +22,16 @@ pub enum SimError {
         expected: &'static str,
     },
 
+    /// An engine cannot run this setup (a model it refused to load, a base
+    /// it does not support).
+    #[error("{engine}: {reason}")]
+    Engine {
+        /// The engine (`mujoco`, ...).
+        engine: &'static str,
+        /// What it cannot do, and what it expected.
+        reason: String,
+    },
+
     /// A body's pose or velocity went NaN or infinite.
     ///
     /// rapier 0.36 also quarantines such bodies on its own (disables them and

@@ -15,6 +15,7 @@ use rapier3d::dynamics::{
 };
 use rapier3d::math::{Pose, Rotation, Vector};
 
+use crate::actuation::Drive;
 use crate::convert::{pose_from_isometry, vector_from_na};
 use crate::{PhysicsWorld, SimError};
 
@@ -239,7 +240,8 @@ impl PhysicsWorld {
     }
 
     /// Commands a revolute joint's servo: target angle (rad) and velocity
-    /// (rad/s), with these gains (a joint built without a motor gets one).
+    /// (rad/s), with these gains (a joint built without a motor gets one):
+    /// [`Self::set_drive`] with [`Drive::pd`].
     pub fn set_motor_target(
         &mut self,
         joint: MultibodyJointHandle,
@@ -247,18 +249,25 @@ impl PhysicsWorld {
         target_vel_rad_per_s: f64,
         motor: &PdMotor,
     ) -> Result<(), SimError> {
+        self.set_drive(joint, &Drive::pd(motor, target_rad, target_vel_rad_per_s))
+    }
+
+    /// Aims a revolute joint's motor for the next step: the clamped PD law of
+    /// [`Drive`], solved implicitly per substep by rapier's ForceBased motor
+    /// ([`Drive::OFF`] switches it off).
+    pub fn set_drive(&mut self, joint: MultibodyJointHandle, drive: &Drive) -> Result<(), SimError> {
         let (link_id, _) = self.revolute_dof(joint)?;
         let (multibody, _) = self.multibody_mut(joint)?;
         let data = &mut multibody.link_mut(link_id).expect("link id from rapier").joint.data;
         data.set_motor_model(JointAxis::AngX, MotorModel::ForceBased)
             .set_motor(
                 JointAxis::AngX,
-                target_rad as f32,
-                target_vel_rad_per_s as f32,
-                motor.kp_nm_per_rad as f32,
-                motor.kd_nm_s_per_rad as f32,
+                drive.target_rad as f32,
+                drive.velocity_rad_per_s as f32,
+                drive.kp_nm_per_rad as f32,
+                drive.kd_nm_s_per_rad as f32,
             )
-            .set_motor_max_force(JointAxis::AngX, motor.max_torque_nm as f32);
+            .set_motor_max_force(JointAxis::AngX, drive.max_torque_nm as f32);
         Ok(())
     }
 
@@ -323,25 +332,6 @@ impl PhysicsWorld {
         multibody.armature_mut()[dof] = armature_kg_m2 as f32;
         multibody.damping_mut()[dof] = damping_nm_s_per_rad as f32;
         multibody.frictions_mut()[dof] = coulomb_friction_nm as f32;
-        Ok(())
-    }
-
-    /// Aims a revolute joint's motor as a clamped spring for the next step,
-    /// `tau = clamp(kp (target - q_next), -max, max)` solved implicitly
-    /// (rapier's ForceBased position motor with no damping term), or switches
-    /// it off (`None`).
-    pub fn set_joint_drive(
-        &mut self,
-        joint: MultibodyJointHandle,
-        drive: Option<(f64, f64, f64)>,
-    ) -> Result<(), SimError> {
-        let (link_id, _) = self.revolute_dof(joint)?;
-        let (multibody, _) = self.multibody_mut(joint)?;
-        let data = &mut multibody.link_mut(link_id).expect("link id from rapier").joint.data;
-        let (target, kp, max) = drive.unwrap_or((0.0, 0.0, 0.0));
-        data.set_motor_model(JointAxis::AngX, MotorModel::ForceBased)
-            .set_motor(JointAxis::AngX, target as f32, 0.0, kp as f32, 0.0)
-            .set_motor_max_force(JointAxis::AngX, max as f32);
         Ok(())
     }
 

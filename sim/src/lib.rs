@@ -300,6 +300,7 @@ pub mod balance;
 pub mod config;
 pub mod contact;
 pub mod convert;
+pub mod engine;
 mod error;
 pub mod joint;
 pub mod monitors;
@@ -314,7 +315,7 @@ pub mod trace;
 pub mod trajectory;
 pub mod world;
 
-pub use actuation::{JointServoReport, ServoHinge, ServoReadout};
+pub use actuation::{Drive, JointServoReport, JointState, ServoAxis, ServoHinge, ServoReadout};
 pub use config::{
     DEFAULT_KD_NM_S_PER_RAD, DEFAULT_KP_NM_PER_RAD, Disturbance, MotorGains, Protocol, SimConfig, SolverOptions,
 };

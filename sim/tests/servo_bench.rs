@@ -9,7 +9,7 @@ use std::f64::consts::PI;
 
 use approx::assert_relative_eq;
 use biped_sim::servo::{ControlTable, Dx117, Dx117State, POSITION_UNIT_RAD};
-use biped_sim::{GRAVITY_M_PER_S2, JointDynamics, PhysicsWorld, RevoluteSpec, ServoHinge, WorldConfig};
+use biped_sim::{Drive, GRAVITY_M_PER_S2, JointDynamics, PhysicsWorld, RevoluteSpec, ServoHinge, WorldConfig};
 use nalgebra::{Isometry3, Vector3};
 use rapier3d::dynamics::RigidBodyBuilder;
 use rapier3d::geometry::ColliderBuilder;
@@ -270,7 +270,9 @@ fn backlash_lets_the_link_swing_through_b_and_no_further() {
     let mut rest = Vec::new();
     for torque in [0.05, -0.05, 0.05] {
         for _ in 0..300 {
-            b.world.set_joint_drive(b.hinge.motor, Some((0.0, 1e4, 100.0))).unwrap();
+            b.world
+                .set_drive(b.hinge.motor, &Drive { kp_nm_per_rad: 1e4, max_torque_nm: 100.0, ..Drive::OFF })
+                .unwrap();
             b.world.rapier_mut().bodies[link].reset_torques(true);
             b.world.rapier_mut().bodies[link].add_torque(Vector::new(0.0, 0.0, torque as f32), true);
             b.world.step().unwrap();

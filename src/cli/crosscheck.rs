@@ -14,19 +14,23 @@ use crate::cli::simulate::{EXIT_EXPECTATION, EXIT_NUMERICAL};
 
 /// The text after `biped crosscheck --help`.
 pub const AFTER_HELP: &str = "\
-Files in --out: rapier/report.json and sim.csv; mujoco/model.xml (the MJCF generated from the robot),
-mujoco/input.json (servo law, command stream, targets, pushes, protocol), mujoco/walk.py (the runner:
-`python3 walk.py input.json` repeats the MuJoCo run), mujoco/trace.csv (every step, the format of
-`simulate --trace`), mujoco/report.json and sim.csv (judged by the same monitors as rapier's);
+Both engines run the same Rust loop (servo law, protocol, pushes, measurements, monitors);
+MuJoCo only steps and answers the geometry queries.
+
+Files in --out: rapier/report.json and sim.csv; mujoco/model.xml (the MJCF generated from the
+robot, as MuJoCo loaded it), mujoco/trace.csv (every step, the format of `simulate --trace`),
+mujoco/timing.json, mujoco/report.json and sim.csv (judged by the same monitors as rapier's);
 crosscheck.json (both values of every headline field, contact agreement, roll/pitch RMS difference,
 the agreement criteria).
 
-MuJoCo is the Python package `mujoco` 4.1.0, run by $PYTHON (default python3):
-  python3 -m pip install mujoco==4.1.0
+MuJoCo 3.17.0 is the cargo feature `mujoco` (off by default), linked against libmujoco:
+  export MUJOCO_DYNAMIC_LINK_DIR=\"$(bash .ci/install-mujoco.sh | tail -1)\"
+  export LD_LIBRARY_PATH=\"$MUJOCO_DYNAMIC_LINK_DIR\"
+  cargo run --features mujoco -- crosscheck SCENARIO
 
 Exit codes: 0 the engines agree by the README's criteria; 2 bad input; 4 they disagree;
-5 either engine blew up (numerical failure); 6 I/O or environment (the runner failed);
-7 MuJoCo is not installed (the message gives the pip line).";
+5 either engine blew up (numerical failure); 6 I/O or environment;
+7 this build has no MuJoCo (the message says how to build with it).";
 
 /// `biped crosscheck`.
 #[derive(clap::Args, Debug)]
@@ -66,7 +70,7 @@ pub fn crosscheck(cmd: &CrosscheckCmd) -> Result<ExitCode> {
     crate::cli::simulate::check_walk_duration(&scenario)?;
     let experiment = crosscheck::parse_experiment(&cmd.mujoco_set).map_err(|e| anyhow::anyhow!(e))?;
     // MuJoCo first: without it nothing else is worth computing.
-    crosscheck::check_mujoco(&crosscheck::python())?;
+    crosscheck::mujoco_available()?;
     let out = cmd.out.clone().unwrap_or_else(|| PathBuf::from("out/crosscheck").join(&scenario.name));
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
     let robot = biped::runner::robot_for(&scenario)?;
@@ -78,19 +82,23 @@ pub fn crosscheck(cmd: &CrosscheckCmd) -> Result<ExitCode> {
     drop(trace_r);
 
     // The same physical robot, configuration and stream as rapier's.
-    let (run_m, timing) =
+    let (run_m, run_m_trace, timing) =
         crosscheck::simulate_mujoco(&robot, &plan, &scenario.physics, &experiment, &out.join("mujoco"))
             .map_err(|e| anyhow::Error::new(e).context(format!("{}: MuJoCo", scenario.source)))?;
 
     write_report(&scenario, &plan, &run_r, &out.join("rapier"))?;
     write_report(&scenario, &plan, &run_m, &out.join("mujoco"))?;
     let c = compare::compare(&run_r, &run_m);
+    let trace_m = out.join("mujoco/trace.csv");
+    let file = std::fs::File::create(&trace_m).with_context(|| format!("cannot write {}", trace_m.display()))?;
+    biped_sim::trace::write_trace(&run_m_trace, std::io::BufWriter::new(file), &trace_m.display().to_string())?;
+    drop(run_m_trace);
     let doc = json!({
         "scenario": {"name": scenario.name, "source": scenario.source, "description": scenario.description},
         "comparison": c,
         "mujoco_timing": timing,
         "mujoco_set": experiment,
-        "mujoco_settings": "timestep = rapier dt, integrator implicitfast, elliptic cones, condim 3, Newton solver, solref/solimp defaults",
+        "mujoco_settings": "timestep = rapier dt, integrator implicitfast, elliptic cones, condim 3, Newton solver, solref/solimp defaults, stiff joint stops",
     });
     write_json(&out.join("crosscheck.json"), &doc)?;
     if cmd.json {

@@ -242,7 +242,7 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
     }
     let uncertainty = uncertainty_table(samples.as_ref())?;
     if args.engine != SweepEngine::Rapier {
-        biped::crosscheck::check_mujoco(&biped::crosscheck::python())?;
+        biped::crosscheck::mujoco_available()?;
     }
     // A value out of a parameter's range (friction -1, lowering 300 mm) is bad input,
     // not an outcome: every variant's scenario is validated here, before any work.

@@ -1,6 +1,6 @@
 //! The robot as MuJoCo MJCF, generated from the same [`Robot`] the planner and
 //! rapier use (no second copy of the robot by hand), and built as
-//! [`biped_sim::build_robot`] builds it in rapier:
+//! [`crate::build_robot`] builds it in rapier:
 //!
 //! * the torso is a body with a **free joint** (MuJoCo's URDF import fixes a
 //!   URDF root to the world), its frame UKKS, its inertial at the torso's
@@ -13,7 +13,7 @@
 //!   limits;
 //! * **backlash** (MuJoCo has no free-play joint): as in rapier
 //!   (`insert_servo_hinge`), the motor-side hinge moves a small body
-//!   ([`biped_sim::BACKLASH_BODY_MASS_KG`], inertia 1e-9 kg m^2, named
+//!   ([`crate::BACKLASH_BODY_MASS_KG`], inertia 1e-9 kg m^2, named
 //!   `<link>_backlash`) and a second hinge about the same axis, limited to
 //!   `+-b/2`, joins it to the link;
 //! * the sole link is a jointless child body of the foot at `ankle_from_foot`
@@ -26,8 +26,9 @@
 //!   ground's coefficient (rapier's `Min` combine rule; MuJoCo's default
 //!   takes the larger of two geoms' frictions); the other geoms get the
 //!   ground's coefficient. A contact of any non-sole geom is a fall.
-//! * one general actuator per motor-side hinge: the runner re-aims it every
-//!   step (gain, bias, control), see `tools/mujoco/walk.py`.
+//! * one general actuator per motor-side hinge: the engine re-aims it every
+//!   step (gain, bias, control) to realise the step's [`crate::Drive`]
+//!   (`crate::engine::mujoco`).
 //!
 //! MuJoCo settings (explicit here, documented in the README): timestep = the
 //! rapier step, `implicitfast` integrator, elliptic friction cones, condim 3
@@ -54,8 +55,107 @@ use biped_model::{LinkInertial, Robot, Shape, Side};
 use nalgebra::{Isometry3, Matrix3, Point3};
 
 /// The ground as pieces `(x_min, x_max, friction)` (world x), as
-/// [`biped_sim::GroundConfig::pieces`] gives them: one infinite piece = a plane.
+/// [`crate::GroundConfig::pieces`] gives them: one infinite piece = a plane.
 pub type GroundPieces = Vec<(f64, f64, f64)>;
+
+/// MuJoCo settings changed for a controlled experiment (`biped crosscheck
+/// --mujoco-set KEY=VALUE`), never for a cross-check's verdict; the default is
+/// the documented model (above). Written into the MJCF.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct MujocoSettings {
+    /// Contact `solref` `[timeconst (s), dampratio]` of every geom and sole pair.
+    pub solref: Option<[f64; 2]>,
+    /// Contact `solimp` (5 values) of every geom and sole pair.
+    pub solimp: Option<[f64; 5]>,
+    /// Friction cone: `pyramidal` or `elliptic` (the default).
+    pub cone: Option<String>,
+    /// `noslip_iterations` (0 by default).
+    pub noslip_iterations: Option<u32>,
+    /// `impratio` (1 by default).
+    pub impratio: Option<f64>,
+    /// `euler`, `implicit` or `implicitfast` (the default).
+    pub integrator: Option<String>,
+    /// The servo spring on the present angle only, without rapier's implicit
+    /// `kp h` term (`drive=explicit`).
+    pub explicit_drive: bool,
+    /// MuJoCo steps of `dt / k` per physics step (`None` = 1).
+    pub substeps: Option<u32>,
+}
+
+impl MujocoSettings {
+    /// The keys `--mujoco-set` takes.
+    pub const KEYS: [&'static str; 8] =
+        ["solref", "solimp", "cone", "noslip_iterations", "impratio", "integrator", "drive", "substeps"];
+
+    /// MuJoCo steps per physics step (>= 1).
+    pub fn substeps(&self) -> u32 {
+        self.substeps.unwrap_or(1).max(1)
+    }
+
+    /// Parses `KEY=VALUE` items (`solref=0.002,1`, `cone=pyramidal`, ...);
+    /// `Err` names the item, the key and what was expected.
+    pub fn parse(items: &[String]) -> Result<Self, String> {
+        let mut m = Self::default();
+        for item in items {
+            let (k, v) = item.split_once('=').ok_or_else(|| format!("--mujoco-set {item}: expected KEY=VALUE"))?;
+            let bad = |what: &str| format!("--mujoco-set {item}: `{k}` takes {what}, not `{v}`");
+            let numbers = |n: usize| -> Result<Vec<f64>, String> {
+                let xs: Result<Vec<f64>, _> =
+                    v.trim_matches(|c| c == '[' || c == ']').split(',').map(|x| x.trim().parse::<f64>()).collect();
+                match xs {
+                    Ok(xs) if xs.len() == n && xs.iter().all(|x| x.is_finite()) => Ok(xs),
+                    _ => Err(bad(&format!("{n} comma-separated finite numbers"))),
+                }
+            };
+            match k {
+                "solref" => {
+                    let x = numbers(2)?;
+                    m.solref = Some([x[0], x[1]]);
+                }
+                "solimp" => {
+                    let x = numbers(5)?;
+                    m.solimp = Some([x[0], x[1], x[2], x[3], x[4]]);
+                }
+                "cone" if ["pyramidal", "elliptic"].contains(&v) => m.cone = Some(v.to_string()),
+                "cone" => return Err(bad("pyramidal or elliptic")),
+                "integrator" if ["euler", "implicit", "implicitfast"].contains(&v) => {
+                    m.integrator = Some(v.to_string());
+                }
+                "integrator" => return Err(bad("euler, implicit or implicitfast")),
+                "noslip_iterations" => m.noslip_iterations = Some(v.parse().map_err(|_| bad("an integer >= 0"))?),
+                "impratio" => match v.parse::<f64>() {
+                    Ok(x) if x.is_finite() && x > 0.0 => m.impratio = Some(x),
+                    _ => return Err(bad("a number > 0")),
+                },
+                "drive" if v == "implicit" || v == "explicit" => m.explicit_drive = v == "explicit",
+                "drive" => return Err(bad("implicit or explicit")),
+                "substeps" => match v.parse::<u32>() {
+                    Ok(x) if x >= 1 => m.substeps = Some(x),
+                    _ => return Err(bad("an integer >= 1")),
+                },
+                _ => {
+                    return Err(format!(
+                        "--mujoco-set {item}: unknown key `{k}`, expected one of {}",
+                        Self::KEYS.join(", ")
+                    ));
+                }
+            }
+        }
+        Ok(m)
+    }
+
+    /// ` solref="..." solimp="..."` for a geom or pair, as set.
+    fn contact_attrs(&self) -> String {
+        let mut a = String::new();
+        if let Some([t, d]) = self.solref {
+            let _ = write!(a, r#" solref="{t} {d}""#);
+        }
+        if let Some(s) = self.solimp {
+            let _ = write!(a, r#" solimp="{} {} {} {} {}""#, s[0], s[1], s[2], s[3], s[4]);
+        }
+        a
+    }
+}
 
 /// Everything the MJCF depends on besides the robot.
 #[derive(Clone, Debug, PartialEq)]
@@ -75,6 +175,8 @@ pub struct MjcfOptions {
     /// Per joint (left leg then right, thesis order): armature (kg m^2),
     /// damping (N m s/rad), Coulomb friction (N m), backlash (rad).
     pub dynamics: [[f64; 4]; 12],
+    /// A controlled experiment's settings (default: none).
+    pub settings: MujocoSettings,
 }
 
 /// Names the runner needs to find things in the model.
@@ -144,7 +246,34 @@ fn link_geoms(link: &LinkInertial, out: &mut String, names: &mut MjcfNames) -> V
     own
 }
 
-/// The MJCF of `robot` with these options, and the names the runner needs.
+/// The MJCF of a run of `robot` with `cfg` and `settings` (dynamics from the
+/// servo model, the ground, sole friction, torso scale, joint limits, dt), and
+/// the names the engine looks up.
+pub fn model_xml(robot: &Robot, cfg: &crate::SimConfig, settings: &MujocoSettings) -> (String, MjcfNames) {
+    let joint = crate::actuation::joint_dynamics(&cfg.servo);
+    let dynamics = std::array::from_fn(|i| {
+        let d = &joint[i / 6][i % 6];
+        [d.armature_kg_m2, d.damping_nm_s_per_rad, d.coulomb_friction_nm, d.backlash_rad]
+    });
+    let world = cfg.world_config();
+    let ground = world.ground.as_ref().map(|g| g.pieces()).unwrap_or_default();
+    let g = world.gravity_m_per_s2;
+    mjcf(
+        robot,
+        &MjcfOptions {
+            dt_s: cfg.solver.dt_s,
+            gravity_m_per_s2: [g.x, g.y, g.z],
+            ground,
+            sole_friction: cfg.sole_friction,
+            torso_mass_scale: cfg.torso_mass_scale,
+            joint_limits: cfg.joint_limits,
+            dynamics,
+            settings: settings.clone(),
+        },
+    )
+}
+
+/// The MJCF of `robot` with these options, and the names the engine needs.
 pub fn mjcf(robot: &Robot, o: &MjcfOptions) -> (String, MjcfNames) {
     let mut names = MjcfNames {
         torso_body: robot.torso.name.clone(),
@@ -157,13 +286,24 @@ pub fn mjcf(robot: &Robot, o: &MjcfOptions) -> (String, MjcfNames) {
     let mut x = String::new();
     let _ = writeln!(x, r#"<mujoco model="{}">"#, robot.name);
     let _ = writeln!(x, r#"  <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>"#);
+    let set = &o.settings;
+    let mut extra = String::new();
+    if let Some(n) = set.noslip_iterations {
+        let _ = write!(extra, r#" noslip_iterations="{n}""#);
+    }
+    if let Some(r) = set.impratio {
+        let _ = write!(extra, r#" impratio="{r}""#);
+    }
     let _ = writeln!(
         x,
-        r#"  <option timestep="{}" gravity="{}" integrator="implicitfast" cone="elliptic"/>"#,
-        o.dt_s,
-        v3(&o.gravity_m_per_s2)
+        r#"  <option timestep="{}" gravity="{}" integrator="{}" cone="{}"{extra}/>"#,
+        o.dt_s / f64::from(set.substeps()),
+        v3(&o.gravity_m_per_s2),
+        set.integrator.as_deref().unwrap_or("implicitfast"),
+        set.cone.as_deref().unwrap_or("elliptic"),
     );
-    let _ = writeln!(x, r#"  <default><geom condim="3"/></default>"#);
+    let contact = set.contact_attrs();
+    let _ = writeln!(x, r#"  <default><geom condim="3"{contact}/></default>"#);
     x.push_str("  <worldbody>\n");
     // The ground: a plane, or boxes tiling |x| <= 50 m as rapier's regions do (top at z = 0).
     let infinite = o.ground.len() == 1 && o.ground[0].0.is_infinite();
@@ -175,7 +315,7 @@ pub fn mjcf(robot: &Robot, o: &MjcfOptions) -> (String, MjcfNames) {
                 r#"    <geom name="{name}" type="plane" size="0 0 1" contype="0" conaffinity="1" friction="{mu} {mu} 0"/>"#
             );
         } else {
-            let e = biped_sim::world::GROUND_EXTENT_M;
+            let e = crate::world::GROUND_EXTENT_M;
             let _ = writeln!(
                 x,
                 r#"    <geom name="{name}" type="box" pos="{} 0 -0.5" size="{} {e} 0.5" contype="0" conaffinity="1" friction="{mu} {mu} 0"/>"#,
@@ -212,7 +352,7 @@ pub fn mjcf(robot: &Robot, o: &MjcfOptions) -> (String, MjcfNames) {
             );
             let mut play = None;
             if backlash > 0.0 {
-                let m = biped_sim::BACKLASH_BODY_MASS_KG;
+                let m = crate::BACKLASH_BODY_MASS_KG;
                 let _ = writeln!(x, r#"<body name="{}_backlash" {}>"#, link.name, pose_attrs(&j.parent_from_joint));
                 let _ = writeln!(x, r#"<inertial pos="0 0 0" mass="{m}" diaginertia="1e-9 1e-9 1e-9"/>"#);
                 x.push_str(&motor);
@@ -261,7 +401,7 @@ pub fn mjcf(robot: &Robot, o: &MjcfOptions) -> (String, MjcfNames) {
                     let mu = o.sole_friction[s].map_or(mu, |m| m.min(mu));
                     let _ = writeln!(
                         pairs,
-                        r#"    <pair geom1="ground{gi}" geom2="{sole_geom}" condim="3" friction="{mu} {mu} 0 0 0"/>"#
+                        r#"    <pair geom1="ground{gi}" geom2="{sole_geom}" condim="3" friction="{mu} {mu} 0 0 0"{contact}/>"#
                     );
                 }
                 own.insert(0, sole_geom);

@@ -1,0 +1,238 @@
+//! One stepping loop for every physics engine.
+//!
+//! A run is the same in every engine: the same start pose, the same protocol
+//! (settle, walk, hold on one step grid), the same command stream and servo
+//! law ([`crate::actuation`]: the engine is only told each joint's [`Drive`]
+//! for the next step), the same pushes, the same fall stop and the same
+//! measurements into the same [`Trace`], which the same monitors judge. What
+//! differs is only what an engine must do itself ([`Engine`]): build the
+//! robot, realise a [`Drive`] on a hinge, step, check its state for a blow-up,
+//! and answer the geometry queries of a measurement (poses, contacts, joint
+//! angles).
+//!
+//! | engine | module | feature |
+//! |---|---|---|
+//! | rapier3d 0.36 (the default) | [`rapier`] | always |
+//! | MuJoCo 3.17 (through `mujoco-rs`) | `mujoco` | `mujoco` |
+//!
+//! [`run`] is the loop; [`crate::step::step_rapier`] and `step_mujoco` run it
+//! with one engine each.
+
+pub mod mjcf;
+#[cfg(feature = "mujoco")]
+pub mod mujoco;
+pub mod rapier;
+
+use std::time::Instant;
+
+use biped_gait::Plan;
+use biped_model::{LegJoints, Robot, Side};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+
+use crate::actuation::{Actuators, joint_dynamics};
+pub use crate::actuation::{Drive, JointState};
+use crate::config::SimConfig;
+use crate::robot::{Base, lowest_sole_corner_in_ukks};
+use crate::servo::ServoModel;
+use crate::servo::stream::ServoStream;
+use crate::trace::{Trace, TraceMeta, TraceStep, plan_fingerprint, setup_fingerprint};
+use crate::trajectory::JointTrajectory;
+use crate::{JointDynamics, PdMotor, SimError};
+
+/// What an engine does for the loop; everything else is [`run`]'s.
+pub trait Engine {
+    /// The engine's name in the trace (`rapier`, `mujoco`).
+    fn name(&self) -> &'static str;
+
+    /// The twelve joints' state now.
+    fn joints(&self) -> Result<JointState, SimError>;
+
+    /// Sets every joint's drive for the next step (left leg then right,
+    /// thesis order), each realising [`Drive`]'s law on the motor side's hinge.
+    fn set_drives(&mut self, drives: &[Drive; 12]) -> Result<(), SimError>;
+
+    /// The external force on the torso's centre of mass for the next step (N,
+    /// world frame), replacing the last one.
+    fn set_torso_force(&mut self, force_in_world: &Vector3<f64>) -> Result<(), SimError>;
+
+    /// One physics step of the run's `dt`, then the blow-up check: `Err` is a
+    /// numerical failure (non-finite or absurd state), which ends the run.
+    fn step(&mut self) -> Result<(), SimError>;
+
+    /// The measurement after a step: poses, the whole-robot centre of mass,
+    /// contacts and their forces, a non-sole link touching the ground; joint
+    /// angles from `joints`; the servo columns are left for the loop.
+    fn measure(&mut self, joints: &JointState) -> Result<TraceStep, SimError>;
+
+    /// The simulated robot's total mass (kg).
+    fn total_mass_kg(&self) -> f64;
+
+    /// What the trace records as the solver iterations per step.
+    fn solver_iterations(&self) -> usize;
+
+    /// Whether its stored runs carry the setup's fingerprint
+    /// ([`setup_fingerprint`]), so `biped simulate --rejudge` accepts them;
+    /// `false` = judged once, never re-judged from a file.
+    fn rejudgeable(&self) -> bool;
+}
+
+/// Where a run starts, as [`run`] computes it for the engine to build.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Start {
+    /// Free-floating or fixed torso.
+    pub base: Base,
+    /// The torso frame (UKKS) in the world: lowest sole corner just above the
+    /// ground ([`crate::Protocol::start_clearance_m`]) or lifted for a fixed base.
+    pub world_from_torso: Isometry3<f64>,
+    /// Joint angles at the start (left, right; rad): the plan's first pose
+    /// plus [`SimConfig::start_pose_error_rad`].
+    pub q: [LegJoints; 2],
+    /// Every joint's ideal PD servo (gains, torque limit; [`SimConfig::motor`]).
+    pub motors: [[PdMotor; 6]; 2],
+    /// Motor-side dynamics per joint (armature, damping, Coulomb friction, backlash).
+    pub dynamics: [[JointDynamics; 6]; 2],
+}
+
+/// The start of a run of `plan` by `robot` with `cfg`.
+pub fn start(robot: &Robot, plan: &Plan, cfg: &SimConfig) -> Result<Start, SimError> {
+    let trajectory = JointTrajectory::from_plan(plan)?;
+    let (q0, _) = trajectory.at(trajectory.start_s());
+    let e = &cfg.start_pose_error_rad;
+    let q = [LegJoints::from_fn(|k, _| q0[k] + e[k]), LegJoints::from_fn(|k, _| q0[6 + k] + e[6 + k])];
+    let height = -lowest_sole_corner_in_ukks(robot, &q)
+        + match cfg.base {
+            Base::Floating => cfg.protocol.start_clearance_m,
+            Base::FixedInAir { lift_m } => lift_m,
+        };
+    let motors = Side::BOTH.map(|side| {
+        let leg = robot.leg(side);
+        std::array::from_fn(|k| cfg.motor(leg.joints[k].effort))
+    });
+    Ok(Start {
+        base: cfg.base,
+        world_from_torso: Isometry3::from_parts(Translation3::new(0.0, 0.0, height), UnitQuaternion::identity()),
+        q,
+        motors,
+        dynamics: joint_dynamics(&cfg.servo),
+    })
+}
+
+/// The command stream the DX-117s get: `stream`, else the plan's own; `None`
+/// for the ideal servo.
+pub fn command_stream(
+    plan: &Plan,
+    cfg: &SimConfig,
+    stream: Option<&ServoStream>,
+) -> Result<Option<ServoStream>, SimError> {
+    Ok(match (&cfg.servo, stream) {
+        (ServoModel::Ideal(_), _) => None,
+        (ServoModel::Dx117 { .. }, Some(s)) => Some(s.clone()),
+        (ServoModel::Dx117 { command_period_s, .. }, None) => Some(ServoStream::from_plan(plan, *command_period_s)?),
+    })
+}
+
+/// Steps `plan` with the engine `build` makes from the run's [`Start`]; the
+/// servos commanded by `stream` (DX-117; `None` = the plan's own).
+///
+/// Stops after the hold, at a blow-up (in [`TraceMeta::failure`]), or when the
+/// torso tilts beyond [`Criteria::fall_tilt_rad`](crate::Criteria::fall_tilt_rad)
+/// or a non-sole link touches the ground (the fall stop; the monitors decide
+/// what it was). Returns the engine too, for what it measured of itself.
+pub fn run<E: Engine>(
+    robot: &Robot,
+    plan: &Plan,
+    cfg: &SimConfig,
+    stream: Option<&ServoStream>,
+    build: impl FnOnce(&Start) -> Result<E, SimError>,
+) -> Result<(Trace, E), SimError> {
+    cfg.validate()?;
+    let trajectory = JointTrajectory::from_plan(plan)?;
+    let dt = cfg.solver.dt_s;
+    let t0 = trajectory.start_s();
+    let t_end = trajectory.end_s();
+    let fixed = matches!(cfg.base, Base::FixedInAir { .. });
+    let start = start(robot, plan, cfg)?;
+    let mut engine = build(&start)?;
+    let stream = command_stream(plan, cfg, stream)?;
+    let setup = if engine.rejudgeable() { setup_fingerprint(robot, cfg, stream.as_ref()) } else { String::new() };
+    let mut actuators = Actuators::new(&cfg.servo, start.motors, trajectory.clone(), stream)?;
+    let joint_names: Vec<String> =
+        Side::BOTH.iter().flat_map(|&s| robot.leg(s).joints.iter().map(|j| j.name.clone())).collect();
+
+    // The step grid: n = 0 is the start of the settle; walk time t(n) = t_begin + n dt.
+    let settle_steps = (cfg.protocol.settle_s / dt).round() as u64;
+    let walk_steps = ((t_end - t0) / dt).round() as u64;
+    let hold_steps = (cfg.protocol.hold_s / dt).round() as u64;
+    let total_steps = settle_steps + walk_steps + hold_steps;
+    let t_begin = t0 - settle_steps as f64 * dt;
+    let time_of = |n: u64| t_begin + n as f64 * dt;
+
+    let fill = |step: &mut TraceStep, actuators: &Actuators| {
+        let r = actuators.readout();
+        step.q_target_rad = actuators.targets().0;
+        step.q_goal_rad = r.goal_rad;
+        step.q_set_point_rad = r.set_point_rad;
+        step.torque_nm = r.torque_nm;
+        step.saturated = r.saturated;
+    };
+    let mut steps = Vec::with_capacity(total_steps as usize + 1);
+    let mut joints = engine.joints()?;
+    let mut first = engine.measure(&joints)?;
+    fill(&mut first, &actuators);
+    steps.push(first);
+    let mut failure = None;
+    let clock = Instant::now();
+    let mut n = 0u64;
+    while n < total_steps {
+        let t = time_of(n);
+        let t_next = time_of(n + 1);
+        // Servo drives for this step, disturbances during it.
+        let drives = actuators.before_step(&joints, t, dt);
+        engine.set_drives(&drives)?;
+        if !fixed {
+            let force: Vector3<f64> = cfg.protocol.disturbances.iter().map(|d| d.force_during(t, dt)).sum();
+            engine.set_torso_force(&force)?;
+        }
+        let stepped = engine.step();
+        n += 1;
+        if let Err(err) = stepped {
+            failure = Some((t_next, err.to_string()));
+            break;
+        }
+        joints = engine.joints()?;
+        let mut step = engine.measure(&joints)?;
+        let in_walk = t_next > t0 + 0.5 * dt;
+        actuators.after_step(&joints, in_walk);
+        fill(&mut step, &actuators);
+        let tilt = (step.torso.rotation * Vector3::z()).angle(&Vector3::z());
+        let stop = !fixed && (tilt > cfg.criteria.fall_tilt_rad || step.touching.is_some());
+        steps.push(step);
+        if stop {
+            break;
+        }
+    }
+    let wall_time_s = clock.elapsed().as_secs_f64();
+    let trace = Trace {
+        meta: TraceMeta {
+            engine: engine.name().into(),
+            dt_s: dt,
+            t_begin_s: t_begin,
+            settle_steps,
+            walk_steps,
+            hold_steps,
+            fixed_torso: fixed,
+            mass_kg: engine.total_mass_kg(),
+            stop_tilt_rad: cfg.criteria.fall_tilt_rad,
+            failure,
+            servo_joints: actuators.report(&joint_names),
+            joint_names,
+            servo: cfg.servo.clone(),
+            solver_iterations: engine.solver_iterations(),
+            wall_time_s,
+            plan_fingerprint: plan_fingerprint(plan),
+            setup_fingerprint: setup,
+        },
+        steps,
+    };
+    Ok((trace, engine))
+}

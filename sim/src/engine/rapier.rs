@@ -1,0 +1,164 @@
+//! rapier3d behind [`Engine`]: the robot as a multibody ([`build_robot`]),
+//! drives as rapier's implicit ForceBased motors ([`PhysicsWorld::set_drive`]),
+//! the blow-up check of [`PhysicsWorld::step`], contacts from the solver's
+//! impulses ([`crate::contact`]).
+
+use biped_model::{Robot, Side};
+use nalgebra::{Point3, Vector3};
+
+use super::{Drive, Engine, JointState, Start};
+use crate::config::SimConfig;
+use crate::robot::{BuildOptions, SimRobot, build_robot};
+use crate::trace::{FootMeasure, TraceStep};
+use crate::{PhysicsWorld, SimError, center_of_pressure, total_force_in_world};
+
+/// A rapier world holding the robot.
+pub struct RapierEngine<'a> {
+    robot: &'a Robot,
+    world: PhysicsWorld,
+    sim: SimRobot,
+    fixed: bool,
+    solver_iterations: usize,
+}
+
+impl<'a> RapierEngine<'a> {
+    /// The world of `cfg` with `robot` built at `start`.
+    pub fn new(robot: &'a Robot, cfg: &SimConfig, start: &Start) -> Result<Self, SimError> {
+        let mut world = PhysicsWorld::new(cfg.world_config())?;
+        let sim = build_robot(
+            &mut world,
+            robot,
+            &BuildOptions {
+                base: start.base,
+                world_from_torso: start.world_from_torso,
+                q: start.q,
+                motors: start.motors,
+                torso_mass_scale: cfg.torso_mass_scale,
+                sole_friction: cfg.sole_friction,
+                joint_limits: cfg.joint_limits,
+                dynamics: start.dynamics,
+            },
+        )?;
+        Ok(Self {
+            robot,
+            world,
+            sim,
+            fixed: matches!(start.base, crate::Base::FixedInAir { .. }),
+            solver_iterations: cfg.solver.solver_iterations,
+        })
+    }
+
+    /// The world (for inspection after a run).
+    pub fn world(&self) -> &PhysicsWorld {
+        &self.world
+    }
+
+    /// The robot's handles in the world.
+    pub fn sim_robot(&self) -> &SimRobot {
+        &self.sim
+    }
+}
+
+impl Engine for RapierEngine<'_> {
+    fn name(&self) -> &'static str {
+        "rapier"
+    }
+
+    fn joints(&self) -> Result<JointState, SimError> {
+        let mut j = JointState::default();
+        for s in 0..2 {
+            for k in 0..6 {
+                let i = 6 * s + k;
+                let motor = self.sim.joints[s][k];
+                j.q_motor_rad[i] = self.world.joint_angle_rad(motor)?;
+                j.qd_motor_rad_per_s[i] = self.world.joint_velocity_rad_per_s(motor)?;
+                let (q_play, qd_play) = match self.sim.play[s][k] {
+                    Some(p) => (self.world.joint_angle_rad(p)?, self.world.joint_velocity_rad_per_s(p)?),
+                    None => (0.0, 0.0),
+                };
+                j.q_link_rad[i] = j.q_motor_rad[i] + q_play;
+                j.qd_link_rad_per_s[i] = j.qd_motor_rad_per_s[i] + qd_play;
+            }
+        }
+        Ok(j)
+    }
+
+    fn set_drives(&mut self, drives: &[Drive; 12]) -> Result<(), SimError> {
+        for (i, d) in drives.iter().enumerate() {
+            self.world.set_drive(self.sim.joints[i / 6][i % 6], d)?;
+        }
+        Ok(())
+    }
+
+    fn set_torso_force(&mut self, force_in_world: &Vector3<f64>) -> Result<(), SimError> {
+        if self.fixed {
+            return Ok(());
+        }
+        self.world.set_body_force(self.sim.torso, force_in_world)
+    }
+
+    fn step(&mut self) -> Result<(), SimError> {
+        self.world.step()
+    }
+
+    fn measure(&mut self, joints: &JointState) -> Result<TraceStep, SimError> {
+        let world = &self.world;
+        let up = Vector3::z();
+        let mut feet = Vec::with_capacity(2);
+        let mut all_points = Vec::new();
+        for side in Side::BOTH {
+            let leg = self.robot.leg(side);
+            let body = self.sim.foot(side);
+            let world_from_foot = world.body_pose(body)? * leg.ankle_from_foot;
+            let contacts = world.ground_contacts(body)?;
+            let total = total_force_in_world(&contacts);
+            feet.push(FootMeasure {
+                world_from_foot,
+                normal_force_n: contacts.iter().map(|c| c.normal_force_n).sum(),
+                tangential_force_n: (total - up * total.dot(&up)).norm(),
+                cop_in_world: center_of_pressure(&contacts),
+                contact_points_in_world: contacts.iter().map(|c| c.point_in_world).collect(),
+            });
+            all_points.extend(contacts);
+        }
+        let mut weighted = Vector3::zeros();
+        for &(body, mass) in &self.sim.bodies {
+            weighted += world.body_com_in_world(body)?.coords * mass;
+        }
+        let touching = world.ground().and_then(|ground| {
+            self.sim.fall_colliders.iter().find_map(|(name, c)| {
+                ground
+                    .colliders
+                    .iter()
+                    .any(|&g| world.contacts_between(*c, g).iter().any(|p| p.normal_force_n > 0.0))
+                    .then(|| name.clone())
+            })
+        });
+        Ok(TraceStep {
+            torso: self.sim.world_from_ukks(world)?,
+            com_in_world: Point3::from(weighted / self.sim.total_mass_kg),
+            cop_in_world: center_of_pressure(&all_points),
+            feet: feet.try_into().expect("two feet were measured"),
+            q_rad: joints.q_link_rad,
+            qd_rad_per_s: joints.qd_link_rad_per_s,
+            q_target_rad: [0.0; 12],
+            q_goal_rad: [0.0; 12],
+            q_set_point_rad: [0.0; 12],
+            torque_nm: [0.0; 12],
+            saturated: [false; 12],
+            touching,
+        })
+    }
+
+    fn total_mass_kg(&self) -> f64 {
+        self.sim.total_mass_kg
+    }
+
+    fn solver_iterations(&self) -> usize {
+        self.solver_iterations
+    }
+
+    fn rejudgeable(&self) -> bool {
+        true
+    }
+}
