@@ -158,3 +158,32 @@ fn the_plan_figures_the_docs_quote_are_as_pinned() {
     }
     check_against("plans.json", Value::Object(all));
 }
+
+/// The cross-check of every shipped scenario (`biped crosscheck`'s comparison
+/// block, MuJoCo's default settings), pinned: which scenarios the engines agree
+/// on, both engines' fall times, distances and the rest. Feature `mujoco`.
+#[cfg(feature = "mujoco")]
+#[test]
+fn every_shipped_scenario_cross_checks_as_pinned() {
+    use biped::crosscheck::{compare, simulate_mujoco};
+    let mut all = Map::new();
+    all.insert(
+        "_about".into(),
+        json!(
+            "crosscheck.json's comparison of every scenarios/*.toml (MuJoCo 3.17.0, default settings) without \
+               the steps-per-second fields; a characterisation (tests/characterisation.rs)"
+        ),
+    );
+    for path in scenario_files() {
+        let scenario = Scenario::load(&path, &GaitToml::default()).unwrap();
+        let robot = biped::runner::robot_for(&scenario).unwrap();
+        let plan = biped_gait::plan(&robot, &scenario.plan).unwrap();
+        let (trace, cfg) = biped::runner::step_physics(&robot, &plan, &scenario.physics, None).unwrap();
+        let rapier = biped_sim::rejudge(&robot, &plan, &trace, &cfg.criteria()).unwrap();
+        let (mujoco, _, _) = simulate_mujoco(&robot, &plan, &scenario.physics, &Default::default(), None).unwrap();
+        let mut v = serde_json::to_value(compare::compare(&rapier, &mujoco)).unwrap();
+        v.as_object_mut().unwrap().remove("steps_per_wall_s");
+        all.insert(path.file_stem().unwrap().to_string_lossy().into_owned(), v);
+    }
+    check_against("crosscheck.json", Value::Object(all));
+}

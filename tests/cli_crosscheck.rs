@@ -12,7 +12,9 @@
 
 #[cfg(feature = "mujoco")]
 use serde_json::Value;
-use std::path::{Path, PathBuf};
+#[cfg(feature = "mujoco")]
+use std::path::Path;
+use std::path::PathBuf;
 use std::process::{Command, Output};
 
 fn biped(args: &[&str]) -> Output {

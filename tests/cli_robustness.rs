@@ -191,6 +191,7 @@ fn zero_width_bounds_reproduce_the_nominal_run_exactly() {
         uncertainty_toml: None,
         seed: 11,
         samples: 2,
+        engine: None,
     };
     let setup = robustness::setup(spec).unwrap().unwrap();
     let nominal = simulate_physics(&setup.robot, &setup.plan, &setup.scenario.physics, None).unwrap();
@@ -308,6 +309,7 @@ fn the_shipped_uncertainty_is_valid() {
         uncertainty_toml: Some(read(&path)),
         seed: 0,
         samples: 1,
+        engine: None,
     };
     let setup = robustness::setup(spec).unwrap().unwrap();
     let keys: Vec<&str> = setup.scenario.uncertainty.params.iter().map(|(k, _)| k.name).collect();

@@ -26,7 +26,6 @@ fn f(v: &Value) -> f64 {
 #[test]
 fn the_exported_model_has_the_urdf_mass_com_feet_and_joint_axes() {
     let robot = Robot::thesis();
-    let plan = biped_gait::plan(&robot, &biped_gait::PlanConfig::thesis()).unwrap();
     for cfg in [SimConfig::default(), SimConfig::ideal()] {
         // With backlash (DX-117 default: each joint a motor hinge and a play hinge) and without.
         let xml = biped::crosscheck::model_xml(&robot, &cfg, &Default::default());

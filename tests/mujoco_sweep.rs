@@ -110,3 +110,37 @@ fn engine_mujoco_runs_its_samples_in_mujoco() {
     assert_eq!((rows[0][col("sample_verdicts")].as_str(), rows[0][col("sample_falls")].as_str()), ("2", "2"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[cfg(feature = "mujoco")]
+#[test]
+fn robustness_engine_mujoco_runs_its_samples_in_mujoco() {
+    // The same robots as the sweep test above, through `biped robustness
+    // --engine mujoco`: the heavy-torso B-spline walk (torso 20 % heavier)
+    // falls in MuJoCo (walks in rapier); a COM shift of at most 0.01 mm
+    // changes no verdict. Expected before the run: 2 of 2 fall, and the spec says
+    // which engine ran them.
+    let dir = std::env::temp_dir().join(format!("biped-mujoco-robustness-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    // The scenario's own torso is the heavier one (torso_mass_scale = 1.2).
+    let s = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/heavy-torso-bspline.toml");
+    let u = dir.join("tiny.toml");
+    std::fs::write(&u, "[uncertainty]\ncom_offset_mm = { min = -0.01, max = 0.01 }\n").unwrap();
+    let out = dir.join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_biped"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["robustness", s.to_str().unwrap(), "--samples", "2", "--uncertainty", u.to_str().unwrap()])
+        .args(["--engine", "mujoco", "--no-plots", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary: Value = serde_json::from_str(&std::fs::read_to_string(out.join("robustness.json")).unwrap()).unwrap();
+    assert_eq!(summary["engine"], "mujoco");
+    let mut r = csv::Reader::from_path(out.join("rows.csv")).unwrap();
+    let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    let fell = header.iter().position(|h| h == "fell").unwrap();
+    let rows: Vec<Vec<String>> = r.records().map(|x| x.unwrap().iter().map(String::from).collect()).collect();
+    assert_eq!(rows.len(), 2);
+    assert!(rows.iter().all(|row| row[fell] == "1"), "{rows:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -2,9 +2,11 @@
 //! [rapier3d](https://rapier.rs) 0.36 simulation to see whether the robot
 //! really walks, and where the static prediction stops holding.
 //!
-//! This crate is the only one in the workspace that knows rapier. Everything
-//! it exposes to the rest of the workspace is nalgebra `f64` in SI units; the
-//! conversion to rapier's glam `f32` happens in [`convert`] and nowhere else.
+//! This crate is the only one in the workspace that knows rapier (and, with
+//! the `mujoco` feature, MuJoCo: the second engine behind the same loop,
+//! [`engine`]). Everything it exposes to the rest of the workspace is nalgebra
+//! `f64` in SI units; the conversion to rapier's glam `f32` happens in
+//! [`convert`] and nowhere else.
 //!
 //! ```
 //! use biped_gait::{GaitParams, PlanConfig, plan};
@@ -30,17 +32,20 @@
 //! A run has two halves, as MuJoCo separates its model and options from the
 //! data a step produces:
 //!
-//! 1. **step** ([`step::step_rapier`]): the physical robot, servos and ground
-//!    ([`SimConfig`]) stepped for the protocol (settle, walk, hold, pushes);
-//!    after every step the measurements go into a stored run, [`Trace`]
-//!    ([`trace`]: poses, contact forces, joints, servo states; `trace.csv`).
-//!    The only verdict here is the stop at a fall, and the blow-up check.
+//! 1. **step** ([`step::step_rapier`]; `step::step_mujoco` with the feature
+//!    `mujoco`): the physical robot, servos and ground ([`SimConfig`]) stepped
+//!    for the protocol (settle, walk, hold, pushes) by the one loop of
+//!    [`engine::run`], whatever the engine ([`engine::Engine`]: rapier, or
+//!    MuJoCo 3.17 through `mujoco-rs`); after every step the measurements go
+//!    into a stored run, [`Trace`] ([`trace`]: poses, contact forces, joints,
+//!    servo states; `trace.csv`). The only verdict here is the stop at a
+//!    fall, and the blow-up check.
 //! 2. **judge** ([`monitors::judge`]): every verdict of the [`SimReport`] —
 //!    fall, tipping and scuffing, slip episodes, the static margins, tracking
 //!    and torque statistics, balance — as pure functions of the trace and the
 //!    [`Criteria`]. A threshold changes without stepping again ([`rejudge`],
-//!    `biped simulate --rejudge DIR`), and any engine that writes a trace
-//!    (`biped crosscheck`'s MuJoCo side) is judged by the same code.
+//!    `biped simulate --rejudge DIR`), and every engine's trace (`biped
+//!    crosscheck`'s MuJoCo side) is judged by the same code.
 //!
 //! [`simulate()`] is the two in a row.
 //!

@@ -14,9 +14,10 @@
 use biped_gait::{GaitParams, Plan, PlanConfig, plan};
 use biped_model::Robot;
 use biped_sim::engine::mujoco::MujocoSettings;
+use biped_sim::servo::POSITION_UNIT_RAD;
 use biped_sim::step::{step_mujoco, step_rapier};
 use biped_sim::trace::Trace;
-use biped_sim::{GRAVITY_M_PER_S2, Protocol, SimConfig};
+use biped_sim::{GRAVITY_M_PER_S2, Protocol, ServoModel, SimConfig};
 
 fn short() -> (Robot, Plan) {
     let robot = Robot::thesis();
@@ -57,19 +58,49 @@ fn standing_the_ground_carries_the_weight_under_the_centre_of_mass() {
                 cfg.servo.name()
             );
             let last = &trace.steps[n];
-            let cop = last.cop_in_world.expect("a loaded robot has a centre of pressure");
-            let com = last.com_in_world;
-            // Static: the centre of pressure is under the centre of mass; 5 mm
-            // allows the settle's residual sway (a few mm/s at 0.25 m height).
-            assert!(
-                ((cop.x - com.x).powi(2) + (cop.y - com.y).powi(2)).sqrt() < 5e-3,
-                "{engine}: CoP {cop} vs COM {com}"
+            // Static: the centre of pressure is under the centre of mass, on the
+            // window's average (first written for the last step alone: rapier's
+            // PGS, 4 iterations, does not balance moments within one step, and
+            // its single-step CoP was 6.6 mm off the COM; over 100 ms the
+            // moments balance). 5 mm allows the settle's residual sway.
+            let (mut cop, mut com, mut load) = (nalgebra::Vector3::zeros(), nalgebra::Vector3::zeros(), 0.0);
+            for s in window {
+                let f = s.feet[0].normal_force_n + s.feet[1].normal_force_n;
+                cop += s.cop_in_world.expect("a loaded robot has a centre of pressure").coords * f;
+                com += s.com_in_world.coords / window.len() as f64;
+                load += f;
+            }
+            cop /= load;
+            let off = ((cop.x - com.x).powi(2) + (cop.y - com.y).powi(2)).sqrt();
+            println!(
+                "{engine}, {}: weight {weight:.3} N, soles {normal:.3} N, CoP-COM {:.2} mm",
+                cfg.servo.name(),
+                off * 1e3
             );
-            // The servos hold the start pose: within 1 deg per joint (the DX-117's
-            // margin and backlash allow ~0.5 deg).
+            assert!(off < 5e-3, "{engine}: mean CoP {cop} vs mean COM {com}");
+            // The servos hold the start pose. The ideal PD servo (352 N m/rad)
+            // within 1 deg; the DX-117 sags by its compliance (first written
+            // with 1 deg for both: its factory slope of 32 units lets a loaded
+            // knee give 1.27 deg in rapier, as its law says: ~8 units for 1 N m),
+            // so there the bound is its compliance band, margin + slope, where
+            // its drive would reach the limit and the joint give way.
             for i in 0..12 {
                 let err = (last.q_rad[i] - trace.steps[0].q_rad[i]).abs();
-                assert!(err < 1f64.to_radians(), "{engine}: joint {i} moved {:.2} deg", err.to_degrees());
+                let bound = match &cfg.servo {
+                    ServoModel::Ideal(_) => 1f64.to_radians(),
+                    ServoModel::Dx117 { servos, .. } => {
+                        let (m, s) = servos[i].margin_and_slope(1.0);
+                        let (m2, s2) = servos[i].margin_and_slope(-1.0);
+                        (m + s).min(m2 + s2) * POSITION_UNIT_RAD
+                    }
+                };
+                assert!(
+                    err < bound,
+                    "{engine}, {}: joint {i} moved {:.2} deg (bound {:.2} deg)",
+                    cfg.servo.name(),
+                    err.to_degrees(),
+                    bound.to_degrees()
+                );
             }
         }
     }

@@ -83,7 +83,7 @@ pub fn crosscheck(cmd: &CrosscheckCmd) -> Result<ExitCode> {
 
     // The same physical robot, configuration and stream as rapier's.
     let (run_m, run_m_trace, timing) =
-        crosscheck::simulate_mujoco(&robot, &plan, &scenario.physics, &experiment, &out.join("mujoco"))
+        crosscheck::simulate_mujoco(&robot, &plan, &scenario.physics, &experiment, Some(&out.join("mujoco")))
             .map_err(|e| anyhow::Error::new(e).context(format!("{}: MuJoCo", scenario.source)))?;
 
     write_report(&scenario, &plan, &run_r, &out.join("rapier"))?;

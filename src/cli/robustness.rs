@@ -80,6 +80,10 @@ struct RunArgs {
     /// Skip the PNG pictures.
     #[arg(long)]
     no_plots: bool,
+    /// The physics engine of every sample: rapier, or mujoco (MuJoCo 3.17 through the same
+    /// loop; a build with the `mujoco` feature). `both` is refused: run once per engine.
+    #[arg(long, value_enum, default_value = "rapier")]
+    engine: biped::sweep::Engine,
 }
 
 /// `biped robustness`.
@@ -118,6 +122,16 @@ fn run(args: &RunArgs) -> Result<ExitCode> {
         Some(n) => n,
         None => crate::cli::sweep::cores(),
     };
+    match args.engine {
+        biped::sweep::Engine::Both => bail!(
+            "--engine both: P(fall) of two engines side by side is not implemented for robustness; \
+             run it twice, with --engine rapier and --engine mujoco, into two folders"
+        ),
+        biped::sweep::Engine::Mujoco => {
+            biped::crosscheck::mujoco_available()?;
+        }
+        biped::sweep::Engine::Rapier => {}
+    }
     let shard = match &args.shard {
         Some(s) => Shard::parse(s)?,
         None => Shard::ALL,
@@ -130,6 +144,7 @@ fn run(args: &RunArgs) -> Result<ExitCode> {
         uncertainty_toml: args.uncertainty.as_ref().map(|p| read(p, "uncertainty file")).transpose()?,
         seed: args.seed,
         samples,
+        engine: args.engine.spec_name(),
     };
     let setup = match robustness::setup(spec)? {
         Ok(s) => s,

@@ -112,35 +112,14 @@ struct SweepArgs {
     /// Take the [uncertainty] table from this file (with --samples).
     #[arg(long, value_name = "FILE", requires = "samples")]
     uncertainty: Option<PathBuf>,
-    /// The physics engine of every variant: rapier; mujoco (the Python package mujoco 4.1.0,
-    /// as `biped crosscheck` runs it); both (rapier's verdict in the usual columns, MuJoCo's
+    /// The physics engine of every variant: rapier; mujoco (MuJoCo 3.17 through the same loop,
+    /// as `biped crosscheck` runs it; a build with the `mujoco` feature); both (rapier's verdict in the usual columns, MuJoCo's
     /// beside it, the engines' agreement in sweep.csv and sweep.json, and a map of where
     /// they disagree).
     #[arg(long, value_enum, default_value = "rapier")]
-    engine: SweepEngine,
+    engine: Engine,
     #[command(flatten)]
     plots: PlotArgs,
-}
-
-/// `biped sweep --engine`.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-enum SweepEngine {
-    /// rapier (the default).
-    Rapier,
-    /// MuJoCo.
-    Mujoco,
-    /// Both, side by side.
-    Both,
-}
-
-impl From<SweepEngine> for Engine {
-    fn from(e: SweepEngine) -> Engine {
-        match e {
-            SweepEngine::Rapier => Engine::Rapier,
-            SweepEngine::Mujoco => Engine::Mujoco,
-            SweepEngine::Both => Engine::Both,
-        }
-    }
 }
 
 /// `biped sweep`.
@@ -234,14 +213,14 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
                 .transpose()?,
         }),
     };
-    if samples.is_some() && args.engine == SweepEngine::Both {
+    if samples.is_some() && args.engine == Engine::Both {
         bail!(
             "--samples with --engine both: P(fall) of two engines side by side is not implemented; \
              run the sweep twice, with --engine rapier and with --engine mujoco (both take --samples)"
         );
     }
     let uncertainty = uncertainty_table(samples.as_ref())?;
-    if args.engine != SweepEngine::Rapier {
+    if args.engine != Engine::Rapier {
         biped::crosscheck::mujoco_available()?;
     }
     // A value out of a parameter's range (friction -1, lowering 300 mm) is bad input,
@@ -268,7 +247,7 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
         base_toml: text,
         grid,
         samples: samples.clone(),
-        engine: Engine::from(args.engine).spec_name(),
+        engine: args.engine.spec_name(),
     };
     eprintln!(
         "sweep: {} variants over {} (shard {}/{}), {jobs} threads, base {source}, out {}",
@@ -283,17 +262,10 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
     let lock = biped::store::lock_folder(&args.out)?;
     let stats = sweep_run::run(&spec, &toml, shard, opts, &lock, |variant, i| {
         let origin = format!("{source} variant {i}");
-        let mut r = run_variant(&robot, variant, &origin, dir.as_deref(), args.engine.into());
+        let mut r = run_variant(&robot, variant, &origin, dir.as_deref(), args.engine);
         if let Some(s) = &samples {
-            r.samples = Some(run_samples(
-                &robot,
-                variant,
-                &origin,
-                dir.as_deref(),
-                s,
-                uncertainty.as_ref(),
-                args.engine.into(),
-            ));
+            r.samples =
+                Some(run_samples(&robot, variant, &origin, dir.as_deref(), s, uncertainty.as_ref(), args.engine));
         }
         r
     })?;

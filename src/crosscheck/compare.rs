@@ -1,5 +1,5 @@
 //! Two judged runs of one walk, rapier's and MuJoCo's, side by side, and the
-//! agreement criteria (stated in the README, section *Cross-check (MuJoCo)*,
+//! agreement criteria (stated in `docs/crosscheck.md`, *Agreement, stated before the runs*,
 //! before any result was looked at; they are constants here so that the bar
 //! cannot move quietly).
 

@@ -125,28 +125,32 @@ pub struct MujocoTiming {
 }
 
 /// Steps `plan` by `robot` with `cfg` in MuJoCo (the DX-117 stream `stream`,
-/// `None` = the plan's own). Writes into `dir`: `model.xml` (the MJCF the
-/// engine loaded) and `timing.json`.
+/// `None` = the plan's own). With `dir`, writes there `model.xml` (the MJCF
+/// the engine loaded) and `timing.json`; without, nothing (a sweep's runs).
 pub fn run_mujoco(
     robot: &Robot,
     plan: &Plan,
     cfg: &SimConfig,
     stream: Option<&ServoStream>,
     settings: &MujocoSettings,
-    dir: &Path,
+    dir: Option<&Path>,
 ) -> Result<(Trace, MujocoTiming), CrosscheckError> {
     mujoco_available()?;
     cfg.validate()?;
     if !matches!(cfg.base, biped_sim::Base::Floating) {
         return Err(CrosscheckError::Unsupported { reason: "the torso is fixed in the air (no walk)".into() });
     }
-    std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
-    let model = dir.join("model.xml");
-    std::fs::write(&model, model_xml(robot, cfg, settings)).map_err(|e| io_err(&model, e))?;
+    if let Some(dir) = dir {
+        std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
+        let model = dir.join("model.xml");
+        std::fs::write(&model, model_xml(robot, cfg, settings)).map_err(|e| io_err(&model, e))?;
+    }
     let (trace, timing) = step(robot, plan, cfg, stream, settings)?;
-    let path = dir.join("timing.json");
-    let text = serde_json::to_string_pretty(&timing).map_err(|e| io_err(&path, e))?;
-    std::fs::write(&path, text + "\n").map_err(|e| io_err(&path, e))?;
+    if let Some(dir) = dir {
+        let path = dir.join("timing.json");
+        let text = serde_json::to_string_pretty(&timing).map_err(|e| io_err(&path, e))?;
+        std::fs::write(&path, text + "\n").map_err(|e| io_err(&path, e))?;
+    }
     Ok((trace, timing))
 }
 
@@ -184,13 +188,13 @@ fn step(
 /// rapier's ([`biped_sim::rejudge`] with the configuration's criteria): what
 /// [`crate::runner::simulate_physics`] gives for rapier, with the same physical
 /// robot (a `[perturbation]` applied), configuration and command stream.
-/// `dir` receives `model.xml` and `timing.json`.
+/// `dir`, if any, receives `model.xml` and `timing.json`.
 pub fn simulate_mujoco(
     robot: &Robot,
     plan: &Plan,
     physics: &crate::scenario::PhysicsSpec,
     experiment: &MujocoSettings,
-    dir: &Path,
+    dir: Option<&Path>,
 ) -> Result<(biped_sim::SimRun, Trace, MujocoTiming), CrosscheckError> {
     let stream = crate::runner::servo_stream(plan, physics, None)?;
     let cfg = crate::runner::sim_config(physics);

@@ -51,8 +51,13 @@ pub fn run_sample(setup: &Setup, i: usize) -> (Vec<String>, String) {
     row.extend(parameter_fields(u, setup.spec.seed, i));
     let origin = format!("{} sample {i}", setup.spec.scenario_source);
     let result = sample_physics(&setup.scenario, setup.toml.perturbation.as_ref(), setup.spec.seed, i, &origin)
-        .and_then(|physics| {
-            simulate_physics(&setup.robot, &setup.plan, &physics, None).map_err(|e| format!("{origin}: {e}"))
+        .and_then(|physics| match setup.spec.engine.as_deref() {
+            Some("mujoco") => {
+                crate::crosscheck::simulate_mujoco(&setup.robot, &setup.plan, &physics, &Default::default(), None)
+                    .map(|(run, _, _)| run)
+                    .map_err(|e| format!("{origin}: MuJoCo: {e}"))
+            }
+            _ => simulate_physics(&setup.robot, &setup.plan, &physics, None).map_err(|e| format!("{origin}: {e}")),
         });
     let b = |x: bool| if x { "1".to_string() } else { "0".to_string() };
     let o = |x: Option<f64>| x.map(num).unwrap_or_default();

@@ -27,6 +27,9 @@ pub struct RobustnessSpec {
     pub seed: u64,
     /// Number of samples.
     pub samples: usize,
+    /// The engine the samples run in (`None` = rapier: a spec as before the option).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engine: Option<String>,
 }
 
 /// Everything a sample needs, made once: the scenario, the nominal robot and its plan.

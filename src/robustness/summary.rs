@@ -125,6 +125,7 @@ pub fn summary(setup: &Setup, rows: &[Vec<String>]) -> Value {
         "uncertainty_source": setup.spec.uncertainty_source.as_deref().unwrap_or(&setup.spec.scenario_source),
         "seed": setup.spec.seed,
         "samples": setup.spec.samples,
+        "engine": setup.spec.engine.as_deref().unwrap_or("rapier"),
         "uncertainty": u.params.iter().map(|(k, d)| {
             let mut v = dist_json(d);
             v["key"] = json!(k.name);

@@ -12,15 +12,15 @@ use anyhow::Result;
 use biped_gait::ViolationKind;
 use biped_model::Robot;
 use std::path::Path;
-use std::sync::atomic::Ordering;
 
-/// The physics engine of a sweep's variants (`biped sweep --engine`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// The physics engine of a many-runs command's runs (`biped sweep --engine`,
+/// `biped robustness --engine`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
 pub enum Engine {
     /// rapier3d (the default).
     #[default]
     Rapier,
-    /// MuJoCo (the Python package, as `biped crosscheck` runs it).
+    /// MuJoCo (feature `mujoco`, the loop `biped crosscheck` runs).
     Mujoco,
     /// Both: rapier's verdict in the usual columns, MuJoCo's beside it.
     Both,
@@ -106,19 +106,14 @@ pub fn sim_fields(s: &biped_sim::SimReport) -> SimFields {
     }
 }
 
-/// A variant in MuJoCo ([`crate::crosscheck::simulate_mujoco`]), its files in a
-/// temporary folder removed afterwards.
+/// A variant in MuJoCo ([`crate::crosscheck::simulate_mujoco`]), in process, no files.
 pub fn simulate_mujoco(
     robot: &Robot,
     plan: &biped_gait::Plan,
     physics: &crate::scenario::PhysicsSpec,
 ) -> Result<SimFields, crate::crosscheck::CrosscheckError> {
-    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let n = NEXT.fetch_add(1, Ordering::SeqCst);
-    let dir = std::env::temp_dir().join(format!("biped-sweep-mujoco-{}-{n}", std::process::id()));
-    let run = crate::crosscheck::simulate_mujoco(robot, plan, physics, &Default::default(), &dir);
-    let _ = std::fs::remove_dir_all(&dir);
-    Ok(sim_fields(&run?.0.report))
+    let run = crate::crosscheck::simulate_mujoco(robot, plan, physics, &Default::default(), None)?;
+    Ok(sim_fields(&run.0.report))
 }
 
 /// An `--uncertainty` file's `[uncertainty]` table, by parameter.
