@@ -150,3 +150,32 @@ fn a_bad_experiment_key_is_bad_input() {
     assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(String::from_utf8_lossy(&o.stderr).contains("unknown key `stiffness`"));
 }
+
+#[cfg(feature = "mujoco")]
+#[test]
+fn convergence_runs_each_engine_at_smaller_steps_and_says_whether_the_verdict_holds() {
+    // Expected before the run: the factory-set DX-117 walk falls in its first
+    // step whatever the step (the fall comes from the servos' compliance), so
+    // both engines' verdicts converge and the engines still agree (exit 0).
+    let out = temp("convergence");
+    let o =
+        biped(&["crosscheck", "scenarios/thesis-walk.toml", "--convergence", "--json", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let c = &v["convergence"];
+    assert_eq!(c["converged"], true, "{c}");
+    let dts = |engine: &str| -> Vec<(f64, u64)> {
+        c[engine]["runs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| (num(&r["dt_s"]), r["solver_iterations"].as_u64().unwrap()))
+            .collect()
+    };
+    assert_eq!(dts("rapier"), vec![(0.001, 1), (0.0005, 1), (0.00025, 1), (0.001, 2)]);
+    assert_eq!(dts("mujoco"), vec![(0.001, 1), (0.0005, 1), (0.00025, 1)]);
+    for engine in ["rapier", "mujoco"] {
+        assert!(c[engine]["runs"].as_array().unwrap().iter().all(|r| r["fell"] == true), "{engine}: {c}");
+    }
+    std::fs::remove_dir_all(&out).ok();
+}

@@ -28,7 +28,11 @@ MuJoCo 3.17.0 is the cargo feature `mujoco` (off by default), linked against lib
   export LD_LIBRARY_PATH=\"$MUJOCO_DYNAMIC_LINK_DIR\"
   cargo run --features mujoco -- crosscheck SCENARIO
 
-Exit codes: 0 the engines agree by the README's criteria; 2 bad input; 4 they disagree;
+--convergence adds each engine's runs at dt/2 and dt/4 (rapier also at twice its iterations) to
+crosscheck.json (`convergence`); a verdict that changes with the step is not converged, and the
+agreement is then not decided (exit 4).
+
+Exit codes: 0 the engines agree by the criteria of docs/crosscheck.md; 2 bad input; 4 they disagree (or a verdict did not converge);
 5 either engine blew up (numerical failure); 6 I/O or environment;
 7 this build has no MuJoCo (the message says how to build with it).";
 
@@ -48,6 +52,41 @@ pub struct CrosscheckCmd {
     /// substeps=K). Never for a verdict: the README's table uses none.
     #[arg(long, value_name = "KEY=VALUE")]
     pub mujoco_set: Vec<String>,
+    /// Also run each engine at dt/2 and dt/4 (rapier also at twice its solver iterations): a
+    /// verdict that changes with the step is reported as not converged, never as a verdict.
+    #[arg(long)]
+    pub convergence: bool,
+}
+
+/// Each engine's ladder of steps ([`crosscheck::convergence`]).
+fn convergence(
+    robot: &biped_model::Robot,
+    plan: &biped_gait::Plan,
+    physics: &biped::scenario::PhysicsSpec,
+    experiment: &crosscheck::MujocoSettings,
+    base: (&SimRun, &SimRun),
+) -> Result<serde_json::Value> {
+    use crosscheck::convergence::{StepRun, judge};
+    let cfg = biped::runner::sim_config(physics);
+    let (dt, n) = (cfg.solver.dt_s, cfg.solver.solver_iterations);
+    let planned = base.0.report.predicted_distance_mm;
+    let with = |dt_s: f64, iterations: usize| biped::scenario::PhysicsSpec {
+        dt_s: Some(dt_s),
+        solver_iterations: Some(iterations),
+        ..physics.clone()
+    };
+    let mut rapier = vec![StepRun::of(&base.0.report, dt, n)];
+    for (d, k) in [(dt / 2.0, n), (dt / 4.0, n), (dt, 2 * n)] {
+        let run = biped::runner::simulate_physics(robot, plan, &with(d, k), None)?;
+        rapier.push(StepRun::of(&run.report, d, k));
+    }
+    let mut mujoco = vec![StepRun::of(&base.1.report, dt, 1)];
+    for d in [dt / 2.0, dt / 4.0] {
+        let (run, _, _) = crosscheck::simulate_mujoco(robot, plan, &with(d, n), experiment, None)?;
+        mujoco.push(StepRun::of(&run.report, d, 1));
+    }
+    let (r, m) = (judge(rapier, planned), judge(mujoco, planned));
+    Ok(json!({"converged": r.converged && m.converged, "rapier": r, "mujoco": m}))
 }
 
 fn write_json(path: &Path, v: &serde_json::Value) -> Result<()> {
@@ -89,6 +128,12 @@ pub fn crosscheck(cmd: &CrosscheckCmd) -> Result<ExitCode> {
     write_report(&scenario, &plan, &run_r, &out.join("rapier"))?;
     write_report(&scenario, &plan, &run_m, &out.join("mujoco"))?;
     let c = compare::compare(&run_r, &run_m);
+    let conv = if cmd.convergence {
+        Some(convergence(&robot, &plan, &scenario.physics, &experiment, (&run_r, &run_m))?)
+    } else {
+        None
+    };
+    let converged = conv.as_ref().is_none_or(|v| v["converged"] == true);
     let trace_m = out.join("mujoco/trace.csv");
     let file = std::fs::File::create(&trace_m).with_context(|| format!("cannot write {}", trace_m.display()))?;
     biped_sim::trace::write_trace(&run_m_trace, std::io::BufWriter::new(file), &trace_m.display().to_string())?;
@@ -98,6 +143,7 @@ pub fn crosscheck(cmd: &CrosscheckCmd) -> Result<ExitCode> {
         "comparison": c,
         "mujoco_timing": timing,
         "mujoco_set": experiment,
+        "convergence": conv,
         "mujoco_settings": "timestep = rapier dt, integrator implicitfast, elliptic cones, condim 3, Newton solver, solref/solimp defaults, stiff joint stops",
     });
     write_json(&out.join("crosscheck.json"), &doc)?;
@@ -114,11 +160,41 @@ pub fn crosscheck(cmd: &CrosscheckCmd) -> Result<ExitCode> {
             timing.mujoco_version, timing.steps, timing.loop_wall_s, timing.mj_step_wall_s
         );
         print!("{}", compare::summary(&c));
+        if let Some(v) = &conv {
+            println!("\n  convergence in the step (dt, dt/2, dt/4; rapier also 2x iterations):");
+            for engine in ["rapier", "mujoco"] {
+                let e = &v[engine];
+                let runs: Vec<String> = e["runs"]
+                    .as_array()
+                    .into_iter()
+                    .flatten()
+                    .map(|r| {
+                        let verdict = match r["fall_time_s"].as_f64() {
+                            Some(t) => format!("fell {t:.3} s"),
+                            None => format!("walked {:.1} mm", r["distance_mm"].as_f64().unwrap_or(f64::NAN)),
+                        };
+                        format!(
+                            "{:.3} ms x{}: {verdict}",
+                            r["dt_s"].as_f64().unwrap_or(0.0) * 1e3,
+                            r["solver_iterations"]
+                        )
+                    })
+                    .collect();
+                let word = if e["converged"] == true { "converged" } else { "NOT CONVERGED" };
+                println!("    {engine:7} {word:14} {}", runs.join("; "));
+                for reason in e["reasons"].as_array().into_iter().flatten() {
+                    println!("            {}", reason.as_str().unwrap_or(""));
+                }
+            }
+            if !converged {
+                println!("  a verdict changes with the step: the engines' agreement is not decided");
+            }
+        }
         println!("\n  wrote {}/crosscheck.json, rapier/ and mujoco/", out.display());
     }
     Ok(if c.numerical_failure.rapier || c.numerical_failure.mujoco {
         ExitCode::from(EXIT_NUMERICAL)
-    } else if !c.agree {
+    } else if !c.agree || !converged {
         ExitCode::from(EXIT_EXPECTATION)
     } else {
         ExitCode::SUCCESS

@@ -253,7 +253,7 @@ pub fn summary(c: &Comparison) -> String {
         c.rms_roll_pitch_diff_deg[0],
         c.rms_roll_pitch_diff_deg[1]
     );
-    s += "\n  agreement (criteria stated in the README before the runs):\n";
+    s += "\n  agreement (criteria stated in docs/crosscheck.md before the runs):\n";
     for k in &c.criteria {
         let mark = match k.ok {
             Some(true) => "ok  ",

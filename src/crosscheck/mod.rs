@@ -28,6 +28,7 @@
 //! * A fixed torso (servo tracking in the air) is not cross-checked.
 
 pub mod compare;
+pub mod convergence;
 
 use std::path::Path;
 
@@ -196,17 +197,9 @@ pub fn simulate_mujoco(
     experiment: &MujocoSettings,
     dir: Option<&Path>,
 ) -> Result<(biped_sim::SimRun, Trace, MujocoTiming), CrosscheckError> {
-    let stream = crate::runner::servo_stream(plan, physics, None)?;
-    let cfg = crate::runner::sim_config(physics);
-    let (physical, cfg) = match &physics.perturbation {
-        None => (None, cfg),
-        Some(p) => {
-            let (physical, cfg) = p
-                .apply(robot, cfg)
-                .map_err(|e| CrosscheckError::Unsupported { reason: format!("the [perturbation]: {e}") })?;
-            (Some(physical), cfg)
-        }
-    };
+    // The setup assembled where rapier's is (one place: runner::physics_setup).
+    let (physical, cfg, stream) = crate::runner::physics_setup(robot, plan, physics, None)
+        .map_err(|e| CrosscheckError::Unsupported { reason: format!("{e:#}") })?;
     let (trace, timing) = run_mujoco(physical.as_ref().unwrap_or(robot), plan, &cfg, stream.as_ref(), experiment, dir)?;
     let run = biped_sim::rejudge(robot, plan, &trace, &cfg.criteria())?;
     Ok((run, trace, timing))
