@@ -53,11 +53,15 @@ const EXIT_CODES_HELP: &str = "Exit codes:\n  \
     name = "biped",
     version,
     about = "Statically planned biped gaits (2007 Mannheim thesis robot), checked in kinematics and physics",
-    after_help = EXIT_CODES_HELP
+    after_help = EXIT_CODES_HELP,
+    args_conflicts_with_subcommands = true
 )]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+    /// Without a command: the default run's output folder (as `simulate --out`).
+    #[arg(long, value_name = "DIR", default_value = "out/sim")]
+    out: PathBuf,
 }
 
 /// Options shared by the commands that load a robot.
@@ -270,7 +274,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             &cli::plan::GaitArgs::default(),
             &cli::simulate::PhysicsArgs::default(),
             &cli::simulate::SimOptions {
-                out: PathBuf::from("out/sim"),
+                out: cli.out,
                 judge: Default::default(),
                 json: false,
                 record: Default::default(),

@@ -215,3 +215,25 @@ fn a_stored_run_is_rejudged_without_stepping() {
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     assert!(String::from_utf8_lossy(&o.stderr).contains("nowhere"), "{}", text(&o));
 }
+
+#[test]
+fn the_default_run_takes_out_and_ends_with_what_it_means_and_what_next() {
+    // `biped` alone runs the thesis walk; `--out` belongs to it too. Expected
+    // before the run: the factory-set DX-117s fall in the first step (the
+    // README's first finding), every expectation holds (exit 0), and the last
+    // lines say what that means and which command shows a walk that stands.
+    let d = dir("default-out");
+    let o = biped(&["--out", d.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(d.join("report.json").is_file());
+    let out = String::from_utf8_lossy(&o.stdout);
+    let tail: Vec<&str> = out.lines().rev().take(5).collect();
+    let tail = tail.into_iter().rev().collect::<Vec<_>>().join("\n");
+    assert!(tail.contains("meaning: the robot fell at 0."), "{tail}");
+    assert!(tail.contains("the static plan predicted a stable walk"), "{tail}");
+    assert!(tail.contains("simulate scenarios/thesis-walk-stiff-slow.toml"), "{tail}");
+    // A command's own flags are not the default run's.
+    let o = biped(&["--out", d.to_str().unwrap(), "plan"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    std::fs::remove_dir_all(&d).ok();
+}

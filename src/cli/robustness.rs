@@ -224,12 +224,29 @@ fn report(f: &robustness::Finished, out: &Path, no_plots: bool) -> Result<()> {
     println!("  P(fall)              {}", pct(&s["p_fall"]));
     println!("  P(prediction held)   {}", pct(&s["p_prediction_held"]));
     println!("  P(balance lost)      {}", pct(&s["p_balance_lost"]));
+    let noise = s["sensitivity"]["noise_level_abs_rho"].as_f64();
     println!("  most sensitive (|Spearman rho| with the outcome: falls, fall time, simulated margin):");
-    for r in s["sensitivity"]["ranking"].as_array().into_iter().flatten().take(5) {
+    if let Some(level) = noise.filter(|&l| l >= 1.0) {
         println!(
-            "    {:<36} rho {:>6}   P(fall) lowest quarter {}, highest {}",
+            "    noise level: with so few samples no rank correlation can be told from noise (|rho| ~ {level:.2} by chance)"
+        );
+    } else if let Some(level) = noise {
+        println!(
+            "    noise level: with {} parameters and these samples, pure noise reaches |rho| ~ {level:.2}; \
+             below it a rank says nothing",
+            s["sensitivity"]["ranking"].as_array().map_or(0, Vec::len)
+        );
+    }
+    for r in s["sensitivity"]["ranking"].as_array().into_iter().flatten().take(5) {
+        let rho = r["spearman_rho"].as_f64();
+        let mark = match (rho, noise) {
+            (Some(x), Some(level)) if x.abs() < level => " (noise)",
+            _ => "",
+        };
+        println!(
+            "    {:<36} rho {:>6}{mark}   P(fall) lowest quarter {}, highest {}",
             r["parameter"].as_str().unwrap_or(""),
-            r["spearman_rho"].as_f64().map_or("-".into(), |x| format!("{x:.2}")),
+            rho.map_or("-".into(), |x| format!("{x:.2}")),
             r["p_fall_lowest_quarter"]["estimate"].as_f64().map_or("-".into(), |x| format!("{:.0} %", 100.0 * x)),
             r["p_fall_highest_quarter"]["estimate"].as_f64().map_or("-".into(), |x| format!("{:.0} %", 100.0 * x)),
         );

@@ -339,7 +339,7 @@ pub fn simulate(gait: &GaitArgs, physics: &PhysicsArgs, opts: &SimOptions) -> Re
     if opts.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
-        print_summary(&scenario, &plan, &run.report, &checks, &opts.out);
+        print_summary(&scenario, &plan, &run.report, &checks, &opts.out, gait.scenario.is_none());
     }
     if let Some(path) = rrd {
         opts.record.finish(biped::record::record_sim(&robot, &plan, &run, &scenario, &path), opts.json)?;
@@ -353,7 +353,14 @@ pub fn simulate(gait: &GaitArgs, physics: &PhysicsArgs, opts: &SimOptions) -> Re
     })
 }
 
-fn print_summary(scenario: &Scenario, plan: &Plan, r: &SimReport, checks: &[expect::Check], out: &Path) {
+fn print_summary(
+    scenario: &Scenario,
+    plan: &Plan,
+    r: &SimReport,
+    checks: &[expect::Check],
+    out: &Path,
+    built_in: bool,
+) {
     println!("simulate `{}` ({})", scenario.name, scenario.source);
     if !scenario.description.is_empty() {
         println!("  {}", scenario.description);
@@ -361,4 +368,35 @@ fn print_summary(scenario: &Scenario, plan: &Plan, r: &SimReport, checks: &[expe
     println!("  gait: {}", biped::report::plan::gait_line(plan));
     print!("{}", summary::text(&summary::sim_sections(r, checks)));
     println!("\n  wrote {}/report.json and sim.csv", out.display());
+    println!("\n  {}", meaning(plan, r));
+    if built_in {
+        println!("  {NEXT_AFTER_THE_THESIS_WALK}");
+    }
 }
+
+/// What a run means, in one line: the verdict against the static prediction.
+pub fn meaning(plan: &Plan, r: &SimReport) -> String {
+    let predicted = if plan.statically_stable() {
+        format!("the static plan predicted a stable walk (margin {:.1} mm)", plan.min_margin_m() * 1e3)
+    } else {
+        "the static plan itself is not stable throughout".to_string()
+    };
+    if r.numerical_failure {
+        "meaning: the simulation blew up, so there is no verdict; try a smaller step (--sim-dt-ms 0.5)".into()
+    } else if r.fell {
+        let when = r.fall_time_s.map_or(String::new(), |t| format!(" at {t:.2} s"));
+        format!("meaning: the robot fell{when}, where {predicted}; an [expect] ok means the scenario expected it")
+    } else {
+        format!(
+            "meaning: the robot walked {:.1} of the planned {:.1} mm without falling; {predicted}",
+            r.distance_mm, r.predicted_distance_mm
+        )
+    }
+}
+
+/// The built-in run's next step (`cargo run` with no arguments).
+const NEXT_AFTER_THE_THESIS_WALK: &str = "\
+This is the testbed's first finding: on factory-set DX-117 servos (compliance slope 32) the
+  thesis gait falls in its first step. Next: a walk that stands in rapier (slope 2, 3 s per step;
+  MuJoCo disagrees, docs/crosscheck.md): `cargo run -- simulate scenarios/thesis-walk-stiff-slow.toml`;
+  watch one: add `--rrd out/walk.rrd`; every command: `cargo run -- --help`.";

@@ -170,12 +170,18 @@ pub fn servo_line(model: &ServoModel) -> String {
             let s = &servos[0];
             let c = &s.control;
             let same = servos.iter().all(|x| x == s);
+            // The firmware uses the slope register in bins (2, 4, ..., 128): say so
+            // where the register is not a bin's own value.
+            let slope = |r: u8| {
+                let bin = biped_sim::servo::slope_bin(r);
+                if bin == r { r.to_string() } else { format!("{r} (acts as {bin})") }
+            };
             format!(
                 "DX-117{} at {} V: slope {}/{}, margin {}/{}, punch {}, limit {}; backlash {:.2} deg, armature {} kg m^2, friction {} N m; goals every {}, latency {} ms",
                 if same { " x12" } else { " (per group; first shown)" },
                 s.supply_v,
-                c.cw_slope,
-                c.ccw_slope,
+                slope(c.cw_slope),
+                slope(c.ccw_slope),
                 c.cw_margin,
                 c.ccw_margin,
                 c.punch,
@@ -448,5 +454,20 @@ mod tests {
             .collect();
         assert_eq!(lines.len(), 2, "{t}");
         assert_eq!(lines[0].find("margin"), lines[1].find("1.00"), "{t}");
+    }
+
+    #[test]
+    fn a_slope_register_between_bins_says_which_bin_acts() {
+        use biped_sim::{ControlTable, Dx117, ServoModel};
+        let servo = |slope| {
+            let d = Dx117 {
+                control: ControlTable { cw_slope: slope, ccw_slope: slope, ..ControlTable::FACTORY },
+                ..Dx117::default()
+            };
+            ServoModel::Dx117 { servos: Box::new([d; 12]), command_period_s: None, latency_s: 0.0 }
+        };
+        // The firmware: 4-7 act as 4 (sim/src/servo, slope_bin).
+        assert!(servo_line(&servo(5)).contains("slope 5 (acts as 4)/5 (acts as 4)"), "{}", servo_line(&servo(5)));
+        assert!(servo_line(&servo(4)).contains("slope 4/4,"), "{}", servo_line(&servo(4)));
     }
 }

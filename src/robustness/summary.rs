@@ -61,6 +61,14 @@ pub const SENSITIVITY_METHOD: &str = "Parameters ranked by |Spearman rank correl
      each parameter (Wilson 95 %). A parameter that does not vary has no correlation, scores 0 and ranks last; with \
      n samples, |rho| below about 2/sqrt(n) is noise.";
 
+/// The |rho| the largest of `k` correlations of pure noise reaches with `n`
+/// samples, about `sqrt(2 ln(2k) / n)` (the maximum of `k` normal variables
+/// of standard deviation `1/sqrt(n)`): a ranking's top entry below it says
+/// nothing. `None` without samples or parameters.
+pub fn noise_level(k: usize, n: usize) -> Option<f64> {
+    (k > 0 && n > 0).then(|| (2.0 * (2.0 * k as f64).ln() / n as f64).sqrt())
+}
+
 /// The ranking over every parameter column, strongest first.
 pub fn sensitivity(u: &Uncertainty, rows: &[Vec<String>]) -> Vec<Sensitivity> {
     let kept: Vec<&Vec<String>> = rows.iter().filter(|r| outcome(u, r).verdict).collect();
@@ -155,8 +163,41 @@ pub fn summary(setup: &Setup, rows: &[Vec<String>]) -> Value {
         },
         "sensitivity": {
             "method": SENSITIVITY_METHOD,
+            "noise_level_abs_rho": noise_level(u.columns().len(), n),
             "ranking": ranking,
         },
         "worst": worst,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_noise_level_is_the_largest_of_k_noise_correlations() {
+        // The README's figures: 117 parameters, 100 samples ~ 0.33; 20 samples ~ 0.74.
+        assert!((noise_level(117, 100).unwrap() - 0.33).abs() < 0.005);
+        assert!((noise_level(117, 20).unwrap() - 0.74).abs() < 0.005);
+        assert_eq!(noise_level(0, 20), None);
+        // Against pure noise: the mean over 40 trials of the largest |rho| of 117
+        // independent uniform parameters with an independent outcome, 20 samples.
+        // The formula is the asymptotic maximum of k normals; for the |rho| of 20
+        // ranks it is a slight overestimate, expected within 20 %.
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand::rngs::StdRng::seed_from_u64(7);
+        let (k, n, trials) = (117, 20, 40);
+        let mut mean = 0.0;
+        for _ in 0..trials {
+            let y: Vec<f64> = (0..n).map(|_| rng.random::<f64>()).collect();
+            let mut best: f64 = 0.0;
+            for _ in 0..k {
+                let x: Vec<f64> = (0..n).map(|_| rng.random::<f64>()).collect();
+                best = best.max(spearman(&x, &y).unwrap().abs());
+            }
+            mean += best / trials as f64;
+        }
+        let level = noise_level(k, n).unwrap();
+        assert!((mean - level).abs() < 0.2 * level, "noise maxima average {mean:.3}, level {level:.3}");
+    }
 }

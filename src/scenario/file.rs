@@ -231,7 +231,19 @@ impl ScenarioToml {
 
     /// Parses scenario text; `origin` names it in errors.
     pub fn parse(text: &str, origin: &str) -> Result<ScenarioToml, ScenarioError> {
-        toml::from_str(text).map_err(|e| ScenarioError::Toml { path: origin.to_string(), message: e.to_string() })
+        toml::from_str(text).map_err(|e| {
+            let mut message = e.to_string();
+            // `[servo]` flattens the per-servo keys, and serde then names no valid
+            // keys for a typo there: name them here, as every other table does.
+            if message.contains("unknown field") && !message.contains("expected") {
+                message = format!(
+                    "{}, expected one of {}",
+                    message.trim_end(),
+                    crate::scenario::servo::SERVO_KEYS.map(|k| format!("`{k}`")).join(", ")
+                );
+            }
+            ScenarioError::Toml { path: origin.to_string(), message }
+        })
     }
 }
 

@@ -32,6 +32,35 @@ use serde::{Deserialize, Serialize};
 
 use crate::scenario::ScenarioError;
 
+/// Every key of `[servo]` (its own and the per-servo ones), for the message of a
+/// typo there (serde names none for a flattened table).
+pub const SERVO_KEYS: [&str; 24] = [
+    "model",
+    "hips",
+    "knees",
+    "ankles",
+    "moving_speed",
+    "command_period_ms",
+    "latency_ms",
+    "supply_v",
+    "stall_torque_nm",
+    "no_load_speed_rad_s",
+    "reference_v",
+    "compliance_slope",
+    "cw_compliance_slope",
+    "ccw_compliance_slope",
+    "compliance_margin",
+    "cw_compliance_margin",
+    "ccw_compliance_margin",
+    "punch",
+    "torque_limit",
+    "backlash_deg",
+    "armature_kg_m2",
+    "friction_nm",
+    "viscous_friction_nm_s_per_rad",
+    "resolution_deg",
+];
+
 /// The per-servo keys: at the top level of `[servo]` and in each group table.
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -336,6 +365,60 @@ mod tests {
         let t: ServoToml =
             toml::from_str(text).map_err(|e| ScenarioError::Toml { path: "t".into(), message: e.to_string() })?;
         t.resolve("t.toml")
+    }
+
+    #[test]
+    fn a_typo_in_servo_names_every_valid_key() {
+        // Every key of the list is one `[servo]` takes (no "unknown field")...
+        for k in SERVO_KEYS {
+            let value = match k {
+                "model" => "\"dx117\"".to_string(),
+                "hips" | "knees" | "ankles" => "{}".to_string(),
+                _ => "1".to_string(),
+            };
+            let text = format!("[servo]\n{k} = {value}\n");
+            if let Err(e) = crate::scenario::ScenarioToml::parse(&text, "t.toml") {
+                assert!(!e.to_string().contains("unknown field"), "{k}: {e}");
+            }
+        }
+        // ... and every field of the structs is in the list (serialised with all set).
+        let all = ServoParamsToml {
+            supply_v: Some(1.0),
+            stall_torque_nm: Some(1.0),
+            no_load_speed_rad_s: Some(1.0),
+            reference_v: Some(1.0),
+            compliance_slope: Some(1),
+            cw_compliance_slope: Some(1),
+            ccw_compliance_slope: Some(1),
+            compliance_margin: Some(1),
+            cw_compliance_margin: Some(1),
+            ccw_compliance_margin: Some(1),
+            punch: Some(1),
+            torque_limit: Some(1),
+            backlash_deg: Some(1.0),
+            armature_kg_m2: Some(1.0),
+            friction_nm: Some(1.0),
+            viscous_friction_nm_s_per_rad: Some(1.0),
+            resolution_deg: Some(1.0),
+        };
+        let t = ServoToml {
+            model: Some("dx117".into()),
+            all: all.clone(),
+            hips: Some(all.clone()),
+            knees: Some(all.clone()),
+            ankles: Some(all),
+            moving_speed: Some(1),
+            command_period_ms: Some(1.0),
+            latency_ms: Some(1.0),
+        };
+        let v = toml::Value::try_from(&t).unwrap();
+        for k in v.as_table().unwrap().keys() {
+            assert!(SERVO_KEYS.contains(&k.as_str()), "`{k}` is missing from SERVO_KEYS");
+        }
+        // A typo is refused naming the file, the key and the valid ones.
+        let e = crate::scenario::ScenarioToml::parse("[servo]\ncompliance_slop = 4\n", "t.toml").unwrap_err();
+        let m = e.to_string();
+        assert!(m.contains("t.toml") && m.contains("compliance_slop") && m.contains("`compliance_slope`"), "{m}");
     }
 
     #[test]
