@@ -349,6 +349,7 @@ impl SimConfig {
             ccd: self.solver.ccd,
             length_unit_m: self.solver.length_unit_m,
             contact_recycling: false,
+            static_contact_hz: crate::WorldConfig::default().static_contact_hz,
             ground: match self.base {
                 Base::Floating => Some(crate::GroundConfig {
                     friction: self.friction,

@@ -6,7 +6,7 @@
 //! integration parameters they stand for.
 
 use nalgebra::{Isometry3, Vector3};
-use rapier3d::dynamics::{FrictionModel, IntegrationParameters};
+use rapier3d::dynamics::{FrictionModel, IntegrationParameters, SpringCoefficients};
 use rapier3d::geometry::{Group, InteractionGroups, InteractionTestMode};
 
 use crate::SimError;
@@ -171,6 +171,12 @@ pub struct WorldConfig {
     /// with a drift bound of `0.05 * length_unit_m`). Off by default here:
     /// contact points and forces are measured, so they should be fresh.
     pub contact_recycling: bool,
+    /// Natural frequency (Hz) of rapier's soft contact against fixed bodies
+    /// (the ground), `static_contact_softness` with its damping ratio 10.
+    /// Default 60 Hz, rapier 0.36's own (`contact_static_defaults`); its
+    /// equivalent spring per contact is `m_eff (2 pi f)^2`, so the sole's sink
+    /// depends on the contact's effective mass (docs/crosscheck.md, issue 21).
+    pub static_contact_hz: f64,
     /// The ground, or `None` for none.
     pub ground: Option<GroundConfig>,
     /// What [`PhysicsWorld::step`](super::PhysicsWorld::step) reports as a blow-up.
@@ -203,6 +209,7 @@ impl Default for WorldConfig {
             ccd: true,
             length_unit_m: 0.1,
             contact_recycling: false,
+            static_contact_hz: 60.0,
             ground: Some(GroundConfig::default()),
             limits: BlowUpLimits::default(),
             gravity_m_per_s2: gravity_in_world(),
@@ -224,6 +231,12 @@ impl WorldConfig {
             "1..=1000",
         )?;
         check((1..=100).contains(&self.pgs_iterations), "pgs_iterations", self.pgs_iterations as f64, "1..=100")?;
+        check(
+            self.static_contact_hz.is_finite() && self.static_contact_hz > 0.0,
+            "static_contact_hz",
+            self.static_contact_hz,
+            "a positive frequency in Hz",
+        )?;
         check(
             self.length_unit_m.is_finite() && self.length_unit_m > 0.0,
             "length_unit_m",
@@ -304,6 +317,7 @@ impl WorldConfig {
             length_unit: self.length_unit_m as f32,
             contact_recycling: self.contact_recycling,
             friction_model: FrictionModel::Coulomb,
+            static_contact_softness: SpringCoefficients::new(self.static_contact_hz as f32, 10.0),
             ..IntegrationParameters::default()
         }
     }
