@@ -6,11 +6,11 @@
 //!   biped sweep --scenario scenarios/heavy-torso-bspline.toml \
 //!     --grid torso_mass_scale=1.0,1.2 --engine both --out DIR
 
-#[cfg(feature = "mujoco")]
+#![cfg(feature = "mujoco")]
+
 use serde_json::Value;
 use std::process::Command;
 
-#[cfg(feature = "mujoco")]
 fn sweep(engine: &str, name: &str) -> (std::path::PathBuf, Vec<Vec<String>>, Vec<String>) {
     let out = std::env::temp_dir().join(format!("biped-mujoco-sweep-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
@@ -28,7 +28,6 @@ fn sweep(engine: &str, name: &str) -> (std::path::PathBuf, Vec<Vec<String>>, Vec
     (out, rows, header)
 }
 
-#[cfg(feature = "mujoco")]
 #[test]
 fn engine_both_counts_where_the_engines_agree() {
     let (out, rows, header) = sweep("both", "both");
@@ -51,7 +50,6 @@ fn engine_both_counts_where_the_engines_agree() {
     std::fs::remove_dir_all(&out).ok();
 }
 
-#[cfg(feature = "mujoco")]
 #[test]
 fn engine_mujoco_classifies_by_mujoco() {
     let (out, rows, header) = sweep("mujoco", "mujoco");
@@ -63,25 +61,42 @@ fn engine_mujoco_classifies_by_mujoco() {
 }
 
 #[test]
-fn samples_with_engine_both_are_refused_not_run_in_rapier() {
-    // P(fall) of two engines side by side does not exist; it used to run the
-    // samples in rapier silently. Refused before MuJoCo is looked for.
+fn samples_with_engine_both_give_p_fall_per_engine_side_by_side() {
+    // The heavy-torso B-spline walk (torso x1.2): rapier walks, MuJoCo falls
+    // (tests above). Two robots whose only perturbation is a COM shift of at
+    // most 0.01 mm: expected before the run, 0 of 2 fall in rapier and 2 of 2
+    // in MuJoCo, in one row, with a P(fall) map per engine.
+    let dir = std::env::temp_dir().join(format!("biped-both-samples-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let u = dir.join("tiny.toml");
+    std::fs::write(&u, "[uncertainty]\ncom_offset_mm = { min = -0.01, max = 0.01 }\n").unwrap();
+    let out = dir.join("out");
     let o = Command::new(env!("CARGO_BIN_EXE_biped"))
         .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(["sweep", "--scenario", "scenarios/heavy-torso-bspline.toml", "--grid", "torso_mass_scale=1.0"])
-        .args(["--engine", "both", "--samples", "2", "--uncertainty", "scenarios/uncertainty/thesis-robot.toml"])
-        .args([
-            "--out",
-            std::env::temp_dir().join(format!("biped-both-samples-{}", std::process::id())).to_str().unwrap(),
-        ])
+        .args(["sweep", "--scenario", "scenarios/heavy-torso-bspline.toml", "--grid", "torso_mass_scale=1.2"])
+        .args(["--grid", "friction=0.8", "--map", "torso_mass_scale,friction"])
+        .args(["--engine", "both", "--samples", "2", "--uncertainty", u.to_str().unwrap()])
+        .args(["--out", out.to_str().unwrap()])
         .output()
         .unwrap();
-    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("--samples with --engine both") && err.contains("--engine mujoco"), "{err}");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut r = csv::Reader::from_path(out.join("sweep.csv")).unwrap();
+    let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    let rows: Vec<Vec<String>> = r.records().map(|x| x.unwrap().iter().map(String::from).collect()).collect();
+    let col = |n: &str| header.iter().position(|h| h == n).unwrap_or_else(|| panic!("no column {n}"));
+    assert_eq!((rows[0][col("sample_verdicts")].as_str(), rows[0][col("sample_falls")].as_str()), ("2", "0"));
+    assert_eq!(
+        (rows[0][col("mujoco_sample_verdicts")].as_str(), rows[0][col("mujoco_sample_falls")].as_str()),
+        ("2", "2")
+    );
+    for map in ["pfall_map_", "pfall_map_mujoco_"] {
+        let png = out.join(format!("{map}torso_mass_scale_friction.png"));
+        assert!(std::fs::metadata(&png).is_ok_and(|m| m.len() > 1000), "{} missing", png.display());
+    }
+    std::fs::remove_dir_all(&dir).ok();
 }
 
-#[cfg(feature = "mujoco")]
 #[test]
 fn engine_mujoco_runs_its_samples_in_mujoco() {
     // The torso 20 % heavier: rapier walks, MuJoCo falls (the test above). Two
@@ -111,7 +126,6 @@ fn engine_mujoco_runs_its_samples_in_mujoco() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-#[cfg(feature = "mujoco")]
 #[test]
 fn robustness_engine_mujoco_runs_its_samples_in_mujoco() {
     // The same robots as the sweep test above, through `biped robustness

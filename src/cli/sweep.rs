@@ -213,12 +213,6 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
                 .transpose()?,
         }),
     };
-    if samples.is_some() && args.engine == Engine::Both {
-        bail!(
-            "--samples with --engine both: P(fall) of two engines side by side is not implemented; \
-             run the sweep twice, with --engine rapier and with --engine mujoco (both take --samples)"
-        );
-    }
     let uncertainty = uncertainty_table(samples.as_ref())?;
     if args.engine != Engine::Rapier {
         biped::crosscheck::mujoco_available()?;
@@ -370,8 +364,14 @@ fn report(spec: &SweepSpec, rows: &[Vec<String>], out: &Path, plots: &PlotArgs) 
         if spec.samples.is_some() {
             for (x, y) in &maps {
                 let name = format!("pfall_map_{x}_{y}.png");
-                biped::sweep::pfall::pfall_map(spec, rows, x, y, &out.join(&name))?;
+                biped::sweep::pfall::pfall_map(spec, rows, x, y, None, &out.join(&name))?;
                 written.push(name);
+                if spec.engine.as_deref() == Some("both") {
+                    // The same robots in MuJoCo, side by side.
+                    let name = format!("pfall_map_mujoco_{x}_{y}.png");
+                    biped::sweep::pfall::pfall_map(spec, rows, x, y, Some("mujoco"), &out.join(&name))?;
+                    written.push(name);
+                }
             }
         }
         if spec.engine.as_deref() == Some("both") {

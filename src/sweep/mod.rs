@@ -45,9 +45,9 @@ pub mod variant;
 pub use folder::{finalize, prepare};
 pub use grid::{Axis, Grid, KEYS, MAX_VARIANTS, SweepFile, parse_axis};
 pub use rows::{
-    Class, ENGINE_COLUMNS, RESULT_COLUMNS, SAMPLE_COLUMNS, SampleCounts, SimFields, SweepSamples, SweepSpec,
-    VariantError, VariantResult, column, engines_agree, header, header_for, mujoco_class_rows, open_rows, read_rows,
-    read_rows_for, row,
+    Class, ENGINE_COLUMNS, MUJOCO_SAMPLE_COLUMNS, RESULT_COLUMNS, SAMPLE_COLUMNS, SampleCounts, SimFields,
+    SweepSamples, SweepSpec, VariantError, VariantResult, column, engines_agree, header, header_for, mujoco_class_rows,
+    open_rows, read_rows, read_rows_for, row,
 };
 pub use shard::Shard;
 pub use summary::summary_json;

@@ -25,8 +25,15 @@ pub fn pfall_colour(p: f64) -> RGBColor {
 /// Per cell (x index, y index): (falls, verdicts).
 pub type PfallCells = BTreeMap<(usize, usize), (usize, usize)>;
 
-/// The cells of the map over `x_key`, `y_key` from a sweep's rows.
-pub fn cells(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &str) -> Result<PfallCells> {
+/// The cells of the map over `x_key`, `y_key` from a sweep's rows; `engine`
+/// `Some("mujoco")` for MuJoCo's samples of an `--engine both` sweep.
+pub fn cells(
+    spec: &SweepSpec,
+    rows: &[Vec<String>],
+    x_key: &str,
+    y_key: &str,
+    engine: Option<&str>,
+) -> Result<PfallCells> {
     let grid = &spec.grid;
     let find = |k: &str| grid.axes.iter().position(|a| a.key == k);
     let (Some(xa), Some(ya)) = (find(x_key), find(y_key)) else {
@@ -34,8 +41,9 @@ pub fn cells(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &str) -
     };
     let h = header_for(spec);
     let col = |name: &str| h.iter().position(|c| c == name);
-    let (Some(fi), Some(vi)) = (col("sample_falls"), col("sample_verdicts")) else {
-        bail!("P(fall) map: the sweep has no --samples columns");
+    let prefix = engine.map_or(String::new(), |e| format!("{e}_"));
+    let (Some(fi), Some(vi)) = (col(&format!("{prefix}sample_falls")), col(&format!("{prefix}sample_verdicts"))) else {
+        bail!("P(fall) map: the sweep has no {prefix}sample columns");
     };
     let mut out = PfallCells::new();
     for r in rows {
@@ -52,9 +60,16 @@ pub fn cells(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &str) -
 /// Draws the P(fall) map over `x_key`, `y_key` to `path`: each cell coloured by
 /// its P(fall) and labelled with it and its 95 % Wilson interval; grey where no
 /// sample had a verdict; the predictors' stable/unstable boundaries as lines.
-pub fn pfall_map(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &str, path: &Path) -> Result<()> {
+pub fn pfall_map(
+    spec: &SweepSpec,
+    rows: &[Vec<String>],
+    x_key: &str,
+    y_key: &str,
+    engine: Option<&str>,
+    path: &Path,
+) -> Result<()> {
     register_font();
-    let cells = cells(spec, rows, x_key, y_key)?;
+    let cells = cells(spec, rows, x_key, y_key, engine)?;
     let boundaries = crate::sweep::plots::predictor_boundaries(spec, rows, x_key, y_key)?;
     let grid = &spec.grid;
     let axis = |k: &str| grid.axes.iter().find(|a| a.key == k).expect("checked by cells()").values.clone();
@@ -62,7 +77,11 @@ pub fn pfall_map(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &st
     let root = BitMapBackend::new(path, (1100, 850)).into_drawing_area();
     root.fill(&WHITE).map_err(pe)?;
     let n = spec.samples.as_ref().map_or(0, |s| s.samples);
-    let title = format!("P(fall) over {x_key} x {y_key}, {n} perturbed robots per variant");
+    let shown = engine.or((spec.engine.as_deref() == Some("both")).then_some("rapier"));
+    let title = match shown {
+        Some(e) => format!("P(fall) in {e} over {x_key} x {y_key}, {n} perturbed robots per variant"),
+        None => format!("P(fall) over {x_key} x {y_key}, {n} perturbed robots per variant"),
+    };
     let mut chart = crate::sweep::plots::cell_chart(&root, &title, &xs, &ys, x_key, y_key)?;
     let labels = xs.len() <= 12 && ys.len() <= 16;
     for (&(i, j), &(falls, verdicts)) in &cells {

@@ -108,12 +108,19 @@ pub struct SampleCounts {
     pub verdicts: usize,
     /// Samples that fell.
     pub falls: usize,
+    /// With `--engine both`: the same samples in MuJoCo, `(verdicts, falls)`.
+    pub mujoco: Option<(usize, usize)>,
 }
 
 /// The columns `--samples` adds after [`RESULT_COLUMNS`]: P(fall) over the
 /// samples with a verdict, with its 95 % Wilson interval.
 pub const SAMPLE_COLUMNS: [&str; 6] =
     ["samples", "sample_verdicts", "sample_falls", "p_fall", "p_fall_lo", "p_fall_hi"];
+
+/// The columns `--engine both --samples` adds after [`ENGINE_COLUMNS`]: the same
+/// perturbed robots in MuJoCo, P(fall) with its 95 % Wilson interval.
+pub const MUJOCO_SAMPLE_COLUMNS: [&str; 5] =
+    ["mujoco_sample_verdicts", "mujoco_sample_falls", "mujoco_p_fall", "mujoco_p_fall_lo", "mujoco_p_fall_hi"];
 
 /// The columns `--engine both` adds after the others: MuJoCo's outcome and
 /// whether the engines agree (same `fell`, no blow-up, and fall times within
@@ -275,6 +282,12 @@ pub fn row(grid: &Grid, variant: usize, r: &VariantResult) -> Vec<String> {
             None => out.extend(std::iter::repeat_n(String::new(), 5)),
         }
         out.push(engines_agree(r.sim.as_ref(), m.as_ref()).map(b).unwrap_or_default());
+        if let Some(c) = &r.samples {
+            let (verdicts, falls) = c.mujoco.unwrap_or_default();
+            let p = crate::robustness::stats::Proportion::new(falls, verdicts);
+            out.extend([verdicts.to_string(), falls.to_string()]);
+            out.extend([p.estimate, p.lo, p.hi].map(o));
+        }
     }
     out
 }
@@ -321,6 +334,9 @@ pub fn header_for(spec: &SweepSpec) -> Vec<String> {
     }
     if spec.engine.as_deref() == Some("both") {
         h.extend(ENGINE_COLUMNS.iter().map(|s| s.to_string()));
+        if spec.samples.is_some() {
+            h.extend(MUJOCO_SAMPLE_COLUMNS.iter().map(|s| s.to_string()));
+        }
     }
     h
 }

@@ -143,9 +143,9 @@ pub fn with_uncertainty(
 
 /// The perturbed robots of one variant (sample j drawn from (seed, j), the same in
 /// every variant), each walking the variant's plan for the nominal robot, in
-/// `engine` (MuJoCo for [`Engine::Mujoco`]; rapier for [`Engine::Both`], which
-/// `biped sweep` refuses with samples). A variant with no executable plan has no
-/// verdicts.
+/// `engine` (with [`Engine::Both`] each robot in both: rapier's counts, and
+/// MuJoCo's in [`SampleCounts::mujoco`]). A variant with no executable plan has
+/// no verdicts.
 pub fn run_samples(
     robot: &Robot,
     toml: &ScenarioToml,
@@ -168,29 +168,35 @@ pub fn run_samples(
     // grid with fewer variants than threads keeps every thread busy. The counts
     // are sums, the same in any order.
     use rayon::prelude::*;
-    let (verdicts, falls) = (0..samples.samples)
+    let count = |s: Option<SimFields>| match s {
+        Some(s) if !s.numerical_failure => (1, usize::from(s.fell)),
+        _ => (0, 0),
+    };
+    // Per sample: (verdicts, falls) in the first engine, and in MuJoCo with `Both`.
+    let (first, second) = (0..samples.samples)
         .into_par_iter()
         .map(|j| {
             let origin = format!("{origin} sample {j}");
             let Ok(physics) =
                 crate::robustness::sample_physics(&scenario, toml.perturbation.as_ref(), samples.seed, j, &origin)
             else {
-                return (0, 0);
+                return ((0, 0), (0, 0));
             };
-            let outcome = match engine {
-                Engine::Mujoco => simulate_mujoco(robot, &plan, &physics).ok(),
-                Engine::Rapier | Engine::Both => crate::runner::simulate_physics(robot, &plan, &physics, None)
-                    .ok()
-                    .map(|run| sim_fields(&run.report)),
+            let rapier = || {
+                crate::runner::simulate_physics(robot, &plan, &physics, None).ok().map(|run| sim_fields(&run.report))
             };
-            match outcome {
-                Some(s) if !s.numerical_failure => (1, usize::from(s.fell)),
-                _ => (0, 0),
+            let mujoco = || simulate_mujoco(robot, &plan, &physics).ok();
+            match engine {
+                Engine::Rapier => (count(rapier()), (0, 0)),
+                Engine::Mujoco => (count(mujoco()), (0, 0)),
+                Engine::Both => (count(rapier()), count(mujoco())),
             }
         })
-        .reduce(|| (0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
-    counts.verdicts = verdicts;
-    counts.falls = falls;
+        .reduce(|| ((0, 0), (0, 0)), |a, b| ((a.0.0 + b.0.0, a.0.1 + b.0.1), (a.1.0 + b.1.0, a.1.1 + b.1.1)));
+    (counts.verdicts, counts.falls) = first;
+    if engine == Engine::Both {
+        counts.mujoco = Some(second);
+    }
     counts
 }
 
