@@ -102,8 +102,9 @@ pub fn parse_experiment(items: &[String]) -> Result<MujocoSettings, String> {
 }
 
 /// The MJCF of a MuJoCo run of `robot` with `cfg` and `settings`, as the engine loads it.
+/// (A walk's: the torso on a free joint, whose start the engine sets.)
 pub fn model_xml(robot: &Robot, cfg: &SimConfig, settings: &MujocoSettings) -> String {
-    mjcf::model_xml(robot, cfg, settings).0
+    mjcf::model_xml(robot, cfg, settings, &nalgebra::Isometry3::identity()).0
 }
 
 /// What MuJoCo measured of itself (`timing.json`: not deterministic) and the

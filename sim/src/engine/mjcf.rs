@@ -177,6 +177,9 @@ pub struct MjcfOptions {
     pub dynamics: [[f64; 4]; 12],
     /// A controlled experiment's settings (default: none).
     pub settings: MujocoSettings,
+    /// `None`: the torso on a free joint (a walk); `Some(pose)`: the torso
+    /// fixed in the world at this pose of UKKS (the legs swing in the air).
+    pub fixed_torso: Option<Isometry3<f64>>,
 }
 
 /// Names the runner needs to find things in the model.
@@ -249,7 +252,16 @@ fn link_geoms(link: &LinkInertial, out: &mut String, names: &mut MjcfNames) -> V
 /// The MJCF of a run of `robot` with `cfg` and `settings` (dynamics from the
 /// servo model, the ground, sole friction, torso scale, joint limits, dt), and
 /// the names the engine looks up.
-pub fn model_xml(robot: &Robot, cfg: &crate::SimConfig, settings: &MujocoSettings) -> (String, MjcfNames) {
+///
+/// With a fixed base ([`crate::Base::FixedInAir`]) the torso is fixed at
+/// `world_from_torso` (the run's start); for a floating one the free joint's
+/// start is set in the data and `world_from_torso` is not used.
+pub fn model_xml(
+    robot: &Robot,
+    cfg: &crate::SimConfig,
+    settings: &MujocoSettings,
+    world_from_torso: &Isometry3<f64>,
+) -> (String, MjcfNames) {
     let joint = crate::actuation::joint_dynamics(&cfg.servo);
     let dynamics = std::array::from_fn(|i| {
         let d = &joint[i / 6][i % 6];
@@ -269,6 +281,7 @@ pub fn model_xml(robot: &Robot, cfg: &crate::SimConfig, settings: &MujocoSetting
             joint_limits: cfg.joint_limits,
             dynamics,
             settings: settings.clone(),
+            fixed_torso: matches!(cfg.base, crate::Base::FixedInAir { .. }).then_some(*world_from_torso),
         },
     )
 }
@@ -326,8 +339,15 @@ pub fn mjcf(robot: &Robot, o: &MjcfOptions) -> (String, MjcfNames) {
         names.ground_geoms.push(name);
     }
     let torso = &robot.torso;
-    let _ = writeln!(x, r#"    <body name="{}">"#, torso.name);
-    x.push_str("      <freejoint name=\"root\"/>\n");
+    match &o.fixed_torso {
+        None => {
+            let _ = writeln!(x, r#"    <body name="{}">"#, torso.name);
+            x.push_str("      <freejoint name=\"root\"/>\n");
+        }
+        Some(pose) => {
+            let _ = writeln!(x, r#"    <body name="{}" {}>"#, torso.name, pose_attrs(pose));
+        }
+    }
     x.push_str(&inertial(torso.mass * o.torso_mass_scale, &torso.com, &(torso.inertia * o.torso_mass_scale)));
     x.push('\n');
     link_geoms(torso, &mut x, &mut names);

@@ -106,10 +106,8 @@ fn refused(reason: String) -> SimError {
 impl MujocoEngine {
     /// The robot of `cfg` in MuJoCo at `start`.
     pub fn new(robot: &Robot, cfg: &SimConfig, start: &Start, settings: &MujocoSettings) -> Result<Self, SimError> {
-        if !matches!(start.base, Base::Floating) {
-            return Err(refused("the torso is fixed in the air; MuJoCo runs walks only (a floating torso)".into()));
-        }
-        let (xml, names) = model_xml(robot, cfg, settings);
+        let floating = matches!(start.base, Base::Floating);
+        let (xml, names) = model_xml(robot, cfg, settings, &start.world_from_torso);
         let model =
             MjModel::from_xml_string(&xml).map_err(|e| refused(format!("MuJoCo refused the generated model: {e}")))?;
         let id = |kind: MjtObj, name: &str| {
@@ -155,14 +153,17 @@ impl MujocoEngine {
             idx.com_bodies.push((b, masses[b]));
         }
         let total_mass_kg = idx.com_bodies.iter().map(|&(_, m)| m).sum();
-        let root_q = jnt_q[model.body_jntadr()[idx.torso] as usize] as usize;
+        // The free joint's address, for a floating torso (a fixed one is placed by the MJCF).
+        let root_q = floating.then(|| jnt_q[model.body_jntadr()[idx.torso] as usize] as usize);
 
         let mut data = MjData::new(Box::new(model));
         {
             let qpos = data.qpos_mut();
             let t = start.world_from_torso.translation.vector;
             let r = start.world_from_torso.rotation.quaternion();
-            qpos[root_q..root_q + 7].copy_from_slice(&[t.x, t.y, t.z, r.w, r.i, r.j, r.k]);
+            if let Some(root_q) = root_q {
+                qpos[root_q..root_q + 7].copy_from_slice(&[t.x, t.y, t.z, r.w, r.i, r.j, r.k]);
+            }
             for i in 0..12 {
                 qpos[idx.motor_q[i]] = start.q[i / 6][i % 6];
             }

@@ -1,0 +1,93 @@
+//! A rung of the engines' ladder (issue 21): articulated dynamics alone. The
+//! robot hung by its torso (fixed in the air, no contact), every servo off,
+//! released from the walk's start pose (knees bent): the legs swing under
+//! gravity as a pair of six-link pendulums. rapier and MuJoCo from the same
+//! state, with the same model (`engine::start`, the same `Robot`).
+//!
+//! The bar, stated before the run: the engines' joint trajectories agree to
+//! within the integrators' own error at this step, taken from dt halving in
+//! each engine (`|q(dt) - q(dt/2)|`, the first-order integrators' error is
+//! about that), times 3, plus 0.1 mrad for rapier's f32 state. Over 0.1 s
+//! (first tried over 0.4 s: it passed, but the unlimited light links flail
+//! through 180 deg there and each engine's own error grows to degrees, which
+//! makes the bar say little; over 0.1 s the legs swing ~70 deg and the errors
+//! are tenths of a degree).
+
+#![cfg(feature = "mujoco")]
+
+use biped_gait::{Plan, PlanConfig, plan};
+use biped_model::Robot;
+use biped_sim::engine::mujoco::{MujocoEngine, MujocoSettings};
+use biped_sim::engine::rapier::RapierEngine;
+use biped_sim::engine::{Drive, Engine, start};
+use biped_sim::{Base, SimConfig, SolverOptions};
+
+const SECONDS: f64 = 0.1;
+
+fn setup(dt_s: f64) -> (Robot, Plan, SimConfig) {
+    let robot = Robot::thesis();
+    let plan = plan(&robot, &PlanConfig::thesis()).unwrap();
+    let cfg = SimConfig {
+        base: Base::FixedInAir { lift_m: 0.3 },
+        joint_limits: false,
+        solver: SolverOptions { dt_s, ..SimConfig::ideal().solver },
+        ..SimConfig::ideal()
+    };
+    (robot, plan, cfg)
+}
+
+/// Joint angles every 1 ms (rad) over `SECONDS`, servos off.
+fn swing(engine: &mut dyn Engine, dt_s: f64) -> Vec<[f64; 12]> {
+    let per_ms = (1e-3 / dt_s).round() as usize;
+    let mut out = vec![engine.joints().unwrap().q_link_rad];
+    for n in 1..=(SECONDS / dt_s).round() as usize {
+        engine.set_drives(&[Drive::OFF; 12]).unwrap();
+        engine.step().unwrap();
+        if n % per_ms == 0 {
+            out.push(engine.joints().unwrap().q_link_rad);
+        }
+    }
+    out
+}
+
+fn rapier(dt_s: f64) -> Vec<[f64; 12]> {
+    let (robot, plan, cfg) = setup(dt_s);
+    let s = start(&robot, &plan, &cfg).unwrap();
+    swing(&mut RapierEngine::new(&robot, &cfg, &s).unwrap(), dt_s)
+}
+
+fn mujoco(dt_s: f64) -> Vec<[f64; 12]> {
+    let (robot, plan, cfg) = setup(dt_s);
+    let s = start(&robot, &plan, &cfg).unwrap();
+    swing(&mut MujocoEngine::new(&robot, &cfg, &s, &MujocoSettings::default()).unwrap(), dt_s)
+}
+
+fn max_gap(a: &[[f64; 12]], b: &[[f64; 12]]) -> f64 {
+    a.iter().zip(b).flat_map(|(x, y)| x.iter().zip(y).map(|(p, q)| (p - q).abs())).fold(0.0, f64::max)
+}
+
+#[test]
+fn hung_by_the_torso_the_legs_swing_the_same_in_both_engines() {
+    let (r1, r2) = (rapier(1e-3), rapier(5e-4));
+    let (m1, m2) = (mujoco(1e-3), mujoco(5e-4));
+    let (err_r, err_m) = (max_gap(&r1, &r2), max_gap(&m1, &m2));
+    let gap = max_gap(&r1, &m1);
+    let travel = max_gap(&r1, &vec![r1[0]; r1.len()]);
+    println!(
+        "legs swinging {SECONDS} s (largest joint travel {:.1} deg): rapier vs MuJoCo {:.4} deg; \
+         each engine's dt-halving error: rapier {:.4} deg, MuJoCo {:.4} deg",
+        travel.to_degrees(),
+        gap.to_degrees(),
+        err_r.to_degrees(),
+        err_m.to_degrees()
+    );
+    // The legs really swing (the test is not of a robot at rest).
+    assert!(travel > 10f64.to_radians(), "the legs moved only {:.2} deg", travel.to_degrees());
+    let bar = 3.0 * (err_r + err_m) + 1e-4;
+    assert!(
+        gap < bar,
+        "rapier and MuJoCo part by {:.4} deg, more than their integration errors allow ({:.4} deg)",
+        gap.to_degrees(),
+        bar.to_degrees()
+    );
+}
