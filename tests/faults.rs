@@ -405,10 +405,15 @@ fn numbers(v: &serde_json::Value, path: &str, out: &mut Vec<(String, serde_json:
     }
 }
 
-/// Absurd but well-formed parameters either run and report honestly (exit 0, 4 or 5
-/// with a finite report: serde_json writes NaN as null, so the measured quantities
-/// must be numbers) or are refused with a reason naming the field (exit 2). Never a
-/// panic (101) and never a NaN. What each gives is listed in the README's Reliability.
+/// Absurd but well-formed parameters either run and report honestly (a finite
+/// report: serde_json writes NaN as null, so the measured quantities must be
+/// numbers) or are refused with a reason naming the field (exit 2). Never a panic
+/// (101) and never a NaN. Each case says what it must give: `sim-dt-200` is out of
+/// the step's range (0, 10] ms, refused; every other case runs on the default
+/// DX-117 servo, where the thesis walk falls in its first step, before any of
+/// them can matter (the README's Reliability record: "every case that runs
+/// falls"), so each must run to a fall, exit 0 (gait and physics flags carry no
+/// `[expect]`), with no numerical failure. (It accepted any of 0, 2, 4, 5: issue 23.)
 #[test]
 fn absurd_parameters_run_and_report_honestly_or_are_refused() {
     let d = tmp("abuse");
@@ -419,26 +424,34 @@ fn absurd_parameters_run_and_report_honestly_or_are_refused() {
         "name = \"push-100\"\n[[disturbance]]\nkind = \"impulse\"\nt_s = 1.0\nimpulse_n_s = [0.0, 100.0, 0.0]\n",
     )
     .unwrap();
-    let cases: &[(&str, &[&str])] = &[
-        ("step-height-0", &["--step-height-mm", "0"]),
-        ("step-length-1e308", &["--step-length-mm", "1e308"]),
-        ("plan-dt-0.1", &["--dt-ms", "0.1"]),
-        ("plan-dt-200", &["--dt-ms", "200"]),
-        ("sim-dt-0.1", &["--sim-dt-ms", "0.1"]),
-        ("sim-dt-200", &["--sim-dt-ms", "200"]),
-        ("friction-0", &["--friction", "0"]),
-        ("friction-10", &["--friction", "10"]),
-        ("torso-10x", &["--torso-mass-scale", "10"]),
-        ("push-100", &[push.to_str().unwrap()]),
+    // (name, arguments, the exit code it must give)
+    let cases: &[(&str, &[&str], i32)] = &[
+        ("step-height-0", &["--step-height-mm", "0"], 0),
+        ("step-length-1e308", &["--step-length-mm", "1e308"], 0),
+        ("plan-dt-0.1", &["--dt-ms", "0.1"], 0),
+        ("plan-dt-200", &["--dt-ms", "200"], 0),
+        ("sim-dt-0.1", &["--sim-dt-ms", "0.1"], 0),
+        ("sim-dt-200", &["--sim-dt-ms", "200"], 2),
+        ("friction-0", &["--friction", "0"], 0),
+        ("friction-10", &["--friction", "10"], 0),
+        ("torso-10x", &["--torso-mass-scale", "10"], 0),
+        ("push-100", &[push.to_str().unwrap()], 0),
     ];
     std::thread::scope(|s| {
-        for (name, extra) in cases {
+        for (name, extra, want) in cases {
             let d = &d;
             s.spawn(move || {
                 let out = d.join(name);
                 let mut args = vec!["simulate", "--json", "--out", out.to_str().unwrap()];
                 args.extend(extra.iter());
                 let o = biped(&args);
+                assert_eq!(
+                    o.status.code(),
+                    Some(*want),
+                    "{name}: exit {:?}, must be {want}\n{}",
+                    o.status.code(),
+                    text(&o)
+                );
                 match o.status.code() {
                     Some(2) => {
                         let err = String::from_utf8_lossy(&o.stderr);
@@ -460,6 +473,7 @@ fn absurd_parameters_run_and_report_honestly_or_are_refused() {
                             }
                         }
                         assert_eq!(r["numerical_failure"].as_bool(), Some(o.status.code() == Some(5)), "{name}");
+                        assert_eq!(r["fell"].as_bool(), Some(true), "{name}: the DX-117 thesis walk must fall");
                     }
                     other => panic!("{name}: exit {other:?}\n{}", text(&o)),
                 }

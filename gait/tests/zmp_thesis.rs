@@ -18,7 +18,11 @@ fn figures(step_duration_s: f64, interp: Interpolation) -> (f64, f64, f64, bool,
     (p.min_margin_m(), min_zmp_margin_m(&z), max_gap, zmp_stable(&z), max_single_gap)
 }
 
+/// Not a test: prints the figures the README quotes (it asserts nothing, so it
+/// does not run with the tests). `cargo test -p biped-gait --test zmp_thesis --
+/// --ignored --nocapture print_figures`.
 #[test]
+#[ignore = "prints figures, asserts nothing: run with --ignored --nocapture"]
 fn print_figures() {
     for interp in [Interpolation::Cubic, Interpolation::CubicClamped, Interpolation::BSpline] {
         for t in [0.5, 1.0, 1.5, 1.8, 2.0, 3.0, 4.0] {

@@ -46,8 +46,9 @@ fn thesis_walk_stays_upright_and_walks_the_planned_distance() {
     // Straight: a few mm sideways, a degree or so of yaw.
     assert!(r.lateral_drift_mm.abs() < 10.0, "drifted {:.1} mm sideways", r.lateral_drift_mm);
     assert!(r.yaw_drift_deg.abs() < 3.0, "turned {:.2} deg", r.yaw_drift_deg);
-    // The soles hold: no slip beyond the solver's creep.
-    assert!(r.max_slip_mm.left < 5.0 && r.max_slip_mm.right < 5.0, "slip {:?} mm", r.max_slip_mm);
+    // Slip (1.8 / 2.0 mm) and tilt (4.4 deg) are characterisations, set after
+    // seeing the runs: pinned in tests/characterisation/scenarios.json
+    // (thesis-walk-ideal-servo), not bounded here (issue 23).
     // Servos far from their limit: the static gait needs < 2 N m.
     assert!(r.max_torque_nm < 3.0 && r.torque_saturation_ratio == 0.0, "torque {} N m", r.max_torque_nm);
 }
@@ -72,7 +73,8 @@ fn thesis_walk_static_prediction_fails_by_rocking_not_by_falling() {
     assert!(tip < 0.05, "first tipping at {tip} s");
     assert_eq!(r.first_disagreement_s, Some(tip));
     assert!(r.first_disagreement.as_deref().unwrap_or("").contains("left"), "{:?}", r.first_disagreement);
-    assert!(r.max_tilt_deg > 2.0 && r.max_tilt_deg < 10.0, "max tilt {} deg", r.max_tilt_deg);
+    // It rocks (the tipping above); how far (4.4 deg) is a characterisation
+    // (tests/characterisation/scenarios.json).
     // Rocked onto one foot, the COG leaves the one-foot polygon: the simulated
     // static margin goes negative although the plan's never does.
     assert!(r.simulated_min_margin_mm.unwrap() < 0.0);

@@ -251,16 +251,44 @@ mod tests {
     }
 
     #[test]
-    fn the_plan_recording_places_the_robot_as_the_simulation_predicts() {
-        // One rule for both recordings: the same origins as the sim crate's, shifted by the start.
+    fn in_double_support_no_planted_foot_moves_more_than_half_the_feet_part() {
+        // Independent of how the origins are computed (by the model's FK from the
+        // recording's torso poses): where both feet are planted, each moves in the
+        // world by at most half of how much the plan moves them relative to each
+        // other (the plan's feet are not exactly rigid in double support), and the
+        // first sample's planted soles stand on z = 0. Single support is
+        // `the_stance_foot_stays_put_with_its_sole_on_the_ground`. (This test
+        // compared the function with its own re-export before: issue 23.)
         let (robot, plan) = one_step();
         let w = plan_world_from_ukks(&robot, &plan);
-        let start = Point3::from(w[0].translation.vector);
-        let sim = biped_sim::simulate::planned_ukks_origins(&robot, &plan, start);
-        for (i, (a, b)) in w.iter().zip(&sim).enumerate() {
-            let d = (Point3::from(a.translation.vector) - b).norm();
-            assert!(d < 1e-12, "sample {i}: {d} m apart");
+        let sole_in = |i: usize, side: Side, world: bool| {
+            let leg = robot.leg(side);
+            let q = &plan.samples[i].leg(side).q;
+            let in_ukks = leg.ukks_from_bbks * leg.bbks_from_foot(q) * Point3::new(0.0, 0.0, leg.sole_z);
+            if world { w[i] * in_ukks } else { in_ukks }
+        };
+        let both_down = |i: usize| plan.samples[i].support == Support::Both;
+        let (mut checked, mut largest_part) = (0, 0.0f64);
+        for i in 1..plan.samples.len() {
+            if !(both_down(i - 1) && both_down(i)) {
+                continue;
+            }
+            let apart = |j: usize| sole_in(j, Side::Left, false) - sole_in(j, Side::Right, false);
+            let part = (apart(i) - apart(i - 1)).norm();
+            largest_part = largest_part.max(part);
+            for side in Side::BOTH {
+                let d = (sole_in(i, side, true) - sole_in(i - 1, side, true)).norm();
+                assert!(
+                    d <= 0.5 * part + 1e-9,
+                    "sample {i}: the planted {side:?} sole moved {d} m, the feet parted {part} m"
+                );
+            }
+            checked += 1;
         }
+        assert!(checked > 10, "only {checked} double-support steps checked");
+        println!("the plan's feet part by up to {:.3} mm per sample in double support", largest_part * 1e3);
+        let first = Side::BOTH.into_iter().map(|s| sole_in(0, s, true).z).fold(f64::INFINITY, f64::min);
+        assert!(first.abs() < 1e-12, "the first sample's lowest sole is at z = {first} m");
     }
 
     #[test]

@@ -1,0 +1,105 @@
+//! The stored run (`trace.csv`, what `--rejudge` and a second engine's run are
+//! read from) against malformed input: each fault is refused as
+//! `SimError::InvalidTrace` naming the file, the line and the field, never a
+//! panic or a silently wrong run; and a valid trace reads back as written.
+
+use std::sync::OnceLock;
+
+use biped_gait::{GaitParams, PlanConfig, plan};
+use biped_model::Robot;
+use biped_sim::trace::{read_trace, write_trace};
+use biped_sim::{Protocol, SimConfig, SimError};
+
+/// A short real run, written as `trace.csv` text.
+fn valid() -> &'static str {
+    static TEXT: OnceLock<String> = OnceLock::new();
+    TEXT.get_or_init(|| {
+        let robot = Robot::thesis();
+        let cfg = PlanConfig { params: GaitParams { steps: 1, ..GaitParams::thesis() }, ..PlanConfig::thesis() };
+        let p = plan(&robot, &cfg).unwrap();
+        let sim = SimConfig {
+            protocol: Protocol { settle_s: 0.05, hold_s: 0.0, ..Protocol::default() },
+            ..SimConfig::ideal()
+        };
+        let trace = biped_sim::step::step_rapier(&robot, &p, &sim, None).unwrap();
+        let mut bytes = Vec::new();
+        write_trace(&trace, &mut bytes, "t.csv").unwrap();
+        String::from_utf8(bytes).unwrap()
+    })
+}
+
+fn read(text: &str) -> Result<biped_sim::Trace, SimError> {
+    read_trace(std::io::Cursor::new(text.as_bytes()), "run/trace.csv")
+}
+
+/// Refused at `line`, the message naming `what`.
+fn refused(text: &str, line: u64, what: &str) {
+    match read(text) {
+        Err(SimError::InvalidTrace { file, line: l, reason }) => {
+            assert_eq!(file, "run/trace.csv");
+            assert_eq!(l, line, "{reason}");
+            assert!(reason.contains(what), "line {l}: `{reason}` does not name `{what}`");
+        }
+        Err(e) => panic!("another error: {e}"),
+        Ok(_) => panic!("a malformed trace was read (expected a refusal at line {line} naming {what})"),
+    }
+}
+
+fn lines() -> Vec<String> {
+    valid().lines().map(String::from).collect()
+}
+
+fn join(lines: &[String]) -> String {
+    lines.join("\n") + "\n"
+}
+
+#[test]
+fn a_valid_trace_reads_back_as_written() {
+    let trace = read(valid()).unwrap();
+    let mut again = Vec::new();
+    write_trace(&trace, &mut again, "t.csv").unwrap();
+    assert_eq!(String::from_utf8(again).unwrap(), valid());
+}
+
+#[test]
+fn a_bad_metadata_line_is_refused_at_line_1() {
+    let mut l = lines();
+    l[0] = l[0].trim_start_matches("# ").to_string();
+    refused(&join(&l), 1, "metadata as JSON on the first line");
+    let mut l = lines();
+    let half = l[0].len() / 2;
+    l[0].truncate(half);
+    refused(&join(&l), 1, "metadata");
+    let mut l = lines();
+    l[0] = l[0].replace("\"dt_s\":0.001", "\"dt_s\":-0.001");
+    refused(&join(&l), 1, "dt_s");
+    refused("", 1, "metadata");
+}
+
+#[test]
+fn a_wrong_header_is_refused_at_line_2_naming_the_column() {
+    let mut l = lines();
+    l[1] = l[1].replacen("torso_x", "torso_X", 1);
+    refused(&join(&l), 2, "torso_x");
+    let mut l = lines();
+    l[1] = l[1].rsplit_once(',').unwrap().0.to_string();
+    refused(&join(&l), 2, "columns");
+}
+
+#[test]
+fn a_bad_cell_is_refused_at_its_line_naming_the_column() {
+    let header: Vec<String> = lines()[1].split(',').map(String::from).collect();
+    let col = header.iter().position(|h| h == "torso_z").unwrap();
+    for (bad, what) in [("abc", "expected a number"), ("inf", "finite"), ("NaN", "finite")] {
+        let mut l = lines();
+        let mut cells: Vec<String> = l[4].split(',').map(String::from).collect();
+        cells[col] = bad.into();
+        l[4] = cells.join(",");
+        refused(&join(&l), 5, what);
+        refused(&join(&l), 5, "torso_z");
+    }
+    // A short row (a torn write).
+    let mut l = lines();
+    l[3] = l[3].rsplit_once(',').unwrap().0.to_string();
+    assert!(matches!(read(&join(&l)), Err(SimError::InvalidTrace { line: 4, .. })), "{:?}", read(&join(&l)).err());
+}
