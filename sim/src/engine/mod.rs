@@ -2,7 +2,7 @@
 //!
 //! A run is the same in every engine: the same start pose, the same protocol
 //! (settle, walk, hold on one step grid), the same command stream and servo
-//! law ([`crate::actuation`]: the engine is only told each joint's [`Drive`]
+//! law (`sim/src/actuation.rs`: the engine is only told each joint's [`Drive`]
 //! for the next step), the same pushes, the same fall stop and the same
 //! measurements into the same [`Trace`], which the same monitors judge. What
 //! differs is only what an engine must do itself ([`Engine`]): build the
