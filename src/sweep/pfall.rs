@@ -88,7 +88,7 @@ pub fn pfall_map(
         let (x, y) = (i as f64, j as f64);
         let p = Proportion::new(falls, verdicts);
         let colour = p.estimate.map_or(RGBColor(170, 170, 170), pfall_colour);
-        chart.draw_series([Rectangle::new([(x - 0.5, y - 0.5), (x + 0.5, y + 0.5)], colour.filled())]).map_err(pe)?;
+        crate::sweep::plots::draw_cell(&mut chart, x, y, colour)?;
         if labels && let (Some(e), Some(lo), Some(hi)) = (p.estimate, p.lo, p.hi) {
             let style = TextStyle::from((FONT, 14).into_font()).pos(plotters::style::text_anchor::Pos::new(
                 plotters::style::text_anchor::HPos::Center,

@@ -194,10 +194,27 @@ pub fn cell_chart<'a, DB: DrawingBackend>(
     Ok(chart)
 }
 
+/// `c` at 85 % over white: how the maps' cells were drawn (`mix(0.85)` on a
+/// white chart), as an opaque colour.
+fn blend(c: RGBColor) -> RGBColor {
+    let m = |v: u8| (0.85 * f64::from(v) + 0.15 * 255.0).round() as u8;
+    RGBColor(m(c.0), m(c.1), m(c.2))
+}
+
+/// A map's cell at (x, y), filled with `colour`, with a thin white border so
+/// that neighbouring cells of one class stay apart.
+pub fn draw_cell<DB: DrawingBackend>(chart: &mut MapChart<'_, '_, DB>, x: f64, y: f64, colour: RGBColor) -> Result<()> {
+    let corners = [(x - 0.5, y - 0.5), (x + 0.5, y + 0.5)];
+    chart.draw_series([Rectangle::new(corners, colour.filled())]).map_err(pe)?;
+    chart.draw_series([Rectangle::new(corners, WHITE.stroke_width(2))]).map_err(pe)?;
+    Ok(())
+}
+
 /// Draws each predictor's boundary on `chart` (map coordinates, see
 /// [`MapChart`]): every cell edge where its verdict changes
 /// ([`boundary_edges`]), a line in its colour over a white halo, shifted by
-/// its offset so that coinciding boundaries stay visible; each gets a legend
+/// its offset so that coinciding boundaries stay visible; each with an edge on
+/// this map gets a legend
 /// entry (drawn by the caller's `configure_series_labels`), also when it
 /// has no edge on this map ("no boundary" then).
 pub fn draw_predictor_boundaries<DB: DrawingBackend>(
@@ -220,14 +237,24 @@ pub fn draw_predictor_boundaries<DB: DrawingBackend>(
         for e in &edges {
             chart.draw_series(LineSeries::new(shifted(b, e), b.colour.stroke_width(WIDTH))).map_err(pe)?;
         }
+        if edges.is_empty() {
+            continue;
+        }
         let colour = b.colour;
-        let label = if edges.is_empty() { format!("{}: no boundary here", b.label) } else { b.label.clone() };
         // An invisible element carries the legend entry.
         chart
             .draw_series(std::iter::once(PathElement::new(vec![(-10.0, -10.0), (-10.0, -10.0)], TRANSPARENT)))
             .map_err(pe)?
-            .label(label)
+            .label(b.label.clone())
             .legend(move |(x, y)| PathElement::new([(x, y), (x + 24, y)], colour.stroke_width(WIDTH)));
+    }
+    if boundaries.iter().all(|b| boundary_edges(&b.cells).is_empty()) {
+        // One line instead of one per predictor saying it has none.
+        chart
+            .draw_series(std::iter::once(PathElement::new(vec![(-10.0, -10.0), (-10.0, -10.0)], TRANSPARENT)))
+            .map_err(pe)?
+            .label("no predictor changes its verdict on this map")
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 24, y)], TRANSPARENT));
     }
     Ok(())
 }
@@ -242,9 +269,16 @@ pub fn class_map(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &st
     let (xa, ya) = map_axes(grid, x_key, y_key)?;
     let (xs, ys) = (&grid.axes[xa].values, &grid.axes[ya].values);
     let ci = column(grid, "class");
+    let ti = column(grid, "fall_time_s");
     let mut cells: BTreeMap<CellIndex, Cell> = BTreeMap::new();
+    let mut fall_times: BTreeMap<CellIndex, Vec<f64>> = BTreeMap::new();
+    let labels = xs.len() <= 12 && ys.len() <= 16;
     for r in rows {
-        let e = cells.entry(cell_of(grid, r, xa, ya)?).or_default();
+        let at = cell_of(grid, r, xa, ya)?;
+        if let Ok(t) = r[ti].parse::<f64>() {
+            fall_times.entry(at).or_default().push(t);
+        }
+        let e = cells.entry(at).or_default();
         let class =
             Class::from_name(&r[ci]).ok_or_else(|| anyhow::anyhow!("unknown class `{}` in a sweep row", &r[ci]))?;
         *e.0.entry(class).or_default() += 1;
@@ -259,9 +293,19 @@ pub fn class_map(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &st
     for (&(i, j), (counts, _)) in &cells {
         let (class, _) = counts.iter().max_by_key(|(c, n)| (**n, std::cmp::Reverse(**c))).expect("non-empty cell");
         let (x, y) = (i as f64, j as f64);
-        chart
-            .draw_series([Rectangle::new([(x - 0.5, y - 0.5), (x + 0.5, y + 0.5)], rgb(*class).mix(0.85).filled())])
-            .map_err(pe)?;
+        draw_cell(&mut chart, x, y, blend(rgb(*class)))?;
+        // The cell's fall time (the median over its variants that fell), where it fits.
+        let mut falls = fall_times.get(&(i, j)).cloned().unwrap_or_default();
+        if labels && !falls.is_empty() {
+            falls.sort_by(f64::total_cmp);
+            let style =
+                TextStyle::from((FONT, 15).into_font()).color(&WHITE).pos(plotters::style::text_anchor::Pos::new(
+                    plotters::style::text_anchor::HPos::Center,
+                    plotters::style::text_anchor::VPos::Center,
+                ));
+            let text = format!("fell {:.2} s", falls[falls.len() / 2]);
+            chart.draw_series([Text::new(text, (x, y), style)]).map_err(pe)?;
+        }
     }
     draw_predictor_boundaries(&mut chart, &boundaries)?;
     let classes: Vec<Class> =
@@ -285,11 +329,15 @@ fn legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, classes: &[Class], 
     area.draw(&Text::new("line: where the prediction", (10, y - 38), (FONT, 17).into_font())).map_err(pe)?;
     area.draw(&Text::new("changes (stable | unstable)", (10, y - 18), (FONT, 17).into_font())).map_err(pe)?;
     y += 10;
-    for p in b {
+    let drawn: Vec<&PredictorBoundary> = b.iter().filter(|p| !boundary_edges(&p.cells).is_empty()).collect();
+    if drawn.is_empty() {
+        area.draw(&text("none: no predictor changes", y, 16)).map_err(pe)?;
+        area.draw(&text("its verdict on this map", y + 20, 16)).map_err(pe)?;
+    }
+    for p in drawn {
         area.draw(&PathElement::new([(8, y), (36, y)], WHITE.stroke_width(8))).map_err(pe)?;
         area.draw(&PathElement::new([(10, y), (34, y)], p.colour.stroke_width(4))).map_err(pe)?;
-        let suffix = if boundary_edges(&p.cells).is_empty() { " (none here)" } else { "" };
-        area.draw(&text(&format!("{}{suffix}", p.label), y, 16)).map_err(pe)?;
+        area.draw(&text(&p.label, y, 16)).map_err(pe)?;
         y += 30;
     }
     Ok(())
@@ -349,9 +397,7 @@ pub fn engines_map(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &
             _ => NO_VERDICT,
         };
         let (x, y) = (i as f64, j as f64);
-        chart
-            .draw_series([Rectangle::new([(x - 0.5, y - 0.5), (x + 0.5, y + 0.5)], colour.mix(0.85).filled())])
-            .map_err(pe)?;
+        draw_cell(&mut chart, x, y, blend(colour))?;
         let judged = agree + disagree;
         let text = if judged == 0 { "-".to_string() } else { format!("{agree}/{judged}") };
         let style =
