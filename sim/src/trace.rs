@@ -77,6 +77,53 @@ pub struct TraceStep {
     pub touching: Option<String>,
 }
 
+impl FootMeasure {
+    /// A foot's measurement from its frame in the world and its ground
+    /// contacts of the last step, whatever engine found them.
+    pub fn from_contacts(world_from_foot: Isometry3<f64>, contacts: &[crate::ContactPoint]) -> Self {
+        let up = nalgebra::Vector3::z();
+        let total = crate::total_force_in_world(contacts);
+        FootMeasure {
+            world_from_foot,
+            normal_force_n: contacts.iter().map(|c| c.normal_force_n).sum(),
+            tangential_force_n: (total - up * total.dot(&up)).norm(),
+            cop_in_world: crate::center_of_pressure(contacts),
+            contact_points_in_world: contacts.iter().map(|c| c.point_in_world).collect(),
+        }
+    }
+}
+
+impl TraceStep {
+    /// The measured part of a step, as every engine measures it: the torso
+    /// (UKKS in the world), the whole-robot centre of mass (world, m), each
+    /// foot's frame (world) and ground contacts (left, right), the joints,
+    /// and a non-sole link on the ground. The servo columns are zero, for the
+    /// loop to fill.
+    pub fn measured(
+        torso: Isometry3<f64>,
+        com_in_world: Point3<f64>,
+        feet: [(Isometry3<f64>, Vec<crate::ContactPoint>); 2],
+        joints: &crate::JointState,
+        touching: Option<String>,
+    ) -> Self {
+        let all: Vec<crate::ContactPoint> = feet.iter().flat_map(|(_, c)| c.iter().cloned()).collect();
+        TraceStep {
+            torso,
+            com_in_world,
+            cop_in_world: crate::center_of_pressure(&all),
+            feet: feet.map(|(pose, contacts)| FootMeasure::from_contacts(pose, &contacts)),
+            q_rad: joints.q_link_rad,
+            qd_rad_per_s: joints.qd_link_rad_per_s,
+            q_target_rad: [0.0; 12],
+            q_goal_rad: [0.0; 12],
+            q_set_point_rad: [0.0; 12],
+            torque_nm: [0.0; 12],
+            saturated: [false; 12],
+            touching,
+        }
+    }
+}
+
 /// What a run is, besides its steps.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TraceMeta {

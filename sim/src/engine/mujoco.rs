@@ -48,8 +48,8 @@ pub use super::mjcf::{MjcfNames, MujocoSettings};
 use super::{Drive, Engine, JointState, Start};
 use crate::config::SimConfig;
 use crate::contact::ContactPoint;
-use crate::trace::{FootMeasure, TraceStep};
-use crate::{Base, BlowUpLimits, SimError, center_of_pressure, total_force_in_world};
+use crate::trace::TraceStep;
+use crate::{Base, BlowUpLimits, SimError};
 
 /// The MuJoCo release the bindings are generated for (the library linked must be it).
 pub const MUJOCO_VERSION: &str = "3.17.0";
@@ -369,38 +369,15 @@ impl Engine for MujocoEngine {
                 touching = self.idx.fall_geoms.get(&other).cloned();
             }
         }
-        let up = Vector3::z();
-        let feet = [0, 1].map(|k| {
-            let pts = &points[k];
-            let total = total_force_in_world(pts);
-            FootMeasure {
-                world_from_foot: self.pose(self.idx.foot_body[k]),
-                normal_force_n: pts.iter().map(|c| c.normal_force_n).sum(),
-                tangential_force_n: (total - up * total.dot(&up)).norm(),
-                cop_in_world: center_of_pressure(pts),
-                contact_points_in_world: pts.iter().map(|c| c.point_in_world).collect(),
-            }
-        });
+        let [left, right] = points;
+        let feet = [(self.pose(self.idx.foot_body[0]), left), (self.pose(self.idx.foot_body[1]), right)];
         let mut weighted = Vector3::zeros();
         for &(b, m) in &self.idx.com_bodies {
             let x = self.data.xipos()[b];
             weighted += Vector3::new(x[0], x[1], x[2]) * m;
         }
-        let all: Vec<ContactPoint> = points.concat();
-        Ok(TraceStep {
-            torso: self.pose(self.idx.torso),
-            com_in_world: Point3::from(weighted / self.total_mass_kg),
-            cop_in_world: center_of_pressure(&all),
-            feet,
-            q_rad: joints.q_link_rad,
-            qd_rad_per_s: joints.qd_link_rad_per_s,
-            q_target_rad: [0.0; 12],
-            q_goal_rad: [0.0; 12],
-            q_set_point_rad: [0.0; 12],
-            torque_nm: [0.0; 12],
-            saturated: [false; 12],
-            touching,
-        })
+        let com = Point3::from(weighted / self.total_mass_kg);
+        Ok(TraceStep::measured(self.pose(self.idx.torso), com, feet, joints, touching))
     }
 
     fn total_mass_kg(&self) -> f64 {

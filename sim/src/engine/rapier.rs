@@ -9,8 +9,8 @@ use nalgebra::{Point3, Vector3};
 use super::{Drive, Engine, JointState, Start};
 use crate::config::SimConfig;
 use crate::robot::{BuildOptions, SimRobot, build_robot};
-use crate::trace::{FootMeasure, TraceStep};
-use crate::{PhysicsWorld, SimError, center_of_pressure, total_force_in_world};
+use crate::trace::TraceStep;
+use crate::{PhysicsWorld, SimError};
 
 /// A rapier world holding the robot.
 pub struct RapierEngine<'a> {
@@ -103,24 +103,11 @@ impl Engine for RapierEngine<'_> {
 
     fn measure(&mut self, joints: &JointState) -> Result<TraceStep, SimError> {
         let world = &self.world;
-        let up = Vector3::z();
-        let mut feet = Vec::with_capacity(2);
-        let mut all_points = Vec::new();
-        for side in Side::BOTH {
-            let leg = self.robot.leg(side);
+        let foot = |side: Side| -> Result<_, SimError> {
             let body = self.sim.foot(side);
-            let world_from_foot = world.body_pose(body)? * leg.ankle_from_foot;
-            let contacts = world.ground_contacts(body)?;
-            let total = total_force_in_world(&contacts);
-            feet.push(FootMeasure {
-                world_from_foot,
-                normal_force_n: contacts.iter().map(|c| c.normal_force_n).sum(),
-                tangential_force_n: (total - up * total.dot(&up)).norm(),
-                cop_in_world: center_of_pressure(&contacts),
-                contact_points_in_world: contacts.iter().map(|c| c.point_in_world).collect(),
-            });
-            all_points.extend(contacts);
-        }
+            Ok((world.body_pose(body)? * self.robot.leg(side).ankle_from_foot, world.ground_contacts(body)?))
+        };
+        let feet = [foot(Side::Left)?, foot(Side::Right)?];
         let mut weighted = Vector3::zeros();
         for &(body, mass) in &self.sim.bodies {
             weighted += world.body_com_in_world(body)?.coords * mass;
@@ -134,20 +121,8 @@ impl Engine for RapierEngine<'_> {
                     .then(|| name.clone())
             })
         });
-        Ok(TraceStep {
-            torso: self.sim.world_from_ukks(world)?,
-            com_in_world: Point3::from(weighted / self.sim.total_mass_kg),
-            cop_in_world: center_of_pressure(&all_points),
-            feet: feet.try_into().expect("two feet were measured"),
-            q_rad: joints.q_link_rad,
-            qd_rad_per_s: joints.qd_link_rad_per_s,
-            q_target_rad: [0.0; 12],
-            q_goal_rad: [0.0; 12],
-            q_set_point_rad: [0.0; 12],
-            torque_nm: [0.0; 12],
-            saturated: [false; 12],
-            touching,
-        })
+        let com = Point3::from(weighted / self.sim.total_mass_kg);
+        Ok(TraceStep::measured(self.sim.world_from_ukks(world)?, com, feet, joints, touching))
     }
 
     fn total_mass_kg(&self) -> f64 {
