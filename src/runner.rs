@@ -23,6 +23,7 @@ pub fn sim_config(p: &PhysicsSpec) -> SimConfig {
         c.friction = mu;
     }
     c.sole_friction = p.foot_friction;
+    c.contact = p.contact;
     if let Some(dt) = p.dt_s {
         c.solver.dt_s = dt;
     }

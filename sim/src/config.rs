@@ -105,7 +105,7 @@ pub struct SolverOptions {
 impl Default for SolverOptions {
     fn default() -> Self {
         Self {
-            dt_s: 1e-3,
+            dt_s: 5e-4,
             solver_iterations: 1,
             pgs_iterations: 4,
             friction_in_bias_pass: false,
@@ -169,6 +169,9 @@ pub struct SimConfig {
     pub friction: f64,
     /// Strips of the ground along world x with their own friction.
     pub ground_regions: Vec<GroundRegion>,
+    /// How the soles touch the ground: the stated law (default, the same in
+    /// every engine; [`crate::sole_contact`]) or each engine's native contact.
+    pub contact: crate::SoleContact,
     /// Friction coefficient of the left and right sole, `None` = the ground's.
     /// A contact gets the lower of the sole's and the ground's coefficient.
     pub sole_friction: [Option<f64>; 2],
@@ -202,6 +205,7 @@ impl Default for SimConfig {
             solver: SolverOptions::default(),
             friction: 0.8,
             ground_regions: Vec::new(),
+            contact: crate::SoleContact::default(),
             sole_friction: [None, None],
             servo: crate::servo::ServoModel::default(),
             joint_limits: true,
@@ -334,6 +338,9 @@ impl SimConfig {
                     }
                 }
             }
+        }
+        if let Some(law) = self.contact.law() {
+            law.validate()?;
         }
         self.world_config().validate()
     }

@@ -22,6 +22,26 @@ pub enum SimError {
         expected: &'static str,
     },
 
+    /// The stated sole contact law ([`crate::SoleContactLaw`]) is explicit and
+    /// would not be stable at this step on this robot's feet.
+    #[error(
+        "the sole contact law (k {} N/m, d {} s/m, k_t {} N/m per corner) is not stable at dt = {:.4} ms on this robot's feet: \
+         the largest stable step is {:.4} ms (sim_dt_ms in [physics]; or a softer contact, or contact.law = \"native\")",
+        .law.stiffness_n_per_m,
+        .law.dissipation_s_per_m,
+        .law.tangential_stiffness_n_per_m,
+        .dt_s * 1e3,
+        .largest_stable_dt_s * 1e3
+    )]
+    ContactUnstable {
+        /// The step asked for (s).
+        dt_s: f64,
+        /// The largest step the law is stable at (s).
+        largest_stable_dt_s: f64,
+        /// The law.
+        law: crate::SoleContactLaw,
+    },
+
     /// An engine cannot run this setup (a model it refused to load, a base
     /// it does not support).
     #[error("{engine}: {reason}")]

@@ -315,6 +315,7 @@ pub mod report;
 pub mod robot;
 pub mod servo;
 pub mod simulate;
+pub mod sole_contact;
 pub mod step;
 pub mod trace;
 pub mod trajectory;
@@ -335,6 +336,7 @@ pub use servo::{ControlTable, Dx117, ServoModel};
 pub use simulate::{
     FootState, PerFoot, Phase, SettleReport, SimReport, SimRun, SimSample, rejudge, simulate, simulate_traced,
 };
+pub use sole_contact::{SoleContact, SoleContactLaw, SoleContactState};
 pub use trace::Trace;
 pub use trajectory::JointTrajectory;
 pub use world::{

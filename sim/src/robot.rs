@@ -27,7 +27,7 @@
 use biped_model::{LegJoints, LinkInertial, Robot, Shape, Side};
 use nalgebra::{Isometry3, Point3, Vector3};
 use rapier3d::dynamics::{MassProperties, MultibodyJointHandle, RigidBodyBuilder, RigidBodyHandle};
-use rapier3d::geometry::{ColliderBuilder, ColliderHandle, SharedShape};
+use rapier3d::geometry::{ColliderBuilder, ColliderHandle, InteractionGroups, SharedShape};
 
 use crate::convert::{mass_properties_from_inertial, pose_from_isometry};
 use crate::{JointDynamics, PdMotor, PhysicsWorld, RevoluteSpec, SimError};
@@ -65,6 +65,10 @@ pub struct BuildOptions {
     pub joint_limits: bool,
     /// Motor-side dynamics per joint (left, right; thesis order).
     pub dynamics: [[JointDynamics; 6]; 2],
+    /// Whether the soles touch the ground through rapier's solver (`false`:
+    /// the sole colliders are left out of the solver, for the stated contact
+    /// law's forces, [`crate::sole_contact`]).
+    pub native_sole_contact: bool,
 }
 
 /// Handles of the simulated robot in a [`PhysicsWorld`].
@@ -232,6 +236,9 @@ pub fn build_robot(world: &mut PhysicsWorld, robot: &Robot, options: &BuildOptio
                 };
                 if let Some(mu) = options.sole_friction[s] {
                     world.rapier_mut().colliders[sole].set_friction(mu as f32);
+                }
+                if !options.native_sole_contact {
+                    world.rapier_mut().colliders[sole].set_solver_groups(InteractionGroups::none());
                 }
                 soles.push(sole);
             }

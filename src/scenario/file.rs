@@ -128,6 +128,23 @@ pub struct PhysicsToml {
     pub friction_region: Option<Vec<FrictionRegionToml>>,
 }
 
+/// The `[contact]` table: the sole-floor contact law (`biped_sim::sole_contact`);
+/// every key optional (defaults: the sim crate's, with their sources).
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactToml {
+    /// `"hunt-crossley"` (the stated law, the default) or `"native"` (each engine's own contact).
+    pub law: Option<String>,
+    /// Normal stiffness per sole corner, N/m.
+    pub stiffness_n_per_m: Option<f64>,
+    /// Hunt-Crossley dissipation, s/m.
+    pub dissipation_s_per_m: Option<f64>,
+    /// Tangential (stick-spring) stiffness per sole corner, N/m.
+    pub tangential_stiffness_n_per_m: Option<f64>,
+    /// Kinetic over static friction coefficient, (0, 1].
+    pub kinetic_friction_ratio: Option<f64>,
+}
+
 /// A ground patch `x_min_mm <= x < x_max_mm` (world x, the walking direction) with its own friction.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -181,6 +198,9 @@ pub struct ScenarioToml {
     /// The joint actuators.
     #[serde(default)]
     pub servo: crate::scenario::servo::ServoToml,
+    /// How the soles touch the ground (the stated law's parameters).
+    #[serde(default)]
+    pub contact: ContactToml,
     /// Pushes on the torso.
     #[serde(default)]
     pub disturbance: Vec<DisturbanceToml>,

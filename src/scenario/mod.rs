@@ -45,7 +45,7 @@ mod resolve;
 pub mod servo;
 pub mod uncertainty;
 
-pub use file::{DisturbanceToml, ExpectToml, FrictionRegionToml, GaitToml, PhysicsToml, ScenarioToml};
+pub use file::{ContactToml, DisturbanceToml, ExpectToml, FrictionRegionToml, GaitToml, PhysicsToml, ScenarioToml};
 pub use physics::{DisturbanceSpec, PhysicsSpec};
 pub use resolve::Scenario;
 

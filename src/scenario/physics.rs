@@ -3,7 +3,8 @@
 //! the user wrote, then converted (mm -> m, ms -> s, deg -> rad).
 //! `[servo]` and `[perturbation]` are filled in by [`Scenario::resolve`](crate::scenario::Scenario::resolve).
 
-use super::{DisturbanceToml, PhysicsToml, ScenarioError, check};
+use super::{ContactToml, DisturbanceToml, PhysicsToml, ScenarioError, check};
+use biped_sim::{SoleContact, SoleContactLaw};
 
 /// A push on the torso, SI, world frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -55,6 +56,8 @@ pub struct PhysicsSpec {
     pub disturbances: Vec<DisturbanceSpec>,
     /// The joint actuators (`[servo]`).
     pub servo: crate::scenario::servo::ServoSpec,
+    /// How the soles touch the ground (`[contact]`).
+    pub contact: SoleContact,
     /// The physical robot's deviation from the planned one (`[perturbation]`).
     pub perturbation: Option<crate::scenario::uncertainty::Perturbation>,
 }
@@ -152,8 +155,75 @@ impl PhysicsToml {
             friction_regions,
             disturbances: out,
             servo: crate::scenario::servo::ServoSpec::default(),
+            contact: SoleContact::default(),
             perturbation: None,
         })
+    }
+}
+
+impl ContactToml {
+    /// The law of `[contact]`: each key range-checked in its units.
+    pub(super) fn resolve(&self, origin: &str) -> Result<SoleContact, ScenarioError> {
+        let d = SoleContactLaw::default();
+        let positive = |field: &str, v: Option<f64>, default: f64, expected: &str| {
+            check(origin, &format!("contact.{field}"), v.unwrap_or(default), |x| x > 0.0 && x < 1e12, expected)
+        };
+        let law = SoleContactLaw {
+            stiffness_n_per_m: positive(
+                "stiffness_n_per_m",
+                self.stiffness_n_per_m,
+                d.stiffness_n_per_m,
+                "a stiffness in (0, 1e12) N/m per sole corner",
+            )?,
+            dissipation_s_per_m: check(
+                origin,
+                "contact.dissipation_s_per_m",
+                self.dissipation_s_per_m.unwrap_or(d.dissipation_s_per_m),
+                |x| (0.0..=1e3).contains(&x),
+                "a Hunt-Crossley dissipation in [0, 1000] s/m",
+            )?,
+            tangential_stiffness_n_per_m: positive(
+                "tangential_stiffness_n_per_m",
+                self.tangential_stiffness_n_per_m,
+                // k / 3 of the stiffness given, unless set itself.
+                self.stiffness_n_per_m.map_or(d.tangential_stiffness_n_per_m, |k| k / 3.0),
+                "a stiffness in (0, 1e12) N/m per sole corner",
+            )?,
+            kinetic_friction_ratio: check(
+                origin,
+                "contact.kinetic_friction_ratio",
+                self.kinetic_friction_ratio.unwrap_or(d.kinetic_friction_ratio),
+                |x| x > 0.0 && x <= 1.0,
+                "a ratio in (0, 1] (kinetic over static friction)",
+            )?,
+        };
+        match self.law.as_deref() {
+            None | Some("hunt-crossley") => Ok(SoleContact::Law(law)),
+            Some("native") => {
+                let set = [
+                    ("stiffness_n_per_m", self.stiffness_n_per_m),
+                    ("dissipation_s_per_m", self.dissipation_s_per_m),
+                    ("tangential_stiffness_n_per_m", self.tangential_stiffness_n_per_m),
+                    ("kinetic_friction_ratio", self.kinetic_friction_ratio),
+                ];
+                if let Some((k, v)) = set.iter().find(|(_, v)| v.is_some()) {
+                    return Err(ScenarioError::Invalid {
+                        path: origin.into(),
+                        field: format!("contact.{k}"),
+                        value: format!("{}", v.unwrap_or_default()),
+                        expected: "no law parameter with contact.law = \"native\" (the engines' own contact has none a user can measure)".into(),
+                    });
+                }
+                Ok(SoleContact::Native)
+            }
+            Some(other) => Err(ScenarioError::Invalid {
+                path: origin.into(),
+                field: "contact.law".into(),
+                value: format!("\"{other}\""),
+                expected: "\"hunt-crossley\" (the stated law, default) or \"native\" (each engine's own contact)"
+                    .into(),
+            }),
+        }
     }
 }
 
@@ -188,6 +258,11 @@ mod tests {
                 "disturbance[0].duration_s = -1",
             ),
             ("[[disturbance]]\nkind = \"kick\"\nt_s = 1\n", "kick"),
+            ("[contact]\nstiffness_n_per_m = -5\n", "contact.stiffness_n_per_m = -5"),
+            ("[contact]\nlaw = \"soft\"\n", "contact.law = \"soft\""),
+            ("[contact]\nlaw = \"native\"\nstiffness_n_per_m = 1e5\n", "contact.stiffness_n_per_m"),
+            ("[contact]\nkinetic_friction_ratio = 1.5\n", "contact.kinetic_friction_ratio = 1.5"),
+            ("[contact]\nstifness = 1\n", "stifness"),
             (
                 "[[physics.friction_region]]\nx_min_mm = 5\nx_max_mm = 1\nfriction = 1\n",
                 "physics.friction_region[0].x_max_mm = 1",

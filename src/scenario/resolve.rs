@@ -154,6 +154,7 @@ impl Scenario {
         });
         let mut physics = file.physics.resolve(origin, &file.disturbance)?;
         physics.servo = file.servo.resolve(origin)?;
+        physics.contact = file.contact.resolve(origin)?;
         if matches!(physics.servo.model, biped_sim::ServoModel::Dx117 { .. })
             && (physics.kp_nm_per_rad.is_some() || physics.kd_nm_s_per_rad.is_some())
         {
@@ -172,6 +173,24 @@ impl Scenario {
             Some(t) => crate::scenario::uncertainty::resolve_uncertainty(origin, t, &physics.servo.model)?,
             None => Default::default(),
         };
+        if physics.contact == biped_sim::SoleContact::Native {
+            let tables = [
+                ("uncertainty", file.uncertainty.as_ref().map(|t| t.keys().collect::<Vec<_>>())),
+                ("perturbation", file.perturbation.as_ref().map(|t| t.keys().collect::<Vec<_>>())),
+            ];
+            for (table, keys) in tables {
+                if let Some(k) = keys.into_iter().flatten().find(|k| k.starts_with("contact_")) {
+                    return Err(ScenarioError::Invalid {
+                        path: origin.to_string(),
+                        field: format!("{table}.{k}"),
+                        value: String::new(),
+                        expected:
+                            "contact keys only with the stated law: [contact] law = \"native\" has no parameter to vary"
+                                .into(),
+                    });
+                }
+            }
+        }
         let urdf = file.urdf.as_ref().map(|u| base_dir.map(|b| b.join(u)).unwrap_or_else(|| u.clone()));
         Ok(Scenario {
             name,

@@ -180,6 +180,9 @@ pub struct MjcfOptions {
     /// `None`: the torso on a free joint (a walk); `Some(pose)`: the torso
     /// fixed in the world at this pose of UKKS (the legs swing in the air).
     pub fixed_torso: Option<Isometry3<f64>>,
+    /// Whether the soles touch the ground through MuJoCo's own contacts (the
+    /// sole-ground `<pair>`s); `false` for the stated law's forces.
+    pub native_sole_contact: bool,
 }
 
 /// Names the runner needs to find things in the model.
@@ -282,6 +285,7 @@ pub fn model_xml(
             dynamics,
             settings: settings.clone(),
             fixed_torso: matches!(cfg.base, crate::Base::FixedInAir { .. }).then_some(*world_from_torso),
+            native_sole_contact: cfg.contact.law().is_none(),
         },
     )
 }
@@ -417,7 +421,7 @@ pub fn mjcf(robot: &Robot, o: &MjcfOptions) -> (String, MjcfNames) {
                 x.push_str(&geom(&sole_geom, &g.shape, &g.link_from_shape, r#"contype="0" conaffinity="0""#));
                 x.push('\n');
                 x.push_str("</body>\n");
-                for (gi, &(_, _, mu)) in o.ground.iter().enumerate() {
+                for (gi, &(_, _, mu)) in o.ground.iter().enumerate().filter(|_| o.native_sole_contact) {
                     let mu = o.sole_friction[s].map_or(mu, |m| m.min(mu));
                     let _ = writeln!(
                         pairs,

@@ -32,9 +32,11 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use crate::actuation::{Actuators, joint_dynamics};
 pub use crate::actuation::{Drive, JointState};
 use crate::config::SimConfig;
+use crate::contact::ContactPoint;
 use crate::robot::{Base, lowest_sole_corner_in_ukks};
 use crate::servo::ServoModel;
 use crate::servo::stream::ServoStream;
+use crate::sole_contact::SoleContactState;
 use crate::trace::{Trace, TraceMeta, TraceStep, plan_fingerprint, setup_fingerprint};
 use crate::trajectory::JointTrajectory;
 use crate::{JointDynamics, PdMotor, SimError};
@@ -55,14 +57,24 @@ pub trait Engine {
     /// world frame), replacing the last one.
     fn set_torso_force(&mut self, force_in_world: &Vector3<f64>) -> Result<(), SimError>;
 
+    /// The foot frames (world; left, right) now: the geometry query of the
+    /// stated sole contact law ([`crate::sole_contact`]).
+    fn foot_poses(&self) -> Result<[Isometry3<f64>; 2], SimError>;
+
+    /// The stated law's forces on the feet for the next step, each at its
+    /// point (world), replacing the last ones. Only called when the law is
+    /// on; the engine then built the soles without its native ground contact.
+    fn set_foot_forces(&mut self, contacts: &[Vec<ContactPoint>; 2]) -> Result<(), SimError>;
+
     /// One physics step of the run's `dt`, then the blow-up check: `Err` is a
     /// numerical failure (non-finite or absurd state), which ends the run.
     fn step(&mut self) -> Result<(), SimError>;
 
     /// The measurement after a step: poses, the whole-robot centre of mass,
-    /// contacts and their forces, a non-sole link touching the ground; joint
-    /// angles from `joints`; the servo columns are left for the loop.
-    fn measure(&mut self, joints: &JointState) -> Result<TraceStep, SimError>;
+    /// contacts and their forces (the soles': `soles` when the stated law
+    /// applied them, else the engine's own), a non-sole link touching the
+    /// ground; joint angles from `joints`; the servo columns are left for the loop.
+    fn measure(&mut self, joints: &JointState, soles: Option<[Vec<ContactPoint>; 2]>) -> Result<TraceStep, SimError>;
 
     /// The simulated robot's total mass (kg).
     fn total_mass_kg(&self) -> f64;
@@ -152,6 +164,14 @@ pub fn run<E: Engine>(
     let t_end = trajectory.end_s();
     let fixed = matches!(cfg.base, Base::FixedInAir { .. });
     let start = start(robot, plan, cfg)?;
+    let world = cfg.world_config();
+    let mut law = match (cfg.contact.law(), world.ground) {
+        (Some(law), Some(ground)) => {
+            law.check_dt(robot, dt)?;
+            Some(SoleContactState::new(*law, robot, ground, cfg.sole_friction))
+        }
+        _ => None,
+    };
     let mut engine = build(&start)?;
     let stream = command_stream(plan, cfg, stream)?;
     let setup = if engine.rejudgeable() { setup_fingerprint(robot, cfg, stream.as_ref()) } else { String::new() };
@@ -177,7 +197,7 @@ pub fn run<E: Engine>(
     };
     let mut steps = Vec::with_capacity(total_steps as usize + 1);
     let mut joints = engine.joints()?;
-    let mut first = engine.measure(&joints)?;
+    let mut first = engine.measure(&joints, law.as_ref().map(|_| [Vec::new(), Vec::new()]))?;
     fill(&mut first, &actuators);
     steps.push(first);
     let mut failure = None;
@@ -193,6 +213,14 @@ pub fn run<E: Engine>(
             let force: Vector3<f64> = cfg.protocol.disturbances.iter().map(|d| d.force_during(t, dt)).sum();
             engine.set_torso_force(&force)?;
         }
+        let soles = match law.as_mut() {
+            Some(law) => {
+                let soles = law.forces(&engine.foot_poses()?, dt);
+                engine.set_foot_forces(&soles)?;
+                Some(soles)
+            }
+            None => None,
+        };
         let stepped = engine.step();
         n += 1;
         if let Err(err) = stepped {
@@ -200,7 +228,7 @@ pub fn run<E: Engine>(
             break;
         }
         joints = engine.joints()?;
-        let mut step = engine.measure(&joints)?;
+        let mut step = engine.measure(&joints, soles)?;
         let in_walk = t_next > t0 + 0.5 * dt;
         actuators.after_step(&joints, in_walk);
         fill(&mut step, &actuators);

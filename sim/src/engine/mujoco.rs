@@ -309,6 +309,29 @@ impl Engine for MujocoEngine {
         Ok(())
     }
 
+    fn foot_poses(&self) -> Result<[Isometry3<f64>; 2], SimError> {
+        Ok(self.idx.foot_body.map(|b| self.pose(b)))
+    }
+
+    fn set_foot_forces(&mut self, contacts: &[Vec<ContactPoint>; 2]) -> Result<(), SimError> {
+        for (k, points) in contacts.iter().enumerate() {
+            let b = self.idx.foot_body[k];
+            // xfrc_applied acts at the body's centre of mass (xipos).
+            let x = self.data.xipos()[b];
+            let com = Point3::new(x[0], x[1], x[2]);
+            let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
+            for c in points {
+                let f = c.force_in_world();
+                force += f;
+                torque += (c.point_in_world - com).cross(&f);
+            }
+            let w = &mut self.data.xfrc_applied_mut()[b];
+            w[..3].copy_from_slice(force.as_slice());
+            w[3..].copy_from_slice(torque.as_slice());
+        }
+        Ok(())
+    }
+
     fn step(&mut self) -> Result<(), SimError> {
         let clock = Instant::now();
         for _ in 0..self.substeps {
@@ -332,8 +355,9 @@ impl Engine for MujocoEngine {
         }
     }
 
-    fn measure(&mut self, joints: &JointState) -> Result<TraceStep, SimError> {
-        let mut points: [Vec<ContactPoint>; 2] = [Vec::new(), Vec::new()];
+    fn measure(&mut self, joints: &JointState, soles: Option<[Vec<ContactPoint>; 2]>) -> Result<TraceStep, SimError> {
+        let given = soles.is_some();
+        let mut points: [Vec<ContactPoint>; 2] = soles.unwrap_or_default();
         let mut touching = None;
         for (c, con) in self.data.contact().iter().enumerate() {
             if con.efc_address < 0 {
@@ -356,7 +380,7 @@ impl Engine for MujocoEngine {
             let friction = (axis(1) * f[1] + axis(2) * f[2]) * sign;
             let point = Point3::new(con.pos[0], con.pos[1], con.pos[2]);
             for k in 0..2 {
-                if self.idx.foot_geoms[k].contains(&other) {
+                if !given && self.idx.foot_geoms[k].contains(&other) {
                     points[k].push(ContactPoint {
                         point_in_world: point,
                         normal_in_world: normal,

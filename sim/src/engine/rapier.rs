@@ -4,10 +4,11 @@
 //! impulses ([`crate::contact`]).
 
 use biped_model::{Robot, Side};
-use nalgebra::{Point3, Vector3};
+use nalgebra::{Isometry3, Point3, Vector3};
 
 use super::{Drive, Engine, JointState, Start};
 use crate::config::SimConfig;
+use crate::contact::ContactPoint;
 use crate::robot::{BuildOptions, SimRobot, build_robot};
 use crate::trace::TraceStep;
 use crate::{PhysicsWorld, SimError};
@@ -37,6 +38,7 @@ impl<'a> RapierEngine<'a> {
                 sole_friction: cfg.sole_friction,
                 joint_limits: cfg.joint_limits,
                 dynamics: start.dynamics,
+                native_sole_contact: cfg.contact.law().is_none(),
             },
         )?;
         Ok(Self {
@@ -97,15 +99,40 @@ impl Engine for RapierEngine<'_> {
         self.world.set_body_force(self.sim.torso, force_in_world)
     }
 
+    fn foot_poses(&self) -> Result<[Isometry3<f64>; 2], SimError> {
+        let pose = |side: Side| -> Result<_, SimError> {
+            Ok(self.world.body_pose(self.sim.foot(side))? * self.robot.leg(side).ankle_from_foot)
+        };
+        Ok([pose(Side::Left)?, pose(Side::Right)?])
+    }
+
+    fn set_foot_forces(&mut self, contacts: &[Vec<ContactPoint>; 2]) -> Result<(), SimError> {
+        for side in Side::BOTH {
+            let forces: Vec<_> =
+                contacts[side.index()].iter().map(|c| (c.point_in_world, c.force_in_world())).collect();
+            self.world.set_body_forces_at_points(self.sim.foot(side), &forces)?;
+        }
+        Ok(())
+    }
+
     fn step(&mut self) -> Result<(), SimError> {
         self.world.step()
     }
 
-    fn measure(&mut self, joints: &JointState) -> Result<TraceStep, SimError> {
+    fn measure(&mut self, joints: &JointState, soles: Option<[Vec<ContactPoint>; 2]>) -> Result<TraceStep, SimError> {
         let world = &self.world;
-        let foot = |side: Side| -> Result<_, SimError> {
+        let [mut left, mut right] = match soles {
+            Some(s) => s.map(Some),
+            None => [None, None],
+        };
+        let mut foot = |side: Side| -> Result<_, SimError> {
             let body = self.sim.foot(side);
-            Ok((world.body_pose(body)? * self.robot.leg(side).ankle_from_foot, world.ground_contacts(body)?))
+            let given = if side == Side::Left { left.take() } else { right.take() };
+            let contacts = match given {
+                Some(c) => c,
+                None => world.ground_contacts(body)?,
+            };
+            Ok((world.body_pose(body)? * self.robot.leg(side).ankle_from_foot, contacts))
         };
         let feet = [foot(Side::Left)?, foot(Side::Right)?];
         let mut weighted = Vector3::zeros();

@@ -207,6 +207,24 @@ impl PhysicsWorld {
         Ok(())
     }
 
+    /// Sets the external forces on a body for the coming steps, each `(point,
+    /// force)` acting at its point (world frame; m, N), replacing any force and
+    /// torque set before (gravity is separate).
+    pub fn set_body_forces_at_points(
+        &mut self,
+        body: RigidBodyHandle,
+        forces: &[(Point3<f64>, Vector3<f64>)],
+    ) -> Result<(), SimError> {
+        self.rigid_body(body)?;
+        let rb = &mut self.rapier.bodies[body];
+        rb.reset_forces(false);
+        rb.reset_torques(false);
+        for (p, f) in forces {
+            rb.add_force_at_point(vector_from_na(f), vector_from_na(&p.coords), true);
+        }
+        Ok(())
+    }
+
     /// Advances the simulation by one step of `dt_s`, then checks the state
     /// ([`Self::check_state`]).
     ///

@@ -126,6 +126,22 @@ pub const KEYS: &[Key] = &[
         to_si: 1.0,
     },
     Key {
+        name: "contact_stiffness_scale",
+        shape: Shape::Scalar,
+        ok: |x| x > 0.0 && x <= 100.0,
+        expected: "a factor in (0, 100] on the sole contact's normal and tangential stiffness",
+        servo: false,
+        to_si: 1.0,
+    },
+    Key {
+        name: "contact_dissipation_s_per_m",
+        shape: Shape::Scalar,
+        ok: |x| (0.0..=1000.0).contains(&x),
+        expected: "a Hunt-Crossley dissipation in [0, 1000] s/m",
+        servo: false,
+        to_si: 1.0,
+    },
+    Key {
         name: "compliance_slope",
         shape: Shape::Joints,
         ok: |x| x.fract() == 0.0 && (1.0..=254.0).contains(&x),

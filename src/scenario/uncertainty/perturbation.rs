@@ -142,6 +142,15 @@ impl Perturbation {
         if let Some(v) = self.get("friction") {
             cfg.friction = v[0];
         }
+        if let biped_sim::SoleContact::Law(law) = &mut cfg.contact {
+            if let Some(v) = self.get("contact_stiffness_scale") {
+                law.stiffness_n_per_m *= v[0];
+                law.tangential_stiffness_n_per_m *= v[0];
+            }
+            if let Some(v) = self.get("contact_dissipation_s_per_m") {
+                law.dissipation_s_per_m = v[0];
+            }
+        }
         if let ServoModel::Dx117 { servos, latency_s, .. } = &mut cfg.servo {
             for (j, s) in servos.iter_mut().enumerate() {
                 if let Some(v) = self.get("compliance_slope") {
