@@ -116,17 +116,24 @@ fn thesis_walk_falls_in_both_engines_at_about_the_same_time() {
 
 #[cfg(feature = "mujoco")]
 #[test]
-fn ideal_servo_walk_walks_in_rapier_and_falls_in_mujoco() {
+fn ideal_servo_walk_falls_in_both_engines_under_the_stated_contact_law() {
     let (code, v, out) = crosscheck("scenarios/thesis-walk-ideal-servo.toml", "ideal");
     same_report_shape(&out);
     let c = &v["comparison"];
-    // Characterisation (README table and its analysis, issue 21): with MuJoCo's
-    // default contact softness the robot falls sideways; rapier walks. Fall
-    // time and distance are pinned in tests/characterisation.rs.
-    assert_eq!(c["fell"]["rapier"], false);
+    // Independent reference (issue 21, not run in CI): Drake's continuous plant
+    // with an error-controlled integrator (RK3, accuracy 1e-4) and compliant
+    // point contact at the sole corners lets this walk fall at 1.89 s, sideways
+    // over the stance sole's outer edge. Expected before the run: with one stated
+    // contact law both engines fall too, within the 0.25 s fall-time window of
+    // each other. (On their native contacts rapier walked and MuJoCo fell.)
+    assert_eq!(c["fell"]["rapier"], true);
     assert_eq!(c["fell"]["mujoco"], true);
-    assert_eq!(c["agree"], false);
-    assert_eq!(code, 4, "disagreement is exit 4");
+    for engine in ["rapier", "mujoco"] {
+        let t = num(&c["fall_time_s"][engine]);
+        assert!((t - 1.89).abs() < 0.25, "{engine} falls at {t} s, Drake's reference at 1.89 s");
+    }
+    assert_eq!(c["agree"], true, "{}", c["criteria"]);
+    assert_eq!(code, 0, "agreement is exit 0");
     std::fs::remove_dir_all(&out).ok();
 }
 
@@ -172,8 +179,9 @@ fn convergence_runs_each_engine_at_smaller_steps_and_says_whether_the_verdict_ho
             .map(|r| (num(&r["dt_s"]), r["solver_iterations"].as_u64().unwrap()))
             .collect()
     };
-    assert_eq!(dts("rapier"), vec![(0.001, 1), (0.0005, 1), (0.00025, 1), (0.001, 2)]);
-    assert_eq!(dts("mujoco"), vec![(0.001, 1), (0.0005, 1), (0.00025, 1)]);
+    let dt = biped_sim::SimConfig::default().solver.dt_s;
+    assert_eq!(dts("rapier"), vec![(dt, 1), (dt / 2.0, 1), (dt / 4.0, 1), (dt, 2)]);
+    assert_eq!(dts("mujoco"), vec![(dt, 1), (dt / 2.0, 1), (dt / 4.0, 1)]);
     for engine in ["rapier", "mujoco"] {
         assert!(c[engine]["runs"].as_array().unwrap().iter().all(|r| r["fell"] == true), "{engine}: {c}");
     }

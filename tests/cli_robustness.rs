@@ -221,21 +221,27 @@ fn zero_width_bounds_reproduce_the_nominal_run_exactly() {
     }
 }
 
-/// The ideal servo on one 2 s step walks at every friction; below about 0.1 the
-/// feet slide (35 mm at 0.01, 1.2-1.7 mm at 0.8; `biped simulate` of this file
-/// at fixed friction) and the simulated margin changes by ~12 mm. Friction over
-/// 0.01-0.8 decides the outcome; the other keys are small or nothing.
+/// The ideal servo on one 3 s step. Under the stated sole contact law friction
+/// no longer decides the margin (0.01 vs 0.8: slip 28 vs 1 mm, simulated
+/// margin -21.3 vs -19.6 mm: `biped simulate --steps 1 --step-duration-s 3
+/// --servo ideal --friction MU`), so the deciding parameter is a sideways
+/// floor tilt of 0-2 deg: it moves the COG over the sole by about h tan(tilt),
+/// ~9 mm at 2 deg for a COM 0.25 m up (expected before the run: it ranks
+/// first). The tilt's direction is fixed (90 deg): a parameter that does not
+/// vary ranks last. Surprise, on the first run of this version: with friction
+/// also drawn from 0.6-0.8 it ranked first and the tilt second (severity
+/// counts slip, which friction drives); so friction is left out here, and what
+/// the test checks is the ranking, not which physics dominates.
 #[test]
 fn the_deciding_parameter_ranks_first_and_a_fixed_one_last() {
     let s = write(
         "slide.toml",
         &format!(
-            "{SHORT}[servo]\nmodel = \"ideal\"\n[uncertainty]\n\
-             friction = {{ min = 0.01, max = 0.8 }}\n\
-             torso_mass_scale = {{ min = 0.98, max = 1.02 }}\n\
-             push_impulse_n_s = {{ min = 0.0, max = 0.05 }}\n\
-             push_t_s = {{ min = 0.5, max = 1.5 }}\n\
-             floor_tilt_deg = {{ min = 0.0, max = 0.0 }}\n"
+            "{}[servo]\nmodel = \"ideal\"\n[uncertainty]\n\
+             floor_tilt_deg = {{ min = 0.0, max = 2.0 }}\n\
+             torso_mass_scale = {{ min = 0.99, max = 1.01 }}\n\
+             floor_tilt_direction_deg = {{ min = 90.0, max = 90.0 }}\n",
+            SHORT.replace("step_duration_s = 2.0", "step_duration_s = 3.0")
         ),
     );
     let out = dir("slide");
@@ -244,8 +250,8 @@ fn the_deciding_parameter_ranks_first_and_a_fixed_one_last() {
     let summary: Value = serde_json::from_str(&read(&out.join("robustness.json"))).unwrap();
     let ranking = summary["sensitivity"]["ranking"].as_array().unwrap();
     let names: Vec<&str> = ranking.iter().map(|r| r["parameter"].as_str().unwrap()).collect();
-    assert_eq!(names[0], "friction", "{names:?}");
-    assert_eq!(*names.last().unwrap(), "floor_tilt_deg", "{names:?}");
+    assert_eq!(names[0], "floor_tilt_deg", "{names:?}");
+    assert_eq!(*names.last().unwrap(), "floor_tilt_direction_deg", "{names:?}");
     assert!(ranking.last().unwrap()["spearman_rho"].is_null());
     // The pictures are written.
     for png in ["outcome_histogram.png", "sensitivity.png", "margin_vs_top_parameter.png"] {

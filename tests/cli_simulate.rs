@@ -36,10 +36,10 @@ fn without_timing(mut v: Value) -> Value {
     v
 }
 
-/// A short walk (2 steps of 2 s) on the idealised servo, which walks them (the
+/// A short walk (2 steps of 3 s) on the idealised servo, which walks them (the
 /// default DX-117 model falls on this gait: scenarios/thesis-walk.toml).
 fn short() -> [&'static str; 6] {
-    ["--steps", "2", "--step-duration-s", "2", "--servo", "ideal"]
+    ["--steps", "2", "--step-duration-s", "3", "--servo", "ideal"]
 }
 
 #[test]
@@ -76,7 +76,7 @@ fn report_has_every_field_the_issue_names_and_runs_are_identical() {
     assert!(r["max_slip_mm"]["left"].is_number() && r["max_slip_mm"]["right"].is_number());
     assert_eq!(r["fell"], false, "two slow thesis steps stay upright: {r:#}");
     assert!(r["fall_time_s"].is_null());
-    assert!(r["sim_time_s"].as_f64().unwrap() > 2.0 * 2.0, "walk time of 2 steps of 2 s");
+    assert!(r["sim_time_s"].as_f64().unwrap() > 2.0 * 3.0, "walk time of 2 steps of 3 s");
     // One half step of l = 30 mm forward: 2 steps walk (2 - 1) x l.
     let d = r["distance_mm"].as_f64().unwrap();
     assert!((20.0..45.0).contains(&d), "distance {d} mm");
@@ -121,10 +121,10 @@ fn no_arguments_simulates_the_thesis_walk_and_prints_the_summary() {
 fn a_failed_expectation_is_exit_code_4() {
     let d = dir("expect");
     let scenario = d.join("wrong.toml");
-    // Two slow steps on the ideal servo do not fall: expecting a fall must fail.
+    // Two slow steps (3 s each) on the ideal servo do not fall: expecting a fall must fail.
     std::fs::write(
         &scenario,
-        "name = \"wrong\"\n[gait]\nsteps = 2\n[servo]\nmodel = \"ideal\"\n[expect]\nfell = true\n",
+        "name = \"wrong\"\n[gait]\nsteps = 2\nstep_duration_s = 3.0\n[servo]\nmodel = \"ideal\"\n[expect]\nfell = true\n",
     )
     .unwrap();
     let o = biped(&["simulate", scenario.to_str().unwrap(), "--out", d.join("out").to_str().unwrap()]);

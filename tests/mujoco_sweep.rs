@@ -1,22 +1,40 @@
 //! `biped sweep --engine both|mujoco`: MuJoCo's verdict per variant beside
 //! rapier's, the engines' agreement in sweep.csv and sweep.json, and MuJoCo's
 //! class map and the map of where they disagree; `--engine mujoco --samples`
-//! runs the samples in MuJoCo (feature `mujoco`). The verdicts are characterisations (measured with the command
-//! below; the README's cross-check table has the heavy-torso B-spline walk):
-//!   biped sweep --scenario scenarios/heavy-torso-bspline.toml \
-//!     --grid torso_mass_scale=1.0,1.2 --engine both --out DIR
+//! runs the samples in MuJoCo (feature `mujoco`).
+//!
+//! Under the stated sole contact law the engines agree on every shipped
+//! scenario, so these tests of the plumbing need a walk where they do not:
+//! the heavy-torso B-spline walk on the engines' *native* contacts at 1 ms
+//! (`[contact] law = "native"`, `sim_dt_ms = 1`, the setup before the law).
+//! The verdicts are characterisations of that setup (docs/crosscheck.md,
+//! "Native contacts"; measured with
+//!   biped sweep --scenario NATIVE.toml --grid torso_mass_scale=1.0,1.2 --engine both --out DIR
+//! on the file `native_scenario` writes).
 
 #![cfg(feature = "mujoco")]
 
 use serde_json::Value;
 use std::process::Command;
 
+/// The heavy-torso B-spline walk on the native contacts at 1 ms, in a file of its own.
+fn native_scenario(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("biped-native-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let base =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/heavy-torso-bspline.toml")).unwrap();
+    let text = base.replacen("[physics]\n", "[physics]\nsim_dt_ms = 1.0\n", 1) + "\n[contact]\nlaw = \"native\"\n";
+    let path = dir.join("heavy-torso-bspline-native.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
 fn sweep(engine: &str, name: &str) -> (std::path::PathBuf, Vec<Vec<String>>, Vec<String>) {
     let out = std::env::temp_dir().join(format!("biped-mujoco-sweep-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
     let o = Command::new(env!("CARGO_BIN_EXE_biped"))
         .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(["sweep", "--scenario", "scenarios/heavy-torso-bspline.toml", "--grid", "torso_mass_scale=1.0,1.2"])
+        .args(["sweep", "--scenario", native_scenario(name).to_str().unwrap(), "--grid", "torso_mass_scale=1.0,1.2"])
         .args(["--grid", "friction=0.8", "--map", "torso_mass_scale,friction"])
         .args(["--engine", engine, "--out", out.to_str().unwrap()])
         .output()
@@ -74,7 +92,13 @@ fn samples_with_engine_both_give_p_fall_per_engine_side_by_side() {
     let out = dir.join("out");
     let o = Command::new(env!("CARGO_BIN_EXE_biped"))
         .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(["sweep", "--scenario", "scenarios/heavy-torso-bspline.toml", "--grid", "torso_mass_scale=1.2"])
+        .args([
+            "sweep",
+            "--scenario",
+            native_scenario(&format!("s{}", line!())).to_str().unwrap(),
+            "--grid",
+            "torso_mass_scale=1.2",
+        ])
         .args(["--grid", "friction=0.8", "--map", "torso_mass_scale,friction"])
         .args(["--engine", "both", "--samples", "2", "--uncertainty", u.to_str().unwrap()])
         .args(["--out", out.to_str().unwrap()])
@@ -111,7 +135,13 @@ fn engine_mujoco_runs_its_samples_in_mujoco() {
     let out = dir.join("out");
     let o = Command::new(env!("CARGO_BIN_EXE_biped"))
         .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(["sweep", "--scenario", "scenarios/heavy-torso-bspline.toml", "--grid", "torso_mass_scale=1.2"])
+        .args([
+            "sweep",
+            "--scenario",
+            native_scenario(&format!("s{}", line!())).to_str().unwrap(),
+            "--grid",
+            "torso_mass_scale=1.2",
+        ])
         .args(["--engine", "mujoco", "--samples", "2", "--uncertainty", u.to_str().unwrap()])
         .args(["--no-plots", "--out", out.to_str().unwrap()])
         .output()
@@ -137,7 +167,7 @@ fn robustness_engine_mujoco_runs_its_samples_in_mujoco() {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     // The scenario's own torso is the heavier one (torso_mass_scale = 1.2).
-    let s = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/heavy-torso-bspline.toml");
+    let s = native_scenario("robustness");
     let u = dir.join("tiny.toml");
     std::fs::write(&u, "[uncertainty]\ncom_offset_mm = { min = -0.01, max = 0.01 }\n").unwrap();
     let out = dir.join("out");

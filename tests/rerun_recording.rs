@@ -355,7 +355,9 @@ fn thesis_plan_recording_stays_small() {
 /// `scenarios/thesis-walk.toml`), and these tests want a whole walk with its hold.
 fn sim_scenario(steps: i64) -> Scenario {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/thesis-walk-ideal-servo.toml");
-    Scenario::load(&path, &GaitToml { steps: Some(steps), ..Default::default() })
+    // 3 s per step: at the scenario's 2 s the walk falls under the stated sole
+    // contact law (docs/crosscheck.md), and these tests need one that completes.
+    Scenario::load(&path, &GaitToml { steps: Some(steps), step_duration_s: Some(3.0), ..Default::default() })
         .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 

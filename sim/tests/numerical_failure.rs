@@ -48,5 +48,7 @@ fn an_absurd_kick_is_an_absurd_velocity_not_a_fall() {
     assert_numerical_failure(&r);
     assert!(r.numerical_failure_message.as_deref().unwrap().contains("exceeds the limit"));
     let t = r.numerical_failure_time_s.unwrap();
-    assert!((t - 1.001).abs() < 1e-9, "failure at {t} s, the kick came at 1 s");
+    // Detected after the step the kick acts in: 1 s + dt.
+    let dt = cfg.solver.dt_s;
+    assert!((t - (1.0 + dt)).abs() < 1e-9, "failure at {t} s, the kick came at 1 s (dt {dt} s)");
 }
