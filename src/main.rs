@@ -223,7 +223,11 @@ fn exit_code(e: &anyhow::Error) -> u8 {
             return EXIT_ENVIRONMENT;
         }
         if let Some(c) = cause.downcast_ref::<biped::crosscheck::CrosscheckError>() {
-            if matches!(c, biped::crosscheck::CrosscheckError::MujocoMissing { .. }) {
+            if matches!(
+                c,
+                biped::crosscheck::CrosscheckError::MujocoMissing { .. }
+                    | biped::crosscheck::CrosscheckError::DrakeMissing { .. }
+            ) {
                 return EXIT_MUJOCO_MISSING;
             }
             if c.is_environment() {

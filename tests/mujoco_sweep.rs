@@ -188,3 +188,35 @@ fn robustness_engine_mujoco_runs_its_samples_in_mujoco() {
     assert!(rows.iter().all(|row| row[fell] == "1"), "{rows:?}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn robustness_engine_both_gives_p_fall_per_engine_and_the_samples_that_differ() {
+    // The same two robots as above (a COM shift of at most 0.01 mm) on the
+    // native contacts, where rapier walks and MuJoCo falls: expected before the
+    // run, P(fall) 0 of 2 in rapier, 2 of 2 in MuJoCo, both samples differing.
+    let dir = std::env::temp_dir().join(format!("biped-both-robustness-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let s = native_scenario("robustness-both");
+    let u = dir.join("tiny.toml");
+    std::fs::write(&u, "[uncertainty]\ncom_offset_mm = { min = -0.01, max = 0.01 }\n").unwrap();
+    let out = dir.join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_biped"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["robustness", s.to_str().unwrap(), "--samples", "2", "--uncertainty", u.to_str().unwrap()])
+        .args(["--engine", "both", "--no-plots", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(out.join("engines.json")).unwrap()).unwrap();
+    assert_eq!(v["p_fall"]["rapier"]["count"], 0, "{v}");
+    assert_eq!(v["p_fall"]["mujoco"]["count"], 2, "{v}");
+    assert_eq!(v["samples_compared"], 2);
+    assert_eq!(v["verdicts_differ"], 2);
+    for sub in ["rapier", "mujoco"] {
+        let summary: Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join(sub).join("robustness.json")).unwrap()).unwrap();
+        assert_eq!(summary["engine"], sub);
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -87,6 +87,17 @@ impl Drive {
     pub fn raw_torque_nm(&self, q_rad: f64, qd_rad_per_s: f64) -> f64 {
         self.kp_nm_per_rad * (self.target_rad - q_rad) + self.kd_nm_s_per_rad * (self.velocity_rad_per_s - qd_rad_per_s)
     }
+
+    /// The law evaluated at a state (N m): [`Self::raw_torque_nm`] clamped to
+    /// `+-max_torque_nm`, 0 when `max_torque_nm <= 0`. What Drake applies
+    /// throughout a step (`tools/drake/engine.py`'s `drive_torque`, the same
+    /// formula, checked against this one by `tests/drake.rs`).
+    pub fn torque_nm(&self, q_rad: f64, qd_rad_per_s: f64) -> f64 {
+        if self.max_torque_nm <= 0.0 {
+            return 0.0;
+        }
+        self.raw_torque_nm(q_rad, qd_rad_per_s).clamp(-self.max_torque_nm, self.max_torque_nm)
+    }
 }
 
 /// A DX-117 as the simulation drives it, whatever the engine: the sign

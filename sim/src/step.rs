@@ -46,3 +46,18 @@ pub fn step_mujoco(
     })?;
     Ok((trace, engine.stats()))
 }
+
+/// [`step_rapier`] in Drake ([`crate::engine::drake`]): the ideal servo and
+/// the stated sole contact law only (else the engine's refusal says why);
+/// also returns the wall time of Drake's own steps (s).
+pub fn step_drake(
+    robot: &Robot,
+    plan: &Plan,
+    cfg: &SimConfig,
+    settings: &crate::engine::drake::DrakeSettings,
+) -> Result<(Trace, f64), SimError> {
+    let (trace, engine) = crate::engine::run(robot, plan, cfg, None, |start| {
+        crate::engine::drake::DrakeEngine::new(robot, cfg, start, settings)
+    })?;
+    Ok((trace, engine.drake_wall_s))
+}

@@ -38,6 +38,7 @@ fn standing(settle_s: f64) -> SimConfig {
 /// The settle of `cfg` in every engine built in (the walk's first step is cut off).
 fn engines(cfg: &SimConfig) -> Vec<(&'static str, Trace)> {
     let (robot, plan) = short();
+    #[allow(unused_mut)] // MuJoCo's run is pushed with the feature only
     let mut out = vec![("rapier", step_rapier(&robot, &plan, cfg, None).expect("rapier runs"))];
     #[cfg(feature = "mujoco")]
     {

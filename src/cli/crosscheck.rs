@@ -56,6 +56,20 @@ pub struct CrosscheckCmd {
     /// verdict that changes with the step is reported as not converged, never as a verdict.
     #[arg(long)]
     pub convergence: bool,
+    /// Also run Drake (pydrake 1.51, `.ci/install-drake.sh`), the third engine: `continuous`
+    /// (error-controlled RK3, the converged reference; slow: minutes per walk) or `discrete`
+    /// (a time step of dt). The ideal servo and the stated sole law only.
+    #[arg(long, value_name = "PLANT")]
+    pub drake: Option<DrakePlantArg>,
+}
+
+/// `--drake`'s plant.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DrakePlantArg {
+    /// Continuous time, RK3 with error control (accuracy 1e-4).
+    Continuous,
+    /// A discrete plant at the scenario's dt.
+    Discrete,
 }
 
 /// Each engine's ladder of steps ([`crosscheck::convergence`]).
@@ -134,6 +148,36 @@ pub fn crosscheck(cmd: &CrosscheckCmd) -> Result<ExitCode> {
         None
     };
     let converged = conv.as_ref().is_none_or(|v| v["converged"] == true);
+    let drake = match cmd.drake {
+        None => None,
+        Some(p) => {
+            use biped_sim::engine::drake::{DrakePlant, DrakeSettings};
+            let plant = match p {
+                DrakePlantArg::Continuous => DrakePlant::Continuous,
+                DrakePlantArg::Discrete => DrakePlant::Discrete,
+            };
+            let settings = DrakeSettings { plant, ..DrakeSettings::default() };
+            let (run_d, wall) = crosscheck::simulate_drake(&robot, &plan, &scenario.physics, &settings)
+                .map_err(|e| anyhow::Error::new(e).context(format!("{}: Drake", scenario.source)))?;
+            write_report(&scenario, &plan, &run_d, &out.join("drake"))?;
+            let (vr, vm) = (compare::compare(&run_r, &run_d), compare::compare(&run_m, &run_d));
+            let r = &run_d.report;
+            Some(json!({
+                "plant": format!("{plant:?}").to_lowercase(),
+                "accuracy": settings.accuracy,
+                "drake_version": biped_sim::engine::drake::DRAKE_VERSION,
+                "fell": r.fell, "fall_time_s": r.fall_time_s, "fall_cause": r.fall_cause,
+                "numerical_failure": r.numerical_failure,
+                "distance_mm": r.distance_mm, "max_tilt_deg": r.max_tilt_deg,
+                "lateral_drift_mm": r.lateral_drift_mm,
+                "drake_wall_s": wall,
+                "agrees_with_rapier": vr.agree, "criteria_vs_rapier": vr.criteria,
+                "agrees_with_mujoco": vm.agree, "criteria_vs_mujoco": vm.criteria,
+            }))
+        }
+    };
+    let drake_agrees =
+        drake.as_ref().is_none_or(|d| d["agrees_with_rapier"] == true && d["agrees_with_mujoco"] == true);
     let trace_m = out.join("mujoco/trace.csv");
     let file = std::fs::File::create(&trace_m).with_context(|| format!("cannot write {}", trace_m.display()))?;
     biped_sim::trace::write_trace(&run_m_trace, std::io::BufWriter::new(file), &trace_m.display().to_string())?;
@@ -144,6 +188,7 @@ pub fn crosscheck(cmd: &CrosscheckCmd) -> Result<ExitCode> {
         "mujoco_timing": timing,
         "mujoco_set": experiment,
         "convergence": conv,
+        "drake": drake,
         "mujoco_settings": "timestep = rapier dt, integrator implicitfast, elliptic cones, condim 3, Newton solver, solref/solimp defaults, stiff joint stops",
     });
     write_json(&out.join("crosscheck.json"), &doc)?;
@@ -190,11 +235,27 @@ pub fn crosscheck(cmd: &CrosscheckCmd) -> Result<ExitCode> {
                 println!("  a verdict changes with the step: the engines' agreement is not decided");
             }
         }
+        if let Some(d) = &drake {
+            let verdict = match d["fall_time_s"].as_f64() {
+                Some(t) => format!("fell at {t:.3} s ({})", d["fall_cause"].as_str().unwrap_or("")),
+                None => format!("walked {:.1} mm", d["distance_mm"].as_f64().unwrap_or(f64::NAN)),
+            };
+            println!(
+                "\n  Drake {} ({} plant): {verdict}, max tilt {:.2} deg ({:.1} s in Drake)",
+                d["drake_version"].as_str().unwrap_or(""),
+                d["plant"].as_str().unwrap_or(""),
+                d["max_tilt_deg"].as_f64().unwrap_or(f64::NAN),
+                d["drake_wall_s"].as_f64().unwrap_or(0.0)
+            );
+            for (who, key) in [("rapier", "agrees_with_rapier"), ("MuJoCo", "agrees_with_mujoco")] {
+                println!("    with {who:7} {}", if d[key] == true { "agree" } else { "DISAGREE" });
+            }
+        }
         println!("\n  wrote {}/crosscheck.json, rapier/ and mujoco/", out.display());
     }
     Ok(if c.numerical_failure.rapier || c.numerical_failure.mujoco {
         ExitCode::from(EXIT_NUMERICAL)
-    } else if !c.agree || !converged {
+    } else if !c.agree || !converged || !drake_agrees {
         ExitCode::from(EXIT_EXPECTATION)
     } else {
         ExitCode::SUCCESS

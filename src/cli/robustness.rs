@@ -54,7 +54,7 @@ enum Action {
     },
 }
 
-#[derive(clap::Args, Debug)]
+#[derive(clap::Args, Debug, Clone)]
 struct RunArgs {
     /// The scenario (TOML) whose robot is uncertain.
     #[arg(value_name = "SCENARIO", required = true)]
@@ -81,7 +81,8 @@ struct RunArgs {
     #[arg(long)]
     no_plots: bool,
     /// The physics engine of every sample: rapier, or mujoco (MuJoCo 3.17 through the same
-    /// loop; a build with the `mujoco` feature). `both` is refused: run once per engine.
+    /// loop; a build with the `mujoco` feature), or both: every sample in each engine, into
+    /// DIR/rapier and DIR/mujoco, and P(fall) side by side with the samples where they differ.
     #[arg(long, value_enum, default_value = "rapier")]
     engine: biped::sweep::Engine,
 }
@@ -123,10 +124,7 @@ fn run(args: &RunArgs) -> Result<ExitCode> {
         None => crate::cli::sweep::cores(),
     };
     match args.engine {
-        biped::sweep::Engine::Both => bail!(
-            "--engine both: P(fall) of two engines side by side is not implemented for robustness; \
-             run it twice, with --engine rapier and --engine mujoco, into two folders"
-        ),
+        biped::sweep::Engine::Both => return both(args),
         biped::sweep::Engine::Mujoco => {
             biped::crosscheck::mujoco_available()?;
         }
@@ -196,6 +194,64 @@ fn run(args: &RunArgs) -> Result<ExitCode> {
     let finished = robustness::finalize(std::slice::from_ref(&args.out), &args.out)?;
     drop(lock);
     report(&finished, &args.out, args.no_plots)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `--engine both`: the run once per engine into DIR/rapier and DIR/mujoco,
+/// then `engines.json` in DIR: both P(fall) and the samples whose verdicts differ.
+fn both(args: &RunArgs) -> Result<ExitCode> {
+    biped::crosscheck::mujoco_available()?;
+    if args.shard.is_some() {
+        bail!("--engine both with --shard: run each engine's shards with --engine rapier and --engine mujoco");
+    }
+    let lock = biped::store::lock_folder(&args.out)?;
+    let mut summaries = Vec::new();
+    for (engine, sub) in [(biped::sweep::Engine::Rapier, "rapier"), (biped::sweep::Engine::Mujoco, "mujoco")] {
+        println!("== {sub}");
+        let one = RunArgs { engine, out: args.out.join(sub), ..args.clone() };
+        let code = run(&one)?;
+        if code != ExitCode::SUCCESS {
+            return Ok(code);
+        }
+        let json = args.out.join(sub).join(files::JSON);
+        let text = std::fs::read_to_string(&json).with_context(|| format!("cannot read {}", json.display()))?;
+        summaries.push(serde_json::from_str::<serde_json::Value>(&text)?);
+    }
+    // Per sample: the two verdicts (rows.csv's `fell`), joined on the sample index.
+    let fell = |sub: &str| -> Result<std::collections::BTreeMap<String, String>> {
+        let path = args.out.join(sub).join(files::ROWS);
+        let mut r = csv::Reader::from_path(&path).with_context(|| format!("cannot read {}", path.display()))?;
+        let h = r.headers()?.clone();
+        let col = h.iter().position(|c| c == "fell").context("rows.csv has no `fell` column")?;
+        let mut out = std::collections::BTreeMap::new();
+        for row in r.records() {
+            let row = row?;
+            out.insert(row[0].to_string(), row[col].to_string());
+        }
+        Ok(out)
+    };
+    let (r, m) = (fell("rapier")?, fell("mujoco")?);
+    let differ: Vec<&String> = r.iter().filter(|(i, v)| m.get(*i).is_some_and(|w| w != *v)).map(|(i, _)| i).collect();
+    let compared = r.keys().filter(|i| m.contains_key(*i)).count();
+    let doc = serde_json::json!({
+        "p_fall": {"rapier": summaries[0]["p_fall"], "mujoco": summaries[1]["p_fall"]},
+        "samples_compared": compared,
+        "verdicts_differ": differ.len(),
+        "samples_differing": differ,
+    });
+    biped::store::write_atomic(
+        &args.out.join("engines.json"),
+        (serde_json::to_string_pretty(&doc)? + "\n").as_bytes(),
+    )?;
+    drop(lock);
+    println!("\nP(fall) by engine, the same {compared} robots:");
+    println!("  rapier  {}", pct(&summaries[0]["p_fall"]));
+    println!("  MuJoCo  {}", pct(&summaries[1]["p_fall"]));
+    println!(
+        "  verdicts differ on {} of {compared} samples; wrote {}",
+        differ.len(),
+        args.out.join("engines.json").display()
+    );
     Ok(ExitCode::SUCCESS)
 }
 

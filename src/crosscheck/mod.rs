@@ -57,6 +57,12 @@ pub enum CrosscheckError {
         /// Why.
         reason: String,
     },
+    /// Drake (pydrake) is not installed for the interpreter the engine uses.
+    #[error("{reason}")]
+    DrakeMissing {
+        /// Why, and how to get it.
+        reason: String,
+    },
     /// A run the cross-check cannot do.
     #[error("cannot cross-check this run: {reason}")]
     Unsupported {
@@ -79,7 +85,7 @@ pub enum CrosscheckError {
 impl CrosscheckError {
     /// The environment is at fault (MuJoCo missing, a file refused).
     pub fn is_environment(&self) -> bool {
-        matches!(self, Self::MujocoMissing { .. } | Self::Io { .. })
+        matches!(self, Self::MujocoMissing { .. } | Self::DrakeMissing { .. } | Self::Io { .. })
     }
 }
 
@@ -204,4 +210,22 @@ pub fn simulate_mujoco(
     let (trace, timing) = run_mujoco(physical.as_ref().unwrap_or(robot), plan, &cfg, stream.as_ref(), experiment, dir)?;
     let run = biped_sim::rejudge(robot, plan, &trace, &cfg.criteria())?;
     Ok((run, trace, timing))
+}
+
+/// A scenario's physics stepped in Drake ([`biped_sim::engine::drake`]) and
+/// judged by the same monitors, as [`simulate_mujoco`] does for MuJoCo: the
+/// ideal servo and the stated sole law only (else the engine says why).
+pub fn simulate_drake(
+    robot: &Robot,
+    plan: &Plan,
+    physics: &crate::scenario::PhysicsSpec,
+    settings: &biped_sim::engine::drake::DrakeSettings,
+) -> Result<(biped_sim::SimRun, f64), CrosscheckError> {
+    biped_sim::engine::drake::drake_available(&settings.python)
+        .map_err(|reason| CrosscheckError::DrakeMissing { reason })?;
+    let (physical, cfg, _) = crate::runner::physics_setup(robot, plan, physics, None)
+        .map_err(|e| CrosscheckError::Unsupported { reason: format!("{e:#}") })?;
+    let (trace, wall) = biped_sim::step::step_drake(physical.as_ref().unwrap_or(robot), plan, &cfg, settings)?;
+    let run = biped_sim::rejudge(robot, plan, &trace, &cfg.criteria())?;
+    Ok((run, wall))
 }

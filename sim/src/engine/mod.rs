@@ -14,10 +14,12 @@
 //! |---|---|---|
 //! | rapier3d 0.36 (the default) | [`rapier`] | always |
 //! | MuJoCo 3.17 (through `mujoco-rs`) | `mujoco` | `mujoco` |
+//! | Drake 1.51 (pydrake, a child process) | [`drake`] | always (needs `.ci/install-drake.sh`) |
 //!
 //! [`run`] is the loop; [`crate::step::step_rapier`] and `step_mujoco` run it
 //! with one engine each.
 
+pub mod drake;
 pub mod mjcf;
 #[cfg(feature = "mujoco")]
 pub mod mujoco;
@@ -56,6 +58,13 @@ pub trait Engine {
     /// The external force on the torso's centre of mass for the next step (N,
     /// world frame), replacing the last one.
     fn set_torso_force(&mut self, force_in_world: &Vector3<f64>) -> Result<(), SimError>;
+
+    /// Whether the engine realises the stated sole contact law itself (Drake's
+    /// point contact is the law's Hunt-Crossley): then the loop neither
+    /// computes nor applies the law's forces, and the engine measures its own.
+    fn native_sole_law(&self) -> bool {
+        false
+    }
 
     /// The foot frames (world; left, right) now: the geometry query of the
     /// stated sole contact law ([`crate::sole_contact`]).
@@ -165,14 +174,14 @@ pub fn run<E: Engine>(
     let fixed = matches!(cfg.base, Base::FixedInAir { .. });
     let start = start(robot, plan, cfg)?;
     let world = cfg.world_config();
+    let mut engine = build(&start)?;
     let mut law = match (cfg.contact.law(), world.ground) {
-        (Some(law), Some(ground)) => {
+        (Some(law), Some(ground)) if !engine.native_sole_law() => {
             law.check_dt(robot, dt)?;
             Some(SoleContactState::new(*law, robot, ground, cfg.sole_friction))
         }
         _ => None,
     };
-    let mut engine = build(&start)?;
     let stream = command_stream(plan, cfg, stream)?;
     let setup = if engine.rejudgeable() { setup_fingerprint(robot, cfg, stream.as_ref()) } else { String::new() };
     let mut actuators = Actuators::new(&cfg.servo, start.motors, trajectory.clone(), stream)?;
