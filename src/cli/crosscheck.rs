@@ -160,7 +160,14 @@ pub fn crosscheck(cmd: &CrosscheckCmd) -> Result<ExitCode> {
             let (run_d, wall) = crosscheck::simulate_drake(&robot, &plan, &scenario.physics, &settings)
                 .map_err(|e| anyhow::Error::new(e).context(format!("{}: Drake", scenario.source)))?;
             write_report(&scenario, &plan, &run_d, &out.join("drake"))?;
-            let (vr, vm) = (compare::compare(&run_r, &run_d), compare::compare(&run_m, &run_d));
+            let (mut vr, mut vm) = (compare::compare(&run_r, &run_d), compare::compare(&run_m, &run_d));
+            // compare() names its two sides rapier and MuJoCo: here the second is Drake.
+            for c in &mut vr.criteria {
+                c.actual = c.actual.replace("MuJoCo fell", "Drake fell");
+            }
+            for c in &mut vm.criteria {
+                c.actual = c.actual.replace("MuJoCo fell", "Drake fell").replace("rapier fell", "MuJoCo fell");
+            }
             let r = &run_d.report;
             Some(json!({
                 "plant": format!("{plant:?}").to_lowercase(),

@@ -18,8 +18,10 @@ S = {"q": [12], "qd": [12], "torso": [x y z qw qx qy qz], "com": [3],
 
 The drive law over a step is the clamped PD of sim/src/actuation.rs (`Drive`),
 evaluated on the state continuously: tau = clamp(kp (target - q) + kd
-(velocity - qd), -max, max) (`drive_torque`, checked against the Rust law on
-10^4 random inputs by tests/drake.rs). The sole contact is Drake's compliant
+(velocity - qd), -max, max), built from Drake's PidController and Saturation
+(C++, so no Python runs inside the integrator; the gains, constant for the
+ideal servo, come with the build); `check_law` evaluates it at given states for
+the test that it is the Rust law (sim/tests/drake.rs, 10^4 random states). The sole contact is Drake's compliant
 point contact at the four sole corners -- Hunt-Crossley f_n = k x (1 + d xdot),
 the stated law's normal part exactly -- with Drake's regularised (Stribeck)
 friction in place of the law's stick spring (stiction tolerance 1e-4 m/s).
@@ -32,8 +34,11 @@ import time
 
 import numpy as np
 from pydrake.all import (
-    AbstractValue,
     AddContactMaterial,
+    ConstantVectorSource,
+    MatrixGain,
+    PidController,
+    Saturation,
     AddMultibodyPlant,
     ApplySimulatorConfig,
     CoulombFriction,
@@ -41,7 +46,6 @@ from pydrake.all import (
     ExternallyAppliedSpatialForce,
     FixedOffsetFrame,
     HalfSpace,
-    LeafSystem,
     MultibodyPlantConfig,
     ProximityProperties,
     Quaternion,
@@ -56,14 +60,6 @@ from pydrake.all import (
 )
 
 
-def drive_torque(kp, kd, target, velocity, max_torque, q, qd):
-    """The Drive law (sim/src/actuation.rs): clamped PD, 0 for max_torque <= 0."""
-    if max_torque <= 0.0:
-        return 0.0
-    raw = kp * (target - q) + kd * (velocity - qd)
-    return min(max(raw, -max_torque), max_torque)
-
-
 def iso(p, quat_wxyz):
     return RigidTransform(Quaternion(np.array(quat_wxyz) / np.linalg.norm(quat_wxyz)), np.array(p))
 
@@ -75,48 +71,13 @@ def spatial_inertia(mass, com, inertia):
     return SpatialInertia.MakeFromCentralInertia(mass, np.array(com), rot)
 
 
-class Controller(LeafSystem):
-    """The drives of the step, applied as generalized forces on the plant's joints."""
-
-    def __init__(self, plant, joints):
-        super().__init__()
-        self.plant = plant
-        self.nq = plant.num_positions()
-        self.nv = plant.num_velocities()
-        self.q_idx = [j.position_start() for j in joints]
-        self.v_idx = [j.velocity_start() for j in joints]
-        self.drives = [[0.0, 0.0, 0.0, 0.0, 0.0]] * 12
-        self.state = self.DeclareVectorInputPort("state", self.nq + self.nv)
-        self.DeclareVectorOutputPort("tau", self.nv, self.calc)
-
-    def calc(self, context, output):
-        x = self.state.Eval(context)
-        tau = np.zeros(self.nv)
-        for i, (kp, kd, target, vel, mx) in enumerate(self.drives):
-            q = x[self.q_idx[i]]
-            qd = x[self.nq + self.v_idx[i]]
-            tau[self.v_idx[i]] = drive_torque(kp, kd, target, vel, mx, q, qd)
-        output.SetFromVector(tau)
-
-
-class Push(LeafSystem):
+def push_value(body, com, force):
     """The loop's push on the torso: a force at its centre of mass (world frame)."""
-
-    def __init__(self, body, com):
-        super().__init__()
-        self.body = body
-        self.com = np.array(com)
-        self.force = np.zeros(3)
-        self.DeclareAbstractOutputPort(
-            "push", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]), self.calc
-        )
-
-    def calc(self, context, output):
-        f = ExternallyAppliedSpatialForce()
-        f.body_index = self.body.index()
-        f.p_BoBq_B = self.com
-        f.F_Bq_W = SpatialForce(np.zeros(3), self.force)
-        output.set_value([f])
+    f = ExternallyAppliedSpatialForce()
+    f.body_index = body.index()
+    f.p_BoBq_B = np.array(com)
+    f.F_Bq_W = SpatialForce(np.zeros(3), np.array(force))
+    return [f]
 
 
 class Robot:
@@ -182,11 +143,33 @@ class Robot:
         )
         plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform(), HalfSpace(), "floor", floor)
         plant.Finalize()
-        self.controller = builder.AddSystem(Controller(plant, self.joints))
-        builder.Connect(plant.get_state_output_port(), self.controller.get_input_port(0))
-        builder.Connect(self.controller.get_output_port(0), plant.get_applied_generalized_force_input_port())
-        self.push = builder.AddSystem(Push(self.torso, t["com"]))
-        builder.Connect(self.push.get_output_port(0), plant.get_applied_spatial_force_input_port())
+        # The drive law in Drake's own (C++) systems, so no Python runs inside
+        # the integrator: PD on the joints' (q, qd) towards the step's (target,
+        # velocity), saturated at +-max, mapped onto the joints' velocities.
+        nq, nv = plant.num_positions(), plant.num_velocities()
+        self.q_idx = [j.position_start() for j in self.joints]
+        self.v_idx = [j.velocity_start() for j in self.joints]
+        gains = np.array(spec["gains"])  # 12 x [kp, kd, max]
+        self.gains = gains
+        project = np.zeros((24, nq + nv))
+        for i in range(12):
+            project[i, self.q_idx[i]] = 1.0
+            project[12 + i, nq + self.v_idx[i]] = 1.0
+        self.desired = builder.AddSystem(ConstantVectorSource(np.zeros(24)))
+        pid = builder.AddSystem(PidController(project, gains[:, 0], np.zeros(12), gains[:, 1]))
+        clamp = builder.AddSystem(Saturation(-gains[:, 2], gains[:, 2]))
+        to_v = np.zeros((nv, 12))
+        for i in range(12):
+            to_v[self.v_idx[i], i] = 1.0
+        spread = builder.AddSystem(MatrixGain(to_v))
+        builder.Connect(plant.get_state_output_port(), pid.get_input_port_estimated_state())
+        builder.Connect(self.desired.get_output_port(0), pid.get_input_port_desired_state())
+        builder.Connect(pid.get_output_port_control(), clamp.get_input_port())
+        builder.Connect(clamp.get_output_port(), spread.get_input_port())
+        builder.Connect(spread.get_output_port(), plant.get_applied_generalized_force_input_port())
+        self.clamp = clamp
+        self.torso_com = t["com"]
+        # The push: a value fixed on the plant's (unconnected) spatial force port per step.
         self.diagram = builder.Build()
         self.simulator = Simulator(self.diagram)
         if continuous:
@@ -201,6 +184,9 @@ class Robot:
             )
         self.context = self.simulator.get_mutable_context()
         self.pc = plant.GetMyMutableContextFromRoot(self.context)
+        self.dc = self.desired.GetMyMutableContextFromRoot(self.context)
+        self.clampc = self.clamp.GetMyContextFromRoot(self.context)
+        self.set_push([0.0, 0.0, 0.0])
         self.fc = plant.GetMyContextFromRoot(self.context)
         s = spec["start"]
         plant.SetFreeBodyPose(self.pc, self.torso, iso(s["xyz"], s["quat_wxyz"]))
@@ -245,9 +231,29 @@ class Robot:
             "contacts": contacts,
         }
 
+    def set_push(self, force):
+        port = self.plant.get_applied_spatial_force_input_port()
+        port.FixValue(self.pc, push_value(self.torso, self.torso_com, force))
+
+    def set_drives(self, drives):
+        for i, (kp, kd, target, vel, mx) in enumerate(drives):
+            g = self.gains[i]
+            if abs(kp - g[0]) > 1e-9 * max(1.0, g[0]) or abs(kd - g[1]) > 1e-9 * max(1.0, g[1]) or abs(mx - g[2]) > 1e-9:
+                raise ValueError(f"joint {i}: gains {kp, kd, mx} differ from the built {tuple(g)} (the ideal servo's are constant)")
+        x = np.array([d[2] for d in drives] + [d[3] for d in drives])
+        self.desired.get_mutable_source_value(self.dc).set_value(x)
+
+    def applied(self, targets, velocities, q, qd):
+        """The drive torques the diagram applies at joint state (q, qd) towards (targets, velocities)."""
+        self.desired.get_mutable_source_value(self.dc).set_value(np.concatenate([targets, velocities]))
+        for joint, a, w in zip(self.joints, q, qd):
+            joint.set_angle(self.pc, a)
+            joint.set_angular_rate(self.pc, w)
+        return list(self.clamp.get_output_port().Eval(self.clampc))
+
     def step(self, drives, torso_force):
-        self.controller.drives = drives
-        self.push.force = np.array(torso_force)
+        self.set_drives(drives)
+        self.set_push(torso_force)
         self.n += 1
         self.simulator.AdvanceTo(self.n * self.dt)
 
@@ -272,8 +278,9 @@ def main():
                 else:
                     reply = {"ok": True, "state": state, "wall_s": time.perf_counter() - t0}
             elif "check_law" in msg:
-                # 10^4 random inputs of the drive law, for tests/drake.rs.
-                reply = {"ok": True, "torques": [drive_torque(*x) for x in msg["check_law"]]}
+                # The applied law at given states (tests/drake.rs: 10^4 random ones),
+                # each [12 targets, 12 velocities, 12 q, 12 qd].
+                reply = {"ok": True, "torques": [robot.applied(*np.array(x).reshape(4, 12)) for x in msg["check_law"]]}
             else:
                 reply = {"ok": False, "error": f"unknown request {list(msg)}"}
         except Exception as e:  # reported to the Rust side, which names the engine

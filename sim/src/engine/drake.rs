@@ -211,6 +211,7 @@ impl DrakeEngine {
             "torso": {"name": t.name, "mass_kg": t.mass * scale, "com": [t.com.x, t.com.y, t.com.z],
                       "inertia": matrix_json(&(t.inertia * scale))},
             "legs": legs,
+            "gains": start.motors.iter().flatten().map(|m| [m.kp_nm_per_rad, m.kd_nm_s_per_rad, m.max_torque_nm]).collect::<Vec<_>>(),
             "start": {
                 "xyz": pose_json(&start.world_from_torso)["xyz"],
                 "quat_wxyz": pose_json(&start.world_from_torso)["quat_wxyz"],
@@ -259,11 +260,20 @@ impl DrakeEngine {
         Ok(reply)
     }
 
-    /// The Python side's drive law on `inputs` (`[kp, kd, target, velocity,
-    /// max_torque, q, qd]` each): for the test that it is [`Drive`]'s.
-    pub fn python_drive_torques(&mut self, inputs: &[[f64; 7]]) -> Result<Vec<f64>, SimError> {
-        let reply = self.request(&json!({ "check_law": inputs }))?;
-        Ok(reply["torques"].as_array().map(|a| a.iter().filter_map(Value::as_f64).collect()).unwrap_or_default())
+    /// The torques Drake's drive applies to the twelve joints at each of
+    /// `states` (`[targets, velocities, q, qd]`, 12 each, flat), with the
+    /// built gains: for the test that it is [`Drive`]'s law. Moves the robot:
+    /// not for a run.
+    pub fn drake_drive_torques(&mut self, states: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, SimError> {
+        let reply = self.request(&json!({ "check_law": states }))?;
+        Ok(reply["torques"]
+            .as_array()
+            .map(|a| {
+                a.iter()
+                    .map(|t| t.as_array().map(|t| t.iter().filter_map(Value::as_f64).collect()).unwrap_or_default())
+                    .collect()
+            })
+            .unwrap_or_default())
     }
 
     fn numbers(&self, key: &str) -> Vec<f64> {
