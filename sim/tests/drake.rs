@@ -92,20 +92,20 @@ fn standing_in_drake_the_mean_corner_sink_is_m_g_over_8_k() {
         let window = &trace.steps[n - (0.1 / trace.meta.dt_s) as usize..=n];
         let normal = window.iter().map(|s| s.feet[0].normal_force_n + s.feet[1].normal_force_n).sum::<f64>()
             / window.len() as f64;
-        // Drake reports the contact point midway between the sphere's and the
-        // floor's surfaces: half the penetration below the floor.
-        let corners: Vec<f64> =
-            last.feet.iter().flat_map(|f| f.contact_points_in_world.iter().map(|p| -2.0 * p.z)).collect();
-        // Averaged over the same window (the first run took the last sample
-        // alone: 0.0387 mm, 4.5 % over, with the load ringing).
-        let sinks: Vec<f64> = window
-            .iter()
-            .map(|s| {
-                let z: Vec<f64> =
-                    s.feet.iter().flat_map(|f| f.contact_points_in_world.iter().map(|p| -2.0 * p.z)).collect();
-                z.iter().sum::<f64>() / 8.0
-            })
-            .collect();
+        // The sink of each corner from the foot's pose (Drake places its
+        // contact points between the two surfaces, differently per plant).
+        let corner_sinks = |s: &biped_sim::trace::TraceStep| -> Vec<f64> {
+            biped_model::Side::BOTH
+                .iter()
+                .flat_map(|&side| {
+                    let leg = robot.leg(side);
+                    let pose = s.feet[side.index()].world_from_foot;
+                    leg.sole_corners.map(|c| -(pose * nalgebra::Point3::new(c.x, c.y, leg.sole_z)).z)
+                })
+                .collect()
+        };
+        let corners = corner_sinks(last);
+        let sinks: Vec<f64> = window.iter().map(|s| corner_sinks(s).iter().sum::<f64>() / 8.0).collect();
         let mean = sinks.iter().sum::<f64>() / sinks.len() as f64;
         let expected = weight / (8.0 * SoleContactLaw::default().stiffness_n_per_m);
         println!(
@@ -114,7 +114,12 @@ fn standing_in_drake_the_mean_corner_sink_is_m_g_over_8_k() {
             mean * 1e3,
             expected * 1e3
         );
+        // Every corner loaded on average over the window (at one instant of the
+        // ringing two corners may lift by a micrometre: first run, discrete plant).
+        let per_corner: Vec<f64> =
+            (0..8).map(|i| window.iter().map(|s| corner_sinks(s)[i]).sum::<f64>() / window.len() as f64).collect();
         assert_eq!(corners.len(), 8);
+        assert!(per_corner.iter().all(|&x| x > 0.0), "{plant:?}: every corner loaded: {per_corner:?}");
         assert!((normal - weight).abs() < 0.01 * weight, "{plant:?}: {normal} N carry {weight} N");
         assert!((mean - expected).abs() < 0.02 * expected, "{plant:?}: {mean} m, expected {expected} m");
     }
