@@ -149,7 +149,8 @@ impl Default for Protocol {
 ///
 /// | field | default | why |
 /// |---|---|---|
-/// | `solver.dt_s` | 1 ms | 20 physics steps per 20 ms plan sample; converged (halving it changes the walk by about 1 %, a test) |
+/// | `solver.dt_s` | 0.5 ms | the stated sole contact law is explicit and stable to 0.64 ms on the thesis robot's 20 g corner ([`crate::sole_contact`]); 40 physics steps per 20 ms plan sample; converged on 8 of the 10 shipped scenarios (`biped crosscheck --convergence`) |
+/// | `contact` | the stated law ([`crate::SoleContactLaw::default`]) | Hunt-Crossley + stick spring at the sole corners, the same in every engine |
 /// | `solver.solver_iterations` | 1 | each is a substep of `dt_s`; see the crate docs' speed notes |
 /// | `solver.pgs_iterations` | 4 | converged: 20 change the walk by < 0.5 mm |
 /// | `solver.length_unit_m` | 0.1 m | the size of a foot: 0.5 mm allowed error, 2 mm contact prediction |

@@ -76,6 +76,18 @@
 //! touch the ground only (touching it is a fall) and nothing touches anything
 //! else.
 //!
+//! # The sole contact
+//!
+//! The soles touch the ground through **one stated law** in every engine
+//! ([`sole_contact`], [`SimConfig::contact`]): Hunt-Crossley normal force and
+//! a stick-slip spring at the four corners of each sole, with parameters a
+//! user can measure (N/m per corner, s/m), computed by the loop from the foot
+//! poses and applied as forces, the engines' own sole contact off (Drake
+//! realises the same normal law with its point contact). It is explicit:
+//! steps above its stability limit (0.64 ms for the thesis robot's defaults)
+//! are refused; the default step is 0.5 ms. [`SoleContact::Native`] keeps each
+//! engine's own contact, for comparison.
+//!
 //! # The actuators
 //!
 //! Two models ([`ServoModel`], [`SimConfig::servo`]):
