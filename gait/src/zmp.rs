@@ -79,8 +79,8 @@ use crate::{GaitError, LegSample, Plan, static_stability};
 /// where it was first defined.
 pub use crate::placement::{planned_ukks_origins, planted_feet, planted_of};
 
-/// Gravity used for the ZMP, m/s^2 (the simulation's too: `(0, 0, -9.81)`).
-pub const GRAVITY_M_PER_S2: f64 = 9.81;
+/// Gravity used for the ZMP, m/s^2: the model crate's, the simulation's too.
+pub use biped_model::GRAVITY_M_PER_S2;
 
 /// The planned dynamics at one plan sample.
 #[derive(Debug, Clone, Copy, PartialEq)]

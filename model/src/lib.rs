@@ -124,6 +124,10 @@ impl std::str::FromStr for Side {
     }
 }
 
+/// Magnitude of gravity (m/s^2), the one value every crate uses (the ZMP, the
+/// simulation's world `(0, 0, -9.81)`, Z up).
+pub const GRAVITY_M_PER_S2: f64 = 9.81;
+
 /// Joint name suffixes in thesis order; the URDF joint is `{l|r}_{suffix}`.
 pub const JOINT_NAMES: [&str; 6] = ["hip_roll", "hip_yaw", "hip_pitch", "knee", "ankle_pitch", "ankle_roll"];
 

@@ -11,8 +11,9 @@ use rapier3d::geometry::{Group, InteractionGroups, InteractionTestMode};
 
 use crate::SimError;
 
-/// Magnitude of gravity (m/s^2). The world is Z-up: gravity is `(0, 0, -9.81)`.
-pub const GRAVITY_M_PER_S2: f64 = 9.81;
+/// Magnitude of gravity (m/s^2), the model crate's (one value for the plan's
+/// ZMP and the world). The world is Z-up: gravity is `(0, 0, -9.81)`.
+pub use biped_model::GRAVITY_M_PER_S2;
 
 /// Gravity in the world frame: `(0, 0, -9.81)` m/s^2 (Z-up, declared once).
 pub fn gravity_in_world() -> Vector3<f64> {
