@@ -156,6 +156,28 @@ fn engine_mujoco_runs_its_samples_in_mujoco() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// `biped robustness --engine ENGINE` of two robots (a COM shift of at most
+/// 0.01 mm) on the native-contact walk, into a fresh folder `name`: (that
+/// folder, its `out`).
+fn robustness_tiny(engine: &str, name: &str) -> (std::path::PathBuf, std::path::PathBuf) {
+    let dir = std::env::temp_dir().join(format!("biped-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    // The scenario's own torso is the heavier one (torso_mass_scale = 1.2).
+    let s = native_scenario(name);
+    let u = dir.join("tiny.toml");
+    std::fs::write(&u, "[uncertainty]\ncom_offset_mm = { min = -0.01, max = 0.01 }\n").unwrap();
+    let out = dir.join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_biped"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["robustness", s.to_str().unwrap(), "--samples", "2", "--uncertainty", u.to_str().unwrap()])
+        .args(["--engine", engine, "--no-plots", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    (dir, out)
+}
+
 #[test]
 fn robustness_engine_mujoco_runs_its_samples_in_mujoco() {
     // The same robots as the sweep test above, through `biped robustness
@@ -163,21 +185,7 @@ fn robustness_engine_mujoco_runs_its_samples_in_mujoco() {
     // falls in MuJoCo (walks in rapier); a COM shift of at most 0.01 mm
     // changes no verdict. Expected before the run: 2 of 2 fall, and the spec says
     // which engine ran them.
-    let dir = std::env::temp_dir().join(format!("biped-mujoco-robustness-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    // The scenario's own torso is the heavier one (torso_mass_scale = 1.2).
-    let s = native_scenario("robustness");
-    let u = dir.join("tiny.toml");
-    std::fs::write(&u, "[uncertainty]\ncom_offset_mm = { min = -0.01, max = 0.01 }\n").unwrap();
-    let out = dir.join("out");
-    let o = Command::new(env!("CARGO_BIN_EXE_biped"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(["robustness", s.to_str().unwrap(), "--samples", "2", "--uncertainty", u.to_str().unwrap()])
-        .args(["--engine", "mujoco", "--no-plots", "--out", out.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (dir, out) = robustness_tiny("mujoco", "mujoco-robustness");
     let summary: Value = serde_json::from_str(&std::fs::read_to_string(out.join("robustness.json")).unwrap()).unwrap();
     assert_eq!(summary["engine"], "mujoco");
     let mut r = csv::Reader::from_path(out.join("rows.csv")).unwrap();
@@ -194,20 +202,7 @@ fn robustness_engine_both_gives_p_fall_per_engine_and_the_samples_that_differ() 
     // The same two robots as above (a COM shift of at most 0.01 mm) on the
     // native contacts, where rapier walks and MuJoCo falls: expected before the
     // run, P(fall) 0 of 2 in rapier, 2 of 2 in MuJoCo, both samples differing.
-    let dir = std::env::temp_dir().join(format!("biped-both-robustness-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let s = native_scenario("robustness-both");
-    let u = dir.join("tiny.toml");
-    std::fs::write(&u, "[uncertainty]\ncom_offset_mm = { min = -0.01, max = 0.01 }\n").unwrap();
-    let out = dir.join("out");
-    let o = Command::new(env!("CARGO_BIN_EXE_biped"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(["robustness", s.to_str().unwrap(), "--samples", "2", "--uncertainty", u.to_str().unwrap()])
-        .args(["--engine", "both", "--no-plots", "--out", out.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (dir, out) = robustness_tiny("both", "both-robustness");
     let v: Value = serde_json::from_str(&std::fs::read_to_string(out.join("engines.json")).unwrap()).unwrap();
     assert_eq!(v["p_fall"]["rapier"]["count"], 0, "{v}");
     assert_eq!(v["p_fall"]["mujoco"]["count"], 2, "{v}");
