@@ -319,7 +319,15 @@ fn the_shipped_uncertainty_is_valid() {
     };
     let setup = robustness::setup(spec).unwrap().unwrap();
     let keys: Vec<&str> = setup.scenario.uncertainty.params.iter().map(|(k, _)| k.name).collect();
-    for k in ["torso_mass_scale", "com_offset_mm", "backlash_deg", "floor_tilt_deg", "floor_tilt_direction_deg"] {
+    for k in [
+        "torso_mass_scale",
+        "com_offset_mm",
+        "backlash_deg",
+        "floor_tilt_deg",
+        "floor_tilt_direction_deg",
+        "contact_stiffness_scale",
+        "contact_dissipation_s_per_m",
+    ] {
         assert!(keys.contains(&k), "{k} not in {keys:?}");
     }
 }

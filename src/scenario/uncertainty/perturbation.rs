@@ -228,4 +228,17 @@ mod tests {
                 .to_string();
         assert!(e.contains("an array of 12"), "{e}");
     }
+
+    #[test]
+    fn contact_keys_scale_the_stated_law() {
+        let table = toml::from_str("contact_stiffness_scale = 0.5\ncontact_dissipation_s_per_m = 7.0").unwrap();
+        let p = resolve_perturbation("w.toml", &table, &ServoModel::default()).unwrap();
+        let (_, cfg) = p.apply(&biped_model::Robot::thesis(), biped_sim::SimConfig::default()).unwrap();
+        let d = biped_sim::SoleContactLaw::default();
+        let law = cfg.contact.law().copied().expect("the stated law");
+        assert_eq!(law.stiffness_n_per_m, 0.5 * d.stiffness_n_per_m);
+        assert_eq!(law.tangential_stiffness_n_per_m, 0.5 * d.tangential_stiffness_n_per_m);
+        assert_eq!(law.dissipation_s_per_m, 7.0);
+        assert_eq!(law.kinetic_friction_ratio, d.kinetic_friction_ratio);
+    }
 }
