@@ -32,9 +32,14 @@ MuJoCo 3.17.0 is the cargo feature `mujoco` (off by default), linked against lib
 crosscheck.json (`convergence`); a verdict that changes with the step is not converged, and the
 agreement is then not decided (exit 4).
 
+--drake continuous|discrete adds Drake 1.51 (pydrake) as a third engine behind the same loop
+(drake/report.json, crosscheck.json `drake`): the ideal servo and the stated sole law only. Install
+it with `bash .ci/install-drake.sh` (a venv of its own; BIPED_DRAKE_PYTHON names its interpreter).
+The continuous plant is the converged reference and takes minutes per walk.
+
 Exit codes: 0 the engines agree by the criteria of docs/crosscheck.md; 2 bad input; 4 they disagree (or a verdict did not converge);
 5 either engine blew up (numerical failure); 6 I/O or environment;
-7 this build has no MuJoCo (the message says how to build with it).";
+7 this build has no MuJoCo, or --drake finds no pydrake (the message says how to get it).";
 
 /// `biped crosscheck`.
 #[derive(clap::Args, Debug)]
