@@ -187,3 +187,20 @@ fn convergence_runs_each_engine_at_smaller_steps_and_says_whether_the_verdict_ho
     }
     std::fs::remove_dir_all(&out).ok();
 }
+
+#[cfg(feature = "mujoco")]
+#[test]
+fn drake_missing_is_exit_7_with_its_install_line() {
+    let out = temp("no-drake");
+    let o = Command::new(env!("CARGO_BIN_EXE_biped"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("BIPED_DRAKE_PYTHON", "/nonexistent/python")
+        .args(["crosscheck", "scenarios/thesis-walk-ideal-servo.toml", "--drake", "discrete"])
+        .args(["--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(7), "{err}");
+    assert!(err.contains("install-drake.sh") && err.contains("/nonexistent/python"), "{err}");
+    std::fs::remove_dir_all(&out).ok();
+}

@@ -127,8 +127,12 @@ pub fn crosscheck(cmd: &CrosscheckCmd) -> Result<ExitCode> {
     let scenario = crate::cli::simulate::scenario(&gait, &crate::cli::simulate::PhysicsArgs::default())?;
     crate::cli::simulate::check_walk_duration(&scenario)?;
     let experiment = crosscheck::parse_experiment(&cmd.mujoco_set).map_err(|e| anyhow::anyhow!(e))?;
-    // MuJoCo first: without it nothing else is worth computing.
+    // MuJoCo (and Drake, if asked for) first: without them nothing else is worth computing.
     crosscheck::mujoco_available()?;
+    if cmd.drake.is_some() {
+        biped_sim::engine::drake::drake_available(&biped_sim::engine::drake::drake_python())
+            .map_err(|reason| crosscheck::CrosscheckError::DrakeMissing { reason })?;
+    }
     let out = cmd.out.clone().unwrap_or_else(|| PathBuf::from("out/crosscheck").join(&scenario.name));
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
     let robot = biped::runner::robot_for(&scenario)?;
