@@ -14,8 +14,12 @@
 //! use biped_sim::{Protocol, SimConfig, simulate};
 //!
 //! let robot = Robot::thesis();
-//! // One short step, to keep the example quick; the thesis walk is PlanConfig::thesis().
-//! let cfg = PlanConfig { params: GaitParams { steps: 1, ..GaitParams::thesis() }, ..PlanConfig::thesis() };
+//! // One short step of 3 s, to keep the example quick (the thesis walk is
+//! // PlanConfig::thesis(); at its 2 s per step it falls, even on the ideal servo).
+//! let cfg = PlanConfig {
+//!     params: GaitParams { steps: 1, step_duration_s: 3.0, ..GaitParams::thesis() },
+//!     ..PlanConfig::thesis()
+//! };
 //! let plan = plan(&robot, &cfg)?;
 //! // The idealised servo: the DX-117 default (`SimConfig::default()`) falls on the thesis gait.
 //! let short = Protocol { settle_s: 0.3, hold_s: 0.1, ..Protocol::default() };

@@ -71,7 +71,8 @@ fn a_bad_metadata_line_is_refused_at_line_1() {
     l[0].truncate(half);
     refused(&join(&l), 1, "metadata");
     let mut l = lines();
-    l[0] = l[0].replace("\"dt_s\":0.001", "\"dt_s\":-0.001");
+    // A negative step, whatever the run's dt.
+    l[0] = l[0].replacen("\"dt_s\":", "\"dt_s\":-", 1);
     refused(&join(&l), 1, "dt_s");
     refused("", 1, "metadata");
 }
