@@ -205,7 +205,7 @@ pub fn crosscheck(cmd: &CrosscheckCmd) -> Result<ExitCode> {
         "mujoco_set": experiment,
         "convergence": conv,
         "drake": drake,
-        "mujoco_settings": "timestep = rapier dt, integrator implicitfast, elliptic cones, condim 3, Newton solver, solref/solimp defaults, stiff joint stops",
+        "mujoco_settings": "timestep = rapier dt, integrator implicitfast, elliptic cones, condim 3, Newton solver, the soles on the stated contact law (forces from the loop; [contact] law = \"native\" for MuJoCo's own), other geoms solref/solimp defaults, stiff joint stops",
     });
     write_json(&out.join("crosscheck.json"), &doc)?;
     if cmd.json {
