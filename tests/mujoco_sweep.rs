@@ -95,7 +95,7 @@ fn samples_with_engine_both_give_p_fall_per_engine_side_by_side() {
         .args([
             "sweep",
             "--scenario",
-            native_scenario(&format!("s{}", line!())).to_str().unwrap(),
+            native_scenario("samples-both").to_str().unwrap(),
             "--grid",
             "torso_mass_scale=1.2",
         ])
@@ -138,7 +138,7 @@ fn engine_mujoco_runs_its_samples_in_mujoco() {
         .args([
             "sweep",
             "--scenario",
-            native_scenario(&format!("s{}", line!())).to_str().unwrap(),
+            native_scenario("samples-mujoco").to_str().unwrap(),
             "--grid",
             "torso_mass_scale=1.2",
         ])

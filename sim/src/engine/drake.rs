@@ -200,6 +200,11 @@ impl DrakeEngine {
             .collect();
         let t = &robot.torso;
         let scale = cfg.torso_mass_scale;
+        // Frames and units of the spec: SI; a joint's `xyz`/`quat_wxyz` is
+        // parent_from_joint (parent link frame; the torso's is UKKS), a sole's is
+        // ankle_from_foot; masses kg, `com` and `inertia` (about the COM) in the
+        // link's own frame; corners in the foot (sole) frame; `start` is
+        // world_from_torso (UKKS in the world) and the joint angles in rad.
         let spec = json!({"build": {
             "dt_s": cfg.solver.dt_s,
             "plant": settings.plant.key(),
