@@ -44,6 +44,7 @@ const EXIT_CODES_HELP: &str = "Exit codes:\n  \
       6    I/O or environment: a file or folder the system refuses (permission, disk full, read-only),\n       \
            an output folder locked by another sweep or robustness run, --spawn without a Rerun viewer (after writing the file)\n  \
       7    crosscheck, --engine mujoco|both: this build has no MuJoCo (build with --features mujoco, docs/crosscheck.md)\n  \
+      8    simulate: the run's controller failed (late, malformed or out-of-range reply, or it exited); files kept up to there\n  \
       130  sweep, robustness: interrupted by Ctrl-C between rows (run the same command again to resume)\n  \
       141  stdout or stderr closed by its reader (broken pipe, e.g. `biped urdf | head -1`)\n\n\
       Without a command, `biped` simulates the thesis walk (scenarios/thesis-walk.toml) and prints the summary.";

@@ -24,6 +24,8 @@ pub fn sim_config(p: &PhysicsSpec) -> SimConfig {
     }
     c.sole_friction = p.foot_friction;
     c.contact = p.contact;
+    c.sensors = p.sensors.clone();
+    c.controller = p.controller.clone();
     if let Some(dt) = p.dt_s {
         c.solver.dt_s = dt;
     }

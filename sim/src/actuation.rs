@@ -17,7 +17,7 @@
 
 use rapier3d::dynamics::MultibodyJointHandle;
 
-use crate::servo::stream::{ServoStream, joint_from_units, motor_sign, units_from_joint};
+use crate::servo::stream::{ServoCommand, ServoStream, joint_from_units, motor_sign, units_from_joint};
 use crate::servo::{Dx117, Dx117State, POSITION_MIDDLE_UNITS, POSITION_UNIT_RAD, ServoModel};
 use crate::trajectory::{JointTrajectory, Joints12};
 use crate::{JointDynamics, PdMotor, PhysicsWorld, SimError};
@@ -259,6 +259,8 @@ struct Dx117Run {
     stream: ServoStream,
     latency_s: f64,
     next: usize,
+    /// The next command the controller has not been asked about.
+    asked: usize,
     state: [Dx117State; 12],
 }
 
@@ -324,7 +326,14 @@ impl Actuators {
                     reason: "the DX-117 model needs a command stream".into(),
                 })?;
                 let state = std::array::from_fn(|i| Dx117State::at(units_from_joint(i, q0[i]).round()));
-                Kind::Dx117(Box::new(Dx117Run { servos: **servos, stream, latency_s: *latency_s, next: 0, state }))
+                Kind::Dx117(Box::new(Dx117Run {
+                    servos: **servos,
+                    stream,
+                    latency_s: *latency_s,
+                    next: 0,
+                    asked: 0,
+                    state,
+                }))
             }
         };
         let mut last = ServoReadout { goal_rad: q0, set_point_rad: q0, ..ServoReadout::default() };
@@ -350,6 +359,37 @@ impl Actuators {
     /// What the servos did in the last step.
     pub(crate) fn readout(&self) -> &ServoReadout {
         &self.last
+    }
+
+    /// The next command sent by the start of the step at `t_s` that no
+    /// controller has answered yet: its index in the stream and the plan's command.
+    pub(crate) fn next_to_ask(&self, t_s: f64, dt_s: f64) -> Option<(usize, &ServoCommand)> {
+        match &self.kind {
+            Kind::Dx117(run) => {
+                run.stream.commands.get(run.asked).filter(|c| c.t_s <= t_s + 0.5 * dt_s).map(|c| (run.asked, c))
+            }
+            Kind::Ideal { .. } => None,
+        }
+    }
+
+    /// The controller's answer for command `index` ([`Self::next_to_ask`]):
+    /// it replaces the plan's goals and speeds, and travels with the bus latency.
+    pub(crate) fn answer(&mut self, index: usize, goal_units: [u16; 12], moving_speed: [u16; 12]) {
+        if let Kind::Dx117(run) = &mut self.kind {
+            let c = &mut run.stream.commands[index];
+            c.goal_units = goal_units;
+            c.moving_speed = moving_speed;
+            run.asked = index + 1;
+        }
+    }
+
+    /// The servos' stall torques (N m; the load's full scale): the DX-117's
+    /// `tau_stall(V)`, the ideal servo's clamp.
+    pub(crate) fn stall_torques_nm(&self) -> [f64; 12] {
+        std::array::from_fn(|i| match &self.kind {
+            Kind::Ideal { motors } => motors[i / 6][i % 6].max_torque_nm,
+            Kind::Dx117(run) => run.servos[i].stall_torque_nm(),
+        })
     }
 
     /// Commands the servos for the step `[t_s, t_s + dt_s)` from the joints'

@@ -198,6 +198,12 @@ pub struct SimConfig {
     /// order): added to the plan's first configuration where the robot is
     /// built; the servos then pull the joints to the plan.
     pub start_pose_error_rad: [f64; 12],
+    /// The robot's sensors ([`crate::sensors`]): read every command period by
+    /// the controller (DX-117 only; the ideal servo has no command period).
+    pub sensors: crate::sensors::SensorSpec,
+    /// Who sends the servos their goals every command period ([`crate::control`]):
+    /// the plan's stream unchanged (default), the built-in stabiliser, or an external program.
+    pub controller: crate::control::ControllerSpec,
 }
 
 impl Default for SimConfig {
@@ -222,6 +228,8 @@ impl Default for SimConfig {
             floor_tilt_rad: 0.0,
             floor_tilt_direction_rad: 0.0,
             start_pose_error_rad: [0.0; 12],
+            sensors: crate::sensors::SensorSpec::default(),
+            controller: crate::control::ControllerSpec::default(),
         }
     }
 }
@@ -284,6 +292,17 @@ impl SimConfig {
             }
         }
         self.servo.validate()?;
+        self.sensors.validate()?;
+        self.controller.validate()?;
+        if !matches!(self.controller, crate::control::ControllerSpec::OpenLoop)
+            && !matches!(self.servo, crate::servo::ServoModel::Dx117 { .. })
+        {
+            return Err(SimError::InvalidConfig {
+                field: "controller.kind",
+                value: 0.0,
+                expected: "the open loop with the ideal servo: a controller sends goal positions and moving speeds, which only the DX-117 model (servo.model = \"dx117\") takes",
+            });
+        }
         if let Base::FixedInAir { lift_m } = self.base {
             check(lift_m.is_finite() && lift_m > 0.0, "base.lift_m", lift_m, "a finite height > 0")?;
         }

@@ -22,6 +22,21 @@ pub enum SimError {
         expected: &'static str,
     },
 
+    /// The run's controller failed: a reply late, malformed, for another
+    /// period, with a wrong servo count or a value out of range, or the
+    /// controller exited. The run stops there; what was stepped is kept.
+    #[error("controller, period {period} (t = {t_s:.3} s), {field}: {reason}")]
+    Controller {
+        /// The command period (0 = the first send time).
+        period: u64,
+        /// Its send time (walk time, s).
+        t_s: f64,
+        /// What was wrong: the reply's field (`goal_position[3]`, `period`, ...) or `reply`, `command`, `stdin`.
+        field: String,
+        /// Why, and what was expected.
+        reason: String,
+    },
+
     /// The stated sole contact law ([`crate::SoleContactLaw`]) is explicit and
     /// would not be stable at this step on this robot's feet.
     #[error(

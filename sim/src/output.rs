@@ -101,6 +101,24 @@ impl SimRun {
             h.push(format!("q_{name}_deg"));
             h.push(format!("sat_{name}"));
         }
+        // The controller's last period (empty without sensors): the sole force
+        // sensors (foot frame), the IMU (torso frame), its tilt estimate, each
+        // servo's read-back and the correction to the plan's goal.
+        for f in ["l", "r"] {
+            h.push(format!("sensed_fz_{f}_n"));
+            h.push(format!("sensed_mx_{f}_nm"));
+            h.push(format!("sensed_my_{f}_nm"));
+        }
+        for c in ["gyro_x_deg_s", "gyro_y_deg_s", "gyro_z_deg_s", "accel_x_m_s2", "accel_y_m_s2", "accel_z_m_s2"] {
+            h.push(c.to_owned());
+        }
+        h.push("est_roll_deg".into());
+        h.push("est_pitch_deg".into());
+        for name in &self.joint_names {
+            h.push(format!("present_{name}_deg"));
+            h.push(format!("load_{name}_units"));
+            h.push(format!("corr_{name}_deg"));
+        }
         h
     }
 
@@ -180,6 +198,24 @@ impl SimRun {
             r.push(deg(s.q_set_point_rad[i]));
             r.push(deg(s.q_rad[i]));
             r.push(flag(s.servo_saturated[i]));
+        }
+        match s.control.as_deref() {
+            None => r.extend(std::iter::repeat_n(String::new(), 6 + 6 + 2 + 3 * 12)),
+            Some(c) => {
+                for f in &c.sensors.feet {
+                    r.extend([num(f.force_n, 4), num(f.moment_x_nm, 5), num(f.moment_y_nm, 5)]);
+                }
+                r.extend(c.sensors.gyro_rad_per_s.map(deg));
+                r.extend(c.sensors.accel_m_per_s2.map(|v| num(v, 4)));
+                r.push(opt(c.estimate.tilt_roll_rad, deg));
+                r.push(opt(c.estimate.tilt_pitch_rad, deg));
+                for i in 0..12 {
+                    let sv = &c.sensors.servos[i];
+                    r.push(deg(crate::servo::stream::joint_from_units(i, f64::from(sv.position))));
+                    r.push(format!("{}", crate::sensors::decode_signed(sv.load)));
+                    r.push(deg(c.correction_rad[i]));
+                }
+            }
         }
         r
     }

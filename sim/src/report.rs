@@ -135,6 +135,9 @@ pub struct SimSample {
     /// ideal servo's clamped PD law (estimates from the state after the step:
     /// rapier does not report motor impulses).
     pub torque_nm: Joints12,
+    /// The controller's last period before the sample: what the sensors read,
+    /// its estimate, its correction ([`crate::control`]); `None` without sensors.
+    pub control: Option<std::sync::Arc<crate::control::ControlSample>>,
 }
 
 /// The settle before the walk.
@@ -256,6 +259,8 @@ pub struct SimReport {
     pub settle: SettleReport,
     /// Capture point, CoP against the planned ZMP, when balance was lost ([`crate::balance`]).
     pub balance: crate::balance::BalanceReport,
+    /// The controller: who commanded the servos, what it corrected, whether it failed ([`crate::control`]).
+    pub control: crate::control::ControlReport,
     /// Physics step (s).
     pub dt_s: f64,
     /// Solver iterations (substeps) per step.

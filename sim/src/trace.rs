@@ -75,6 +75,9 @@ pub struct TraceStep {
     pub saturated: [bool; 12],
     /// A non-sole link touching the ground, by name.
     pub touching: Option<String>,
+    /// The controller's last period at this step (held until the next):
+    /// sensor readings, estimate, correction; `None` without sensors (ideal servo).
+    pub control: Option<std::sync::Arc<crate::control::ControlSample>>,
 }
 
 impl FootMeasure {
@@ -120,6 +123,7 @@ impl TraceStep {
             torque_nm: [0.0; 12],
             saturated: [false; 12],
             touching,
+            control: None,
         }
     }
 }
@@ -167,6 +171,17 @@ pub struct TraceMeta {
     /// run whose setup differs from the scenario and flags given.
     #[serde(default)]
     pub setup_fingerprint: String,
+    /// Who commanded the servos: `open-loop`, `stabiliser`, `external`.
+    #[serde(default = "open_loop")]
+    pub controller: String,
+    /// The controller failed and the stepping stopped there: walk time (s) and
+    /// message ([`SimError::Controller`]); the steps before it are whole.
+    #[serde(default)]
+    pub controller_error: Option<(f64, String)>,
+}
+
+fn open_loop() -> String {
+    "open-loop".into()
 }
 
 /// A stored run: its metadata and the state after every step.
@@ -244,7 +259,50 @@ pub fn columns() -> Vec<String> {
         c.extend(JOINT_FIELDS.map(|f| format!("{f}_{j}")));
     }
     c.push("touching".into());
+    c.extend(control_columns());
     c
+}
+
+/// The controller's columns (held from its last period; empty without sensors).
+fn control_columns() -> Vec<String> {
+    let mut c: Vec<String> = vec!["ctl_t_s".into()];
+    for f in FOOT {
+        c.extend([format!("sense_fz_{f}_n"), format!("sense_mx_{f}_nm"), format!("sense_my_{f}_nm")]);
+    }
+    c.extend(
+        ["gyro_x_rad_s", "gyro_y_rad_s", "gyro_z_rad_s", "accel_x_m_s2", "accel_y_m_s2", "accel_z_m_s2"]
+            .map(String::from),
+    );
+    c.extend(["est_roll_rad", "est_pitch_rad"].map(String::from));
+    for j in 0..12 {
+        c.extend([
+            format!("present_pos_{j}"),
+            format!("present_speed_{j}"),
+            format!("present_load_{j}"),
+            format!("corr_{j}_rad"),
+        ]);
+    }
+    c
+}
+
+fn control_cells(c: Option<&crate::control::ControlSample>, row: &mut Vec<String>) {
+    let Some(c) = c else {
+        row.extend(std::iter::repeat_n(String::new(), control_columns().len()));
+        return;
+    };
+    let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+    row.push(c.t_s.to_string());
+    for f in &c.sensors.feet {
+        row.extend([f.force_n, f.moment_x_nm, f.moment_y_nm].map(|v| v.to_string()));
+    }
+    row.extend(c.sensors.gyro_rad_per_s.map(|v| v.to_string()));
+    row.extend(c.sensors.accel_m_per_s2.map(|v| v.to_string()));
+    row.push(opt(c.estimate.tilt_roll_rad));
+    row.push(opt(c.estimate.tilt_pitch_rad));
+    for j in 0..12 {
+        let s = &c.sensors.servos[j];
+        row.extend([s.position.to_string(), s.speed.to_string(), s.load.to_string(), c.correction_rad[j].to_string()]);
+    }
 }
 
 fn io_error(path: &str, e: impl std::fmt::Display) -> SimError {
@@ -300,6 +358,7 @@ pub fn write_trace(trace: &Trace, mut out: impl Write, path: &str) -> Result<(),
             row.push(u8::from(s.saturated[j]).to_string());
         }
         row.push(s.touching.clone().unwrap_or_default());
+        control_cells(s.control.as_deref(), &mut row);
         w.write_record(&row).map_err(|e| io_error(path, e))?;
     }
     w.flush().map_err(|e| io_error(path, e))?;
@@ -342,6 +401,7 @@ pub fn read_trace(mut input: impl BufRead, file: &str) -> Result<Trace, SimError
         ));
     }
     let mut steps = Vec::new();
+    let mut last_control: Option<std::sync::Arc<crate::control::ControlSample>> = None;
     for (k, rec) in r.records().enumerate() {
         let line = k as u64 + 3;
         let rec = rec.map_err(|e| bad(line, e.to_string()))?;
@@ -423,6 +483,53 @@ pub fn read_trace(mut input: impl BufRead, file: &str) -> Result<Trace, SimError
             c += 7;
         }
         let touching = (!cells[c].is_empty()).then(|| cells[c].to_string());
+        c += 1;
+        let control = if cells[c].is_empty() {
+            None
+        } else {
+            let t_s = f(c)?;
+            match &last_control {
+                Some(l) if l.t_s == t_s => Some(l.clone()),
+                _ => {
+                    let u16_at = |c: usize| -> Result<u16, SimError> {
+                        cells[c].parse().map_err(|_| {
+                            bad(line, format!("{} = `{}`: expected an integer in 0..=2047", expected[c], cells[c]))
+                        })
+                    };
+                    let opt = |c: usize| -> Result<Option<f64>, SimError> {
+                        if cells[c].is_empty() { Ok(None) } else { f(c).map(Some) }
+                    };
+                    let mut s = crate::control::ControlSample { t_s, ..Default::default() };
+                    let mut k = c + 1;
+                    for foot in &mut s.sensors.feet {
+                        *foot = crate::sensors::FootReading {
+                            force_n: f(k)?,
+                            moment_x_nm: f(k + 1)?,
+                            moment_y_nm: f(k + 2)?,
+                        };
+                        k += 3;
+                    }
+                    s.sensors.t_s = t_s;
+                    s.sensors.gyro_rad_per_s = [f(k)?, f(k + 1)?, f(k + 2)?];
+                    s.sensors.accel_m_per_s2 = [f(k + 3)?, f(k + 4)?, f(k + 5)?];
+                    k += 6;
+                    s.estimate = crate::control::Estimate { tilt_roll_rad: opt(k)?, tilt_pitch_rad: opt(k + 1)? };
+                    k += 2;
+                    for j in 0..12 {
+                        s.sensors.servos[j] = crate::sensors::ServoReading {
+                            position: u16_at(k)?,
+                            speed: u16_at(k + 1)?,
+                            load: u16_at(k + 2)?,
+                        };
+                        s.correction_rad[j] = f(k + 3)?;
+                        k += 4;
+                    }
+                    let s = std::sync::Arc::new(s);
+                    last_control = Some(s.clone());
+                    Some(s)
+                }
+            }
+        };
         let [q_rad, qd_rad_per_s, q_target_rad, q_goal_rad, q_set_point_rad, torque_nm] = j12;
         steps.push(TraceStep {
             torso,
@@ -437,6 +544,7 @@ pub fn read_trace(mut input: impl BufRead, file: &str) -> Result<Trace, SimError
             torque_nm,
             saturated,
             touching,
+            control,
         });
     }
     if steps.is_empty() {

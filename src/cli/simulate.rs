@@ -15,6 +15,8 @@ use std::process::ExitCode;
 pub const EXIT_EXPECTATION: u8 = 4;
 /// Exit code: the simulation blew up (numerical failure).
 pub const EXIT_NUMERICAL: u8 = 5;
+/// Exit code: the run's controller failed (late, malformed or out-of-range reply, or it exited).
+pub const EXIT_CONTROLLER: u8 = 8;
 
 /// The built-in main scenario: `biped` without arguments simulates it.
 pub const THESIS_WALK_TOML: &str = include_str!("../../scenarios/thesis-walk.toml");
@@ -25,7 +27,7 @@ pub struct PhysicsArgs {
     /// Ground friction coefficient (Coulomb) [default: 0.8].
     #[arg(long, value_name = "MU", allow_hyphen_values = true)]
     pub friction: Option<f64>,
-    /// Physics time step, ms [default: 1].
+    /// Physics time step, ms [default: 0.5].
     #[arg(long = "sim-dt-ms", value_name = "DT", allow_hyphen_values = true)]
     pub sim_dt_ms: Option<f64>,
     /// Solver iterations (substeps) per physics step [default: 1, with 4 PGS iterations each].
@@ -36,6 +38,37 @@ pub struct PhysicsArgs {
     pub torso_mass_scale: Option<f64>,
     #[command(flatten)]
     pub servo: ServoArgs,
+    /// Your own controller in the loop: CMD runs with `sh -c`, in lock-step, one JSON line per
+    /// command period each way (docs/controller-protocol.md; example: tools/controller/stabiliser.py).
+    /// DX-117 servo only.
+    #[arg(long, value_name = "CMD", conflicts_with = "stabiliser")]
+    pub controller: Option<String>,
+    /// The built-in stabiliser in the loop (the scenario's [controller] gains, else the defaults).
+    #[arg(long)]
+    pub stabiliser: bool,
+    /// How long --controller may take to answer one period, ms of wall clock [default: 1000].
+    #[arg(long, value_name = "MS", requires = "controller")]
+    pub controller_timeout_ms: Option<f64>,
+}
+
+impl PhysicsArgs {
+    /// Applies `--controller`/`--stabiliser` to a scenario's `[controller]`; whether they change it.
+    pub fn overlay_controller(&self, c: &mut biped::scenario::control::ControllerToml) -> bool {
+        let before = c.clone();
+        if let Some(cmd) = &self.controller {
+            *c = biped::scenario::control::ControllerToml {
+                kind: Some("external".into()),
+                command: Some(cmd.clone()),
+                timeout_ms: self.controller_timeout_ms,
+                ..Default::default()
+            };
+        } else if self.stabiliser {
+            c.kind = Some("stabiliser".into());
+            c.command = None;
+            c.timeout_ms = None;
+        }
+        *c != before
+    }
 }
 
 /// The actuator model.
@@ -157,8 +190,10 @@ pub fn scenario(gait: &GaitArgs, physics: &PhysicsArgs) -> Result<Scenario> {
     let changed = gait_over != biped::scenario::GaitToml::default()
         || phys_over != PhysicsToml::default()
         || servo_over != biped::scenario::servo::ServoToml::default()
-        || physics.servo.servo_stream.is_some();
-    let mut scenario = scenario_with(gait, &gait_over, &phys_over, &servo_over)?;
+        || physics.servo.servo_stream.is_some()
+        || physics.controller.is_some()
+        || physics.stabiliser;
+    let mut scenario = scenario_with(gait, physics, &gait_over, &phys_over, &servo_over)?;
     if changed && scenario.expect != biped::scenario::ExpectToml::default() {
         eprintln!("note: flags change `{}`, so its [expect] block is not checked", scenario.name);
         scenario.expect = biped::scenario::ExpectToml::default();
@@ -168,6 +203,7 @@ pub fn scenario(gait: &GaitArgs, physics: &PhysicsArgs) -> Result<Scenario> {
 
 fn scenario_with(
     gait: &GaitArgs,
+    physics: &PhysicsArgs,
     gait_over: &biped::scenario::GaitToml,
     phys_over: &PhysicsToml,
     servo_over: &biped::scenario::servo::ServoToml,
@@ -178,6 +214,7 @@ fn scenario_with(
             file.gait.overlay(gait_over);
             file.physics.overlay(phys_over);
             file.servo.overlay(servo_over);
+            physics.overlay_controller(&mut file.controller);
             Scenario::resolve(file, &path.display().to_string(), path.parent())?
         }
         None => {
@@ -185,6 +222,7 @@ fn scenario_with(
             file.gait.overlay(gait_over);
             file.physics.overlay(phys_over);
             file.servo.overlay(servo_over);
+            physics.overlay_controller(&mut file.controller);
             Scenario::resolve(file, "scenarios/thesis-walk.toml (built in)", None)?
         }
     })
@@ -344,8 +382,16 @@ pub fn simulate(gait: &GaitArgs, physics: &PhysicsArgs, opts: &SimOptions) -> Re
     if let Some(path) = rrd {
         opts.record.finish(biped::record::record_sim(&robot, &plan, &run, &scenario, &path), opts.json)?;
     }
+    if let Some(e) = &run.report.control.error {
+        eprintln!(
+            "error: the run stopped: {e}\n  {}/report.json and sim.csv hold the run up to there (report: control.error)",
+            opts.out.display()
+        );
+    }
     Ok(if run.report.numerical_failure {
         ExitCode::from(EXIT_NUMERICAL)
+    } else if run.report.control.error.is_some() {
+        ExitCode::from(EXIT_CONTROLLER)
     } else if !expect::all_hold(&checks) {
         ExitCode::from(EXIT_EXPECTATION)
     } else {

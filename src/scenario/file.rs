@@ -201,6 +201,12 @@ pub struct ScenarioToml {
     /// How the soles touch the ground (the stated law's parameters).
     #[serde(default)]
     pub contact: ContactToml,
+    /// The robot's sensors.
+    #[serde(default)]
+    pub sensors: crate::scenario::control::SensorsToml,
+    /// Who commands the servos every period.
+    #[serde(default)]
+    pub controller: crate::scenario::control::ControllerToml,
     /// Pushes on the torso.
     #[serde(default)]
     pub disturbance: Vec<DisturbanceToml>,

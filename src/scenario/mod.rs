@@ -38,6 +38,7 @@
 //!
 //! [`ScenarioError`] (here) is every message a bad file gives.
 
+pub mod control;
 pub mod expect;
 mod file;
 mod physics;

@@ -58,6 +58,10 @@ pub struct PhysicsSpec {
     pub servo: crate::scenario::servo::ServoSpec,
     /// How the soles touch the ground (`[contact]`).
     pub contact: SoleContact,
+    /// The robot's sensors (`[sensors]`).
+    pub sensors: biped_sim::sensors::SensorSpec,
+    /// Who commands the servos (`[controller]`).
+    pub controller: biped_sim::control::ControllerSpec,
     /// The physical robot's deviation from the planned one (`[perturbation]`).
     pub perturbation: Option<crate::scenario::uncertainty::Perturbation>,
 }
@@ -156,6 +160,8 @@ impl PhysicsToml {
             disturbances: out,
             servo: crate::scenario::servo::ServoSpec::default(),
             contact: SoleContact::default(),
+            sensors: Default::default(),
+            controller: Default::default(),
             perturbation: None,
         })
     }

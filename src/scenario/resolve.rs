@@ -155,6 +155,18 @@ impl Scenario {
         let mut physics = file.physics.resolve(origin, &file.disturbance)?;
         physics.servo = file.servo.resolve(origin)?;
         physics.contact = file.contact.resolve(origin)?;
+        physics.sensors = file.sensors.resolve(origin)?;
+        physics.controller = file.controller.resolve(origin)?;
+        if !matches!(physics.controller, biped_sim::control::ControllerSpec::OpenLoop)
+            && !matches!(physics.servo.model, biped_sim::ServoModel::Dx117 { .. })
+        {
+            return Err(ScenarioError::Invalid {
+                path: origin.to_string(),
+                field: "controller.kind".into(),
+                value: format!("\"{}\"", physics.controller.name()),
+                expected: "a controller with the DX-117 servo ([servo] model = \"dx117\"): it sends goal positions and moving speeds, which the ideal servo does not take".into(),
+            });
+        }
         if matches!(physics.servo.model, biped_sim::ServoModel::Dx117 { .. })
             && (physics.kp_nm_per_rad.is_some() || physics.kd_nm_s_per_rad.is_some())
         {

@@ -31,13 +31,18 @@ use biped_gait::Plan;
 use biped_model::{LegJoints, Robot, Side};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
+use std::sync::Arc;
+
 use crate::actuation::{Actuators, joint_dynamics};
 pub use crate::actuation::{Drive, JointState};
 use crate::config::SimConfig;
 use crate::contact::ContactPoint;
+use crate::control::{self, ControlInput, ControlSample, PlannedCommand, RobotInfo};
 use crate::robot::{Base, lowest_sole_corner_in_ukks};
+use crate::sensors::Sensors;
 use crate::servo::ServoModel;
 use crate::servo::stream::ServoStream;
+use crate::servo::stream::{ServoCommand, joint_from_units, motor_sign, units_from_joint};
 use crate::sole_contact::SoleContactState;
 use crate::trace::{Trace, TraceMeta, TraceStep, plan_fingerprint, setup_fingerprint};
 use crate::trajectory::JointTrajectory;
@@ -208,13 +213,63 @@ pub fn run<E: Engine>(
     let mut joints = engine.joints()?;
     let mut first = engine.measure(&joints, law.as_ref().map(|_| [Vec::new(), Vec::new()]))?;
     fill(&mut first, &actuators);
+    // Sensors and the controller, at the DX-117's command periods.
+    let mut sensors = match cfg.servo {
+        ServoModel::Dx117 { .. } => {
+            let mut s = Sensors::new(cfg.sensors.clone(), world.gravity_m_per_s2, dt, actuators.stall_torques_nm())?;
+            s.record(time_of(0), &first, &first.torque_nm);
+            Some(s)
+        }
+        ServoModel::Ideal(_) => None,
+    };
+    let mut controller = control::build(&cfg.controller)?;
+    let mut controller_error = None;
+    if sensors.is_some()
+        && let Err(e) = controller.start(&robot_info(robot, plan, cfg))
+    {
+        controller_error = Some((t0, e.to_string()));
+    }
+    let mut last_control: Option<Arc<ControlSample>> = None;
     steps.push(first);
     let mut failure = None;
     let clock = Instant::now();
     let mut n = 0u64;
-    while n < total_steps {
+    while n < total_steps && controller_error.is_none() {
         let t = time_of(n);
         let t_next = time_of(n + 1);
+        // The controller's answers for the commands sent by now.
+        if let Some(sensors) = sensors.as_ref() {
+            while let Some((index, planned)) = actuators.next_to_ask(t, dt) {
+                let input = ControlInput {
+                    period: index as u64,
+                    t_s: planned.t_s,
+                    sensors: sensors.read(planned.t_s),
+                    plan: planned_command(robot, plan, planned),
+                };
+                match controller.command(&input) {
+                    Ok(out) => {
+                        let correction_rad = std::array::from_fn(|i| {
+                            joint_from_units(i, f64::from(out.goal_position[i]))
+                                - joint_from_units(i, f64::from(input.plan.goal_position[i]))
+                        });
+                        last_control = Some(Arc::new(ControlSample {
+                            t_s: input.t_s,
+                            sensors: input.sensors,
+                            estimate: out.estimate,
+                            correction_rad,
+                        }));
+                        actuators.answer(index, out.goal_position, out.moving_speed);
+                    }
+                    Err(e) => {
+                        controller_error = Some((input.t_s, e.to_string()));
+                        break;
+                    }
+                }
+            }
+            if controller_error.is_some() {
+                break;
+            }
+        }
         // Servo drives for this step, disturbances during it.
         let drives = actuators.before_step(&joints, t, dt);
         engine.set_drives(&drives)?;
@@ -241,6 +296,10 @@ pub fn run<E: Engine>(
         let in_walk = t_next > t0 + 0.5 * dt;
         actuators.after_step(&joints, in_walk);
         fill(&mut step, &actuators);
+        if let Some(sensors) = sensors.as_mut() {
+            sensors.record(t_next, &step, &step.torque_nm);
+            step.control = last_control.clone();
+        }
         let tilt = (step.torso.rotation * Vector3::z()).angle(&Vector3::z());
         let stop = !fixed && (tilt > cfg.criteria.fall_tilt_rad || step.touching.is_some());
         steps.push(step);
@@ -249,6 +308,7 @@ pub fn run<E: Engine>(
         }
     }
     let wall_time_s = clock.elapsed().as_secs_f64();
+    controller.finish();
     let trace = Trace {
         meta: TraceMeta {
             engine: engine.name().into(),
@@ -268,8 +328,79 @@ pub fn run<E: Engine>(
             wall_time_s,
             plan_fingerprint: plan_fingerprint(plan),
             setup_fingerprint: setup,
+            controller: cfg.controller.name().into(),
+            controller_error,
         },
         steps,
     };
     Ok((trace, engine))
+}
+
+/// What a controller is told of the robot before the first period.
+pub fn robot_info(robot: &Robot, plan: &Plan, cfg: &SimConfig) -> RobotInfo {
+    let mut axes = [[0.0; 3]; 12];
+    let mut goal_limits = [[0u16; 2]; 12];
+    let mut joint_names = Vec::with_capacity(12);
+    for (s, side) in Side::BOTH.into_iter().enumerate() {
+        let leg = robot.leg(side);
+        let frames = leg.frames(&LegJoints::zeros());
+        for k in 0..6 {
+            let i = 6 * s + k;
+            let a = leg.ukks_from_bbks.rotation * frames.axis_in_bbks(leg, k);
+            axes[i] = [a.x, a.y, a.z];
+            let (lo, hi) = leg.limits()[k];
+            let (u0, u1) = (units_from_joint(i, lo), units_from_joint(i, hi));
+            goal_limits[i] =
+                [u0.min(u1).ceil().clamp(0.0, 1023.0) as u16, u0.max(u1).floor().clamp(0.0, 1023.0) as u16];
+            joint_names.push(leg.joints[k].name.clone());
+        }
+    }
+    let sole_in_foot_m = Side::BOTH.map(|side| {
+        let c = &robot.leg(side).sole_corners;
+        let range = |f: fn(&nalgebra::Point2<f64>) -> f64| {
+            [c.iter().map(f).fold(f64::INFINITY, f64::min), c.iter().map(f).fold(f64::NEG_INFINITY, f64::max)]
+        };
+        [range(|p| p.x), range(|p| p.y)]
+    });
+    let period_s = match &cfg.servo {
+        ServoModel::Dx117 { command_period_s: Some(p), .. } => *p,
+        _ => plan.config.dt_s,
+    };
+    RobotInfo {
+        joint_names,
+        joint_axes_in_ukks: axes,
+        motor_sign: std::array::from_fn(motor_sign),
+        goal_limits,
+        sole_in_foot_m,
+        period_s,
+        position_unit_rad: crate::servo::POSITION_UNIT_RAD,
+        speed_unit_rad_per_s: crate::servo::SPEED_UNIT_RAD_S,
+        foot_sensor: cfg.sensors.foot_kind,
+        tilt_filter_s: cfg.sensors.tilt_filter_s,
+    }
+}
+
+/// The plan's command at a send time, with what the plan expects then: the
+/// support and the planned centre of mass over each foot (the plan's sample at
+/// or before the send time).
+pub fn planned_command(robot: &Robot, plan: &Plan, c: &ServoCommand) -> PlannedCommand {
+    let k = plan.samples.partition_point(|s| s.t_s <= c.t_s + 1e-9).saturating_sub(1);
+    let sample = &plan.samples[k];
+    let cog_in_foot_m = Side::BOTH.map(|side| {
+        let leg = robot.leg(side);
+        let ukks_from_foot = leg.ukks_from_bbks * leg.bbks_from_foot(&sample.legs[side.index()].q);
+        let p = ukks_from_foot.inverse_transform_point(&sample.com_in_ukks);
+        [p.x, p.y]
+    });
+    PlannedCommand {
+        goal_position: c.goal_units,
+        moving_speed: c.moving_speed,
+        support: match sample.support {
+            biped_gait::Support::Both => "both",
+            biped_gait::Support::Left => "left",
+            biped_gait::Support::Right => "right",
+        }
+        .into(),
+        cog_in_foot_m,
+    }
 }

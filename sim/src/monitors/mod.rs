@@ -396,7 +396,7 @@ pub fn judge(robot: &Robot, plan: &Plan, trace: &Trace, criteria: &Criteria) -> 
     // A blow-up after the fall these criteria find is not part of the judged run.
     let failure = meta.failure.clone().filter(|_| fall.is_none());
     let total_steps = settle_steps + walk_steps + hold_steps;
-    if fall.is_none() && failure.is_none() && n < total_steps {
+    if fall.is_none() && failure.is_none() && meta.controller_error.is_none() && n < total_steps {
         return Err(bad(format!(
             "the run stops after {n} of {total_steps} steps without a fall by these criteria (it was stepped with a fall tilt of {:.1} deg)",
             meta.stop_tilt_rad.to_degrees()
@@ -422,7 +422,7 @@ pub fn judge(robot: &Robot, plan: &Plan, trace: &Trace, criteria: &Criteria) -> 
     };
     let numerical_failure = failure.is_some();
     let fell = fall.is_some() && !numerical_failure;
-    let completed = !fell && !numerical_failure;
+    let completed = !fell && !numerical_failure && meta.controller_error.is_none();
     let predicted_statically_stable = plan.statically_stable();
     let first_disagreement = if fixed || numerical_failure { None } else { stats.first_disagreement.clone() };
     let prediction_held = !fixed && predicted_statically_stable && completed && first_disagreement.is_none();
@@ -473,6 +473,7 @@ pub fn judge(robot: &Robot, plan: &Plan, trace: &Trace, criteria: &Criteria) -> 
         servo_joints: meta.servo_joints.clone(),
         settle,
         balance: crate::balance::analyse_run(robot, plan, &samples, fall_time_s, &criteria.balance).0,
+        control: crate::control::summarise(trace),
         dt_s: dt,
         solver_iterations: meta.solver_iterations,
         steps: steps_taken as u64,
@@ -534,6 +535,7 @@ fn make_sample(
         servo_saturated: snap.saturated,
         q_rad: snap.q_rad,
         torque_nm: snap.torque_nm,
+        control: snap.control.clone(),
     }
 }
 
@@ -583,6 +585,7 @@ mod tests {
                     torque_nm: [0.0; 12],
                     saturated: [false; 12],
                     touching: None,
+                    control: None,
                 };
                 edit(n, t_begin + n as f64 * DT, &mut s);
                 s
@@ -607,6 +610,8 @@ mod tests {
                 wall_time_s: 1.0,
                 plan_fingerprint: plan_fingerprint(plan),
                 setup_fingerprint: String::new(),
+                controller: "open-loop".into(),
+                controller_error: None,
             },
             steps,
         }

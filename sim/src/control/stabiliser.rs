@@ -1,0 +1,266 @@
+//! The built-in stabiliser: the plan's pattern modified every command period
+//! from the sensors, by three named laws, each bounded.
+//!
+//! 1. **Tilt estimate**, a complementary filter (S. Colton, "The Balance
+//!    Filter", MIT 2007): `roll = a (roll + w_x T) + (1 - a) atan2(f_y, f_z)`,
+//!    `pitch = a (pitch + w_y T) + (1 - a) atan2(-f_x, sqrt(f_y^2 + f_z^2))`, with
+//!    `a = tau / (tau + T)`, `w` the gyro and `f` the accelerometer (torso
+//!    frame), `T` the period; started from the accelerometer alone.
+//! 2. **Attitude feedback, ankle and hip strategy** (Horak and Nashner 1986
+//!    for the strategies; on a position-controlled biped as in Kajita et al.,
+//!    "Biped walking stabilization based on linear inverted pendulum
+//!    tracking", IROS 2010, sec. III's body-inclination control): the torso
+//!    should turn back by `u = k tilt + d rate` about x (roll) and y (pitch).
+//!    With a foot on the ground, moving joint `j` by `delta` turns the torso by
+//!    `-delta a_j` (its axis `a_j`), so each supporting leg's ankle gets
+//!    `delta = k_ankle u s_j` and its hip `k_hip u s_j`, `s_j` the sign of
+//!    the joint's axis along x (roll joints) or y (pitch joints).
+//! 3. **CoP damping control** (Kajita et al. 2010, eq. (19)'s ankle torque
+//!    control; Sugihara's "ZMP-based compliance"): in single support, the
+//!    stance foot's rotation `r` (about x and y of the foot) follows
+//!    `dr/dt = (M - M_ref) / D - r / T_c`, `M` the sole sensor's moment and
+//!    `M_ref` the moment the planned centre of mass over the foot would give
+//!    (`M_ref,x = y_ref F`, `M_ref,y = -x_ref F`); the foot yields to a
+//!    pressure it was not planned to carry, and returns with `T_c`. Needs the
+//!    force-moment sensor; off with force-only sensors and in double support
+//!    (where it decays with `T_c`).
+//!
+//! Every joint's total correction is clamped to `+-max_correction_rad` and
+//! every goal to the joint's range, so a bad gain saturates, never explodes.
+//! The goal is the plan's plus the correction in servo units, rounded; the
+//! moving speed is the plan's, raised when the goal moved further since the
+//! last period than the plan's speed covers in one period.
+//!
+//! `tools/controller/stabiliser.py` is the same law in Python for the
+//! external-controller protocol; `tests/cli_controller.rs` checks that both give the same report.
+
+use super::{ControlInput, ControlOutput, Controller, Estimate, RobotInfo};
+use crate::SimError;
+use crate::sensors::FootSensorKind;
+
+/// The stabiliser's gains (`[controller]` in a scenario).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct StabiliserGains {
+    /// Ankle correction per rad of estimated tilt (rad/rad).
+    pub tilt_ankle: f64,
+    /// Hip correction per rad of estimated tilt (rad/rad).
+    pub tilt_hip: f64,
+    /// Ankle correction per rad/s of gyro rate (s).
+    pub rate_ankle_s: f64,
+    /// Hip correction per rad/s of gyro rate (s).
+    pub rate_hip_s: f64,
+    /// The CoP damping's `D` (N m s/rad); 0 = off.
+    pub cop_damping_nm_s_per_rad: f64,
+    /// The CoP damping's return time constant `T_c` (s).
+    pub cop_return_s: f64,
+    /// Largest correction of any joint (rad).
+    pub max_correction_rad: f64,
+}
+
+impl Default for StabiliserGains {
+    fn default() -> Self {
+        Self {
+            tilt_ankle: 1.0,
+            tilt_hip: 0.0,
+            rate_ankle_s: 0.05,
+            rate_hip_s: 0.0,
+            cop_damping_nm_s_per_rad: 0.0,
+            cop_return_s: 0.2,
+            max_correction_rad: 10f64.to_radians(),
+        }
+    }
+}
+
+impl StabiliserGains {
+    /// Checks every value; the error names the field.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let gain = |v: f64, field: &'static str| {
+            if v.is_finite() && v.abs() <= 100.0 {
+                Ok(())
+            } else {
+                Err(SimError::InvalidConfig { field, value: v, expected: "a finite gain, |gain| <= 100" })
+            }
+        };
+        gain(self.tilt_ankle, "controller.tilt_ankle")?;
+        gain(self.tilt_hip, "controller.tilt_hip")?;
+        gain(self.rate_ankle_s, "controller.rate_ankle_s")?;
+        gain(self.rate_hip_s, "controller.rate_hip_s")?;
+        let d = self.cop_damping_nm_s_per_rad;
+        if !(d.is_finite() && (d == 0.0 || d >= 0.01)) {
+            return Err(SimError::InvalidConfig {
+                field: "controller.cop_damping_nm_s_per_rad",
+                value: d,
+                expected: "0 (off) or >= 0.01 N m s/rad",
+            });
+        }
+        let tc = self.cop_return_s;
+        if !(tc.is_finite() && tc > 0.0) {
+            return Err(SimError::InvalidConfig { field: "controller.cop_return_s", value: tc, expected: "> 0 s" });
+        }
+        let m = self.max_correction_rad;
+        if !(m.is_finite() && m > 0.0 && m <= 45f64.to_radians()) {
+            return Err(SimError::InvalidConfig {
+                field: "controller.max_correction_deg",
+                value: m.to_degrees(),
+                expected: "0 < max <= 45 deg",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Below this normal force (N) a foot's sensor is not trusted for its CoP.
+pub const MIN_FOOT_FORCE_N: f64 = 1.0;
+
+/// The CoP damping's reference stays this far inside the sole's edges (m).
+pub const COP_REF_MARGIN_M: f64 = 0.01;
+
+/// Joint indices within a leg (thesis order).
+const HIP_ROLL: usize = 0;
+const HIP_PITCH: usize = 2;
+const ANKLE_PITCH: usize = 4;
+const ANKLE_ROLL: usize = 5;
+
+/// The stabiliser's state.
+pub struct Stabiliser {
+    gains: StabiliserGains,
+    robot: Option<RobotInfo>,
+    tilt: Option<[f64; 2]>,
+    last_t_s: Option<f64>,
+    /// CoP damping's foot rotations (rad; left, right; about x, y).
+    foot_rotation: [[f64; 2]; 2],
+    last_goal: Option<[u16; 12]>,
+}
+
+impl Stabiliser {
+    /// A stabiliser with these gains.
+    pub fn new(gains: StabiliserGains) -> Self {
+        Self { gains, robot: None, tilt: None, last_t_s: None, foot_rotation: [[0.0; 2]; 2], last_goal: None }
+    }
+}
+
+fn sign(v: f64) -> f64 {
+    if v > 0.0 {
+        1.0
+    } else if v < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+impl Controller for Stabiliser {
+    fn start(&mut self, robot: &RobotInfo) -> Result<(), SimError> {
+        self.robot = Some(robot.clone());
+        Ok(())
+    }
+
+    fn command(&mut self, input: &ControlInput) -> Result<ControlOutput, SimError> {
+        let robot = self.robot.as_ref().ok_or(SimError::Controller {
+            period: input.period,
+            t_s: input.t_s,
+            field: "start".into(),
+            reason: "the stabiliser was not started".into(),
+        })?;
+        let g = &self.gains;
+        let s = &input.sensors;
+        let period_s = match self.last_t_s {
+            Some(t) => input.t_s - t,
+            None => robot.period_s,
+        };
+        self.last_t_s = Some(input.t_s);
+
+        // 1. Tilt estimate.
+        let [fx, fy, fz] = s.accel_m_per_s2;
+        let [wx, wy, _] = s.gyro_rad_per_s;
+        let roll_acc = fy.atan2(fz);
+        let pitch_acc = (-fx).atan2((fy * fy + fz * fz).sqrt());
+        let tilt = match self.tilt {
+            None => [roll_acc, pitch_acc],
+            Some([roll, pitch]) => {
+                let a = robot.tilt_filter_s / (robot.tilt_filter_s + period_s);
+                [a * (roll + wx * period_s) + (1.0 - a) * roll_acc, a * (pitch + wy * period_s) + (1.0 - a) * pitch_acc]
+            }
+        };
+        self.tilt = Some(tilt);
+
+        // 2. Attitude feedback on the supporting legs.
+        let supporting = match input.plan.support.as_str() {
+            "left" => [true, false],
+            "right" => [false, true],
+            _ => [true, true],
+        };
+        let u = tilt;
+        let rate = [wx, wy];
+        let mut delta = [0.0f64; 12];
+        let axis_sign = |i: usize, axis: usize| sign(robot.joint_axes_in_ukks[i][axis]);
+        for (leg, &on) in supporting.iter().enumerate() {
+            if !on {
+                continue;
+            }
+            for (axis, (ankle, hip)) in [(ANKLE_ROLL, HIP_ROLL), (ANKLE_PITCH, HIP_PITCH)].into_iter().enumerate() {
+                let ia = 6 * leg + ankle;
+                let ih = 6 * leg + hip;
+                delta[ia] += (g.tilt_ankle * u[axis] + g.rate_ankle_s * rate[axis]) * axis_sign(ia, axis);
+                delta[ih] += (g.tilt_hip * u[axis] + g.rate_hip_s * rate[axis]) * axis_sign(ih, axis);
+            }
+        }
+
+        // 3. CoP damping on every loaded supporting foot.
+        let damping = g.cop_damping_nm_s_per_rad > 0.0 && robot.foot_sensor == FootSensorKind::ForceMoment;
+        for leg in 0..2 {
+            let foot = &s.feet[leg];
+            let r = &mut self.foot_rotation[leg];
+            let mut rate_of = [-r[0] / g.cop_return_s, -r[1] / g.cop_return_s];
+            if damping && supporting[leg] && foot.force_n > MIN_FOOT_FORCE_N {
+                let sole = &robot.sole_in_foot_m[leg];
+                let inside = |v: f64, [lo, hi]: [f64; 2]| {
+                    let m = COP_REF_MARGIN_M.min(0.25 * (hi - lo));
+                    v.clamp(lo + m, hi - m)
+                };
+                let x_ref = inside(input.plan.cog_in_foot_m[leg][0], sole[0]);
+                let y_ref = inside(input.plan.cog_in_foot_m[leg][1], sole[1]);
+                let m_ref = [y_ref * foot.force_n, -x_ref * foot.force_n];
+                let m = [foot.moment_x_nm, foot.moment_y_nm];
+                for a in 0..2 {
+                    rate_of[a] += (m[a] - m_ref[a]) / g.cop_damping_nm_s_per_rad;
+                }
+            }
+            for a in 0..2 {
+                r[a] += period_s * rate_of[a];
+            }
+            let ir = 6 * leg + ANKLE_ROLL;
+            let ip = 6 * leg + ANKLE_PITCH;
+            delta[ir] += r[0] * axis_sign(ir, 0);
+            delta[ip] += r[1] * axis_sign(ip, 1);
+        }
+
+        // Bounded, in servo units, and the moving speed to reach it.
+        let units_per_speed_unit = robot.speed_unit_rad_per_s / robot.position_unit_rad;
+        let mut goal_position = [0u16; 12];
+        let mut moving_speed = [0u16; 12];
+        for i in 0..12 {
+            let d = delta[i].clamp(-g.max_correction_rad, g.max_correction_rad);
+            let goal = f64::from(input.plan.goal_position[i]) + robot.motor_sign[i] * d / robot.position_unit_rad;
+            let [lo, hi] = robot.goal_limits[i];
+            goal_position[i] = goal.round().clamp(f64::from(lo), f64::from(hi)) as u16;
+            let planned = input.plan.moving_speed[i];
+            moving_speed[i] = match self.last_goal {
+                _ if planned == 0 => 0,
+                None => planned,
+                Some(last) => {
+                    let moved = (f64::from(goal_position[i]) - f64::from(last[i])).abs();
+                    let needed = (moved / period_s / units_per_speed_unit).ceil().min(1023.0) as u16;
+                    planned.max(needed)
+                }
+            };
+        }
+        self.last_goal = Some(goal_position);
+        Ok(ControlOutput {
+            period: input.period,
+            goal_position,
+            moving_speed,
+            estimate: Estimate { tilt_roll_rad: Some(tilt[0]), tilt_pitch_rad: Some(tilt[1]) },
+        })
+    }
+}
