@@ -277,7 +277,7 @@ mod tests {
                 || name.starts_with("sat_")
                 || name.starts_with("points_")
                 || name.starts_with("stable_")
-                || ["_mm", "_n", "_deg", "_nm", "_mm_per_s", "_s"].iter().any(|u| name.ends_with(u));
+                || ["_mm", "_n", "_deg", "_nm", "_mm_per_s", "_s", "_m_s2", "_units"].iter().any(|u| name.ends_with(u));
             assert!(ok, "column {name} has no unit in its name");
         }
         let text = String::from_utf8(run.csv_bytes()).unwrap();
@@ -288,5 +288,25 @@ mod tests {
         assert!(rows.iter().all(|r| r.split(',').count() == header.len()));
         // Settle samples first, at negative walk times.
         assert!(rows[0].starts_with("-0.1000,settle,both,"), "{}", rows[0]);
+        // The ideal servo has no command period, so no sensors: the controller's columns are empty.
+        let fz = header.iter().position(|h| h == "sensed_fz_l_n").unwrap();
+        assert!(rows.iter().all(|r| r.split(',').nth(fz) == Some("")));
+        // The DX-117 reads its sensors every period from the walk's start: filled
+        // after t = 0 (the state at t = 0 is the one the first period reads).
+        let dx = simulate(
+            &robot,
+            &p,
+            &SimConfig {
+                protocol: Protocol { settle_s: 0.1, hold_s: 0.04, ..Protocol::default() },
+                ..SimConfig::default()
+            },
+        )
+        .unwrap();
+        let text = String::from_utf8(dx.csv_bytes()).unwrap();
+        for row in text.lines().skip(1) {
+            let cells: Vec<&str> = row.split(',').collect();
+            let walking = cells[0].parse::<f64>().unwrap() > 0.0;
+            assert_eq!(!cells[fz].is_empty(), walking, "t = {}: sensed_fz_l_n = `{}`", cells[0], cells[fz]);
+        }
     }
 }

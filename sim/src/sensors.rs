@@ -471,3 +471,183 @@ impl Sensors {
         SensorReading { t_s, feet, gyro_rad_per_s, accel_m_per_s2, servos }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::trace::FootMeasure;
+    use nalgebra::{Translation3, Vector3};
+
+    const DT: f64 = 1e-4;
+    const G: f64 = crate::GRAVITY_M_PER_S2;
+
+    /// A step with the torso at `torso` and a foot force `f` (N) at each foot frame's origin.
+    fn step(torso: Isometry3<f64>, f: f64) -> TraceStep {
+        let foot = |y: f64| FootMeasure {
+            world_from_foot: Isometry3::translation(0.0, y, 0.0),
+            normal_force_n: f,
+            tangential_force_n: 0.0,
+            cop_in_world: Some(Point3::new(0.01, y + 0.002, 0.0)),
+            contact_points_in_world: Vec::new(),
+        };
+        let mut s = TraceStep::measured(
+            torso,
+            Point3::origin(),
+            [(Isometry3::identity(), Vec::new()), (Isometry3::identity(), Vec::new())],
+            &crate::JointState::default(),
+            None,
+        );
+        s.feet = [foot(0.05), foot(-0.05)];
+        s
+    }
+
+    /// Every channel exact: no noise, bias, quantisation or filter, sampled at every step.
+    fn exact() -> SensorSpec {
+        let c =
+            Channel { rate_hz: 1.0 / DT, latency_s: 0.0, resolution: 0.0, noise_sd: 0.0, bias: 0.0, bandwidth_hz: 0.0 };
+        SensorSpec { foot_force: c, gyro: c, accel: c, servo: c, ..SensorSpec::default() }
+    }
+
+    fn sensors(spec: SensorSpec) -> Sensors {
+        Sensors::new(spec, Vector3::new(0.0, 0.0, -G), DT, [2.0; 12]).unwrap()
+    }
+
+    #[test]
+    fn the_noise_is_standard_normal_and_independent_per_component() {
+        let n = 100_000;
+        let a: Vec<f64> = (0..n).map(|k| noise(7, GYRO, k, 0)).collect();
+        let b: Vec<f64> = (0..n).map(|k| noise(7, GYRO, k, 1)).collect();
+        let mean = a.iter().sum::<f64>() / n as f64;
+        let sd = (a.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64).sqrt();
+        let corr = a.iter().zip(&b).map(|(x, y)| x * y).sum::<f64>() / n as f64;
+        // Expected: mean 0 +- 4 / sqrt(n) = 0.013, sd 1 +- 1 %, correlation 0 +- 0.013.
+        assert!(mean.abs() < 0.013, "mean {mean}");
+        assert!((sd - 1.0).abs() < 0.01, "sd {sd}");
+        assert!(corr.abs() < 0.013, "correlation {corr}");
+        // A pure function of (seed, channel, sample, component).
+        assert_eq!(noise(7, GYRO, 12, 0), noise(7, GYRO, 12, 0));
+        assert_ne!(noise(7, GYRO, 12, 0), noise(8, GYRO, 12, 0));
+    }
+
+    #[test]
+    fn a_reading_has_the_channels_bias_noise_and_quantisation() {
+        let mut spec = exact();
+        spec.foot_force = Channel { noise_sd: 0.2, bias: 0.5, resolution: 0.05, rate_hz: 100.0, ..spec.foot_force };
+        let mut s = sensors(spec);
+        let mut readings = Vec::new();
+        for n in 0..=200_000u64 {
+            let t = n as f64 * DT;
+            s.record(t, &step(Isometry3::translation(0.0, 0.0, 0.2), 10.0), &[0.0; 12]);
+            if n % 100 == 0 {
+                readings.push(s.read(t).feet[0].force_n);
+            }
+        }
+        let k = readings.len() as f64;
+        let mean = readings.iter().sum::<f64>() / k;
+        let sd = (readings.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / k).sqrt();
+        // Expected: 10.5 N +- 4 sd / sqrt(k) (0.011 N); sd 0.2 N and the 0.05 N step's
+        // sqrt(0.2^2 + 0.05^2 / 12) = 0.2005 N, +- 4 %.
+        assert!((mean - 10.5).abs() < 0.011, "mean {mean}");
+        assert!((sd - 0.2005).abs() < 0.008, "sd {sd}");
+        for r in &readings {
+            assert!(((r / 0.05) - (r / 0.05).round()).abs() < 1e-9, "{r} is not a multiple of 0.05 N");
+        }
+    }
+
+    #[test]
+    fn latency_is_a_time_shift_and_the_rate_a_hold() {
+        let mut spec = exact();
+        spec.foot_force = Channel { rate_hz: 100.0, latency_s: 0.007, ..spec.foot_force };
+        let mut s = sensors(spec);
+        let force = |t: f64| 10.0 + 100.0 * t;
+        for n in 0..=5_000u64 {
+            let t = n as f64 * DT;
+            s.record(t, &step(Isometry3::identity(), force(t)), &[0.0; 12]);
+            if n >= 200 && n % 37 == 0 {
+                // The last 100 Hz sample at or before t - 7 ms.
+                let sample_t = ((t - 0.007) * 100.0 + 1e-9).floor() / 100.0;
+                let r = s.read(t).feet[0].force_n;
+                assert!((r - force(sample_t)).abs() < 1e-9, "t {t}: read {r}, expected {}", force(sample_t));
+            }
+        }
+    }
+
+    #[test]
+    fn a_first_order_filter_reaches_63_percent_after_its_time_constant() {
+        let mut spec = exact();
+        spec.foot_force.bandwidth_hz = 50.0;
+        let mut s = sensors(spec);
+        s.record(0.0, &step(Isometry3::identity(), 0.0), &[0.0; 12]);
+        let tau = 1.0 / (std::f64::consts::TAU * 50.0);
+        let n = (tau / DT).round() as u64;
+        for k in 1..=n {
+            s.record(k as f64 * DT, &step(Isometry3::identity(), 10.0), &[0.0; 12]);
+        }
+        let r = s.read(n as f64 * DT).feet[0].force_n;
+        // Expected 10 (1 - 1/e) = 6.32 N, to the step's discretisation (n = 32 steps of 0.1 ms).
+        assert!((r - 6.321).abs() < 0.05, "{r} N after tau");
+    }
+
+    #[test]
+    fn the_moments_place_the_centre_of_pressure_and_a_force_sensor_has_none() {
+        let mut s = sensors(exact());
+        s.record(0.0, &step(Isometry3::identity(), 12.0), &[0.0; 12]);
+        let cop = s.read(0.0).feet[0].cop_in_foot_m(1.0).unwrap();
+        // The step's CoP is 10 mm ahead of and 2 mm left of the left foot's origin.
+        assert!((cop[0] - 0.01).abs() < 1e-12 && (cop[1] - 0.002).abs() < 1e-12, "{cop:?}");
+        let mut s = sensors(SensorSpec { foot_kind: FootSensorKind::Force, ..exact() });
+        s.record(0.0, &step(Isometry3::identity(), 12.0), &[0.0; 12]);
+        let f = s.read(0.0).feet[0];
+        assert_eq!((f.force_n, f.moment_x_nm, f.moment_y_nm), (12.0, 0.0, 0.0));
+    }
+
+    /// A simple pendulum of length L whose bob carries the IMU (its frame turning
+    /// with the rod): the gyro reads the swing rate about y, and the
+    /// accelerometer only the rod's pull, `(0, 0, g cos phi + L phi'^2)` in the
+    /// bob's frame: closed form, with phi(t) integrated by RK4.
+    #[test]
+    fn the_imu_on_a_pendulum_reads_its_swing_rate_and_the_rods_pull() {
+        let l = 0.25;
+        let mut s = sensors(exact());
+        let (mut phi, mut w) = (0.4f64, 0.0f64);
+        let f = |phi: f64, w: f64| (w, -G / l * phi.sin());
+        let mut worst = (0.0f64, 0.0f64, 0.0f64);
+        for n in 0..20_000u64 {
+            let t = n as f64 * DT;
+            let r = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), phi);
+            let p = r * Vector3::new(0.0, 0.0, -l);
+            s.record(t, &step(Isometry3::from_parts(Translation3::from(p), r), 0.0), &[0.0; 12]);
+            if n > 10 {
+                let reading = s.read(t);
+                // The readings are differences over the last step(s): compare at their midpoints.
+                let gyro_err = (reading.gyro_rad_per_s[1] - (w - 0.5 * DT * f(phi, w).1)).abs();
+                let [fx, fy, fz] = reading.accel_m_per_s2;
+                let pull = G * phi.cos() + l * w * w;
+                worst.0 = worst.0.max(gyro_err + reading.gyro_rad_per_s[0].abs() + reading.gyro_rad_per_s[2].abs());
+                worst.1 = worst.1.max(fx.abs() + fy.abs());
+                worst.2 = worst.2.max((fz - pull).abs());
+            }
+            // RK4 step.
+            let (k1p, k1w) = f(phi, w);
+            let (k2p, k2w) = f(phi + 0.5 * DT * k1p, w + 0.5 * DT * k1w);
+            let (k3p, k3w) = f(phi + 0.5 * DT * k2p, w + 0.5 * DT * k2w);
+            let (k4p, k4w) = f(phi + DT * k3p, w + DT * k3w);
+            phi += DT / 6.0 * (k1p + 2.0 * k2p + 2.0 * k3p + k4p);
+            w += DT / 6.0 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w);
+        }
+        // Expected: the differences' O(dt) errors, ~ phi'' dt ~ 4e-3 rad/s and ~ 0.03 m/s^2.
+        assert!(worst.0 < 5e-3, "gyro off by {} rad/s", worst.0);
+        assert!(worst.1 < 0.05, "tangential specific force {} m/s^2 (expected 0)", worst.1);
+        assert!(worst.2 < 0.05, "rod pull off by {} m/s^2", worst.2);
+    }
+
+    #[test]
+    fn direction_bits_encode_the_sign() {
+        assert_eq!(encode_signed(5.2), 5);
+        assert_eq!(encode_signed(-5.2), 1024 + 5);
+        assert_eq!(encode_signed(-0.2), 0);
+        assert_eq!(encode_signed(5000.0), 1023);
+        assert_eq!(decode_signed(1029), -5.0);
+        assert_eq!(decode_signed(5), 5.0);
+    }
+}

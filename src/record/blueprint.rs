@@ -230,6 +230,7 @@ pub fn sim_blueprint(camera: &Camera) -> Layout {
             (paths::TRACKING_ERROR_DEG, "error (deg)"),
             (paths::TORQUE_NM, "torque (Nm)"),
             (paths::SERVO_DEG, "servo goal / set point / angle (deg)"),
+            (paths::CORRECTION_DEG, "controller correction (deg)"),
         ],
     );
     let right = Vertical::new([stability, body, legs]).with_row_shares([0.38f32, 0.27, 0.35]);

@@ -77,6 +77,8 @@ pub const TRACKING_ERROR_DEG: &str = "plots/tracking_error_deg";
 pub const TORQUE_NM: &str = "plots/torque_nm";
 /// Root of the per-joint servo series: goal received, internal set point, angle.
 pub const SERVO_DEG: &str = "plots/servo_deg";
+/// The controller's correction to the plan's goal per joint (deg).
+pub const CORRECTION_DEG: &str = "plots/correction_deg";
 /// The planned ZMP in the world (on the ground picture).
 pub const ZMP: &str = "world/plan/zmp";
 /// The planned ZMP's path (static).
@@ -215,6 +217,18 @@ pub fn cop() -> EntityPath {
 /// `plots/torso_deg/{roll|pitch}/{layer}`.
 pub fn torso_deg(layer: Layer, axis: &str) -> EntityPath {
     join(&["plots", "torso_deg", axis, layer.name()])
+}
+
+/// `plots/torso_deg/{roll|pitch}/estimate`: the controller's tilt estimate,
+/// beside the simulated torso's attitude.
+pub fn tilt_estimate_deg(axis: &str) -> EntityPath {
+    join(&["plots", "torso_deg", axis, "estimate"])
+}
+
+/// `plots/normal_force_n/{left|right}/sensed`: what the sole force sensor
+/// read, beside the simulated contact force.
+pub fn sensed_force_n(side: Side) -> EntityPath {
+    join(&["plots", "normal_force_n", side.name(), "sensed"])
 }
 
 /// `{root}/{left|right}/sim`: a simulated per-foot series under `root`

@@ -130,6 +130,23 @@ pub fn record_sim(
                 rec.log_scalar(paths::servo_deg(leg.side, &j.name, "goal"), s.q_goal_rad[i].to_degrees())?;
                 rec.log_scalar(paths::servo_deg(leg.side, &j.name, "set_point"), s.q_set_point_rad[i].to_degrees())?;
                 rec.log_scalar(paths::servo_deg(leg.side, &j.name, "angle"), s.q_rad[i].to_degrees())?;
+                if let Some(c) = s.control.as_deref() {
+                    rec.log_scalar(
+                        paths::per_joint(paths::CORRECTION_DEG, leg.side, &j.name),
+                        c.correction_rad[i].to_degrees(),
+                    )?;
+                }
+            }
+        }
+        // The controller's last period: what the sole sensors read and its tilt estimate.
+        if let Some(c) = s.control.as_deref() {
+            for (f, side) in Side::BOTH.into_iter().enumerate() {
+                rec.log_scalar(paths::sensed_force_n(side), c.sensors.feet[f].force_n)?;
+            }
+            for (axis, v) in [("roll", c.estimate.tilt_roll_rad), ("pitch", c.estimate.tilt_pitch_rad)] {
+                if let Some(v) = v {
+                    rec.log_scalar(paths::tilt_estimate_deg(axis), v.to_degrees())?;
+                }
             }
         }
         let contact = match (s.feet[0].contact, s.feet[1].contact) {
@@ -210,11 +227,18 @@ fn style_sim_series(rec: &Recorder, robot: &Robot) -> Result<(), RecordError> {
     rec.style_series(paths::torso_deg(Layer::Plan, "upright"), "roll = pitch = 0 predicted", PREDICTED)?;
     rec.style_series(paths::torso_deg(Layer::Sim, "roll"), "roll simulated", Layer::Sim.colour())?;
     rec.style_series(paths::torso_deg(Layer::Sim, "pitch"), "pitch simulated", [255, 152, 0, 255])?;
+    rec.style_series(
+        paths::tilt_estimate_deg("roll"),
+        "roll estimated (controller)",
+        with_alpha(Layer::Sim.colour(), 120),
+    )?;
+    rec.style_series(paths::tilt_estimate_deg("pitch"), "pitch estimated (controller)", [255, 152, 0, 120])?;
     for side in Side::BOTH {
         let colour = FOOT_COLOURS[side.index()];
         for root in [paths::SLIP_MM, paths::NORMAL_FORCE_N] {
             rec.style_series(paths::per_foot(root, side), &format!("{side} foot"), colour)?;
         }
+        rec.style_series(paths::sensed_force_n(side), &format!("{side} sole sensor"), with_alpha(colour, 120))?;
     }
     for leg in robot.legs() {
         for (k, j) in leg.joints.iter().enumerate() {
@@ -231,6 +255,7 @@ fn style_sim_series(rec: &Recorder, robot: &Robot) -> Result<(), RecordError> {
             )?;
             rec.style_series(paths::per_joint(paths::TRACKING_ERROR_DEG, leg.side, &j.name), &words, JOINT_COLOURS[k])?;
             rec.style_series(paths::per_joint(paths::TORQUE_NM, leg.side, &j.name), &words, JOINT_COLOURS[k])?;
+            rec.style_series(paths::per_joint(paths::CORRECTION_DEG, leg.side, &j.name), &words, JOINT_COLOURS[k])?;
         }
     }
     rec.style_lane(Lane::PlannedSupport, &feet_states(false))?;

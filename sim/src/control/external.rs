@@ -196,3 +196,67 @@ impl Drop for External {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ok_line() -> String {
+        format!("{{\"period\": 3, \"goal_position\": {:?}, \"moving_speed\": {:?}}}", [512u16; 12], [10u16; 12])
+    }
+
+    #[test]
+    fn a_well_formed_reply_is_read() {
+        let r = parse_reply(&ok_line(), 3, 0.06).unwrap();
+        assert_eq!(r.goal_position, [512; 12]);
+        assert_eq!(r.estimate, Estimate::default());
+    }
+
+    #[test]
+    fn every_malformed_reply_names_the_period_and_the_field() {
+        let twelve = "[1,2,3,4,5,6,7,8,9,10,11,12]";
+        let cases = [
+            ("not json".to_string(), "reply"),
+            ("[1, 2]".to_string(), "reply"),
+            (ok_line().replace("\"period\": 3", "\"period\": 2"), "period"),
+            (ok_line().replace("\"period\": 3,", ""), "period"),
+            (ok_line().replace("\"period\": 3", "\"period\": -3"), "period"),
+            (format!("{{\"period\": 3, \"moving_speed\": {twelve}}}"), "goal_position"),
+            (format!("{{\"period\": 3, \"goal_position\": [1,2,3], \"moving_speed\": {twelve}}}"), "goal_position"),
+            (
+                format!(
+                    "{{\"period\": 3, \"goal_position\": {}, \"moving_speed\": {twelve}}}",
+                    twelve.replace("12]", "1024]")
+                ),
+                "goal_position[11]",
+            ),
+            (
+                format!(
+                    "{{\"period\": 3, \"goal_position\": {}, \"moving_speed\": {twelve}}}",
+                    twelve.replace("[1,", "[-1,")
+                ),
+                "goal_position[0]",
+            ),
+            (
+                format!(
+                    "{{\"period\": 3, \"goal_position\": {}, \"moving_speed\": {twelve}}}",
+                    twelve.replace("[1,", "[1.5,")
+                ),
+                "goal_position[0]",
+            ),
+            (format!("{{\"period\": 3, \"goal_position\": {twelve}, \"moving_speed\": \"fast\"}}"), "moving_speed"),
+            (
+                format!(
+                    "{{\"period\": 3, \"goal_position\": {twelve}, \"moving_speed\": {twelve}, \"estimate\": {{\"tilt_roll_rad\": \"x\"}}}}"
+                ),
+                "estimate",
+            ),
+        ];
+        for (line, field) in cases {
+            match parse_reply(&line, 3, 0.06) {
+                Err(SimError::Controller { period: 3, field: f, .. }) => assert_eq!(f, field, "{line}"),
+                other => panic!("{line}: {other:?}"),
+            }
+        }
+    }
+}

@@ -264,3 +264,131 @@ impl Controller for Stabiliser {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::{ControlInput, PlannedCommand};
+    use crate::sensors::SensorReading;
+    use biped_model::{LegJoints, Robot, Side};
+    use nalgebra::UnitQuaternion;
+
+    const G: f64 = crate::GRAVITY_M_PER_S2;
+
+    fn setup() -> (Robot, RobotInfo, ControlInput) {
+        let robot = Robot::thesis();
+        let plan = biped_gait::plan(&robot, &biped_gait::PlanConfig::thesis()).unwrap();
+        let info = crate::engine::robot_info(&robot, &plan, &crate::SimConfig::default());
+        let stream = crate::ServoStream::from_plan(&plan, None).unwrap();
+        let planned: PlannedCommand = crate::engine::planned_command(&robot, &plan, &stream.commands[0]);
+        let input = ControlInput {
+            period: 0,
+            t_s: 0.0,
+            sensors: SensorReading { accel_m_per_s2: [0.0, 0.0, G], ..SensorReading::default() },
+            plan: planned,
+        };
+        (robot, info, input)
+    }
+
+    fn stabiliser(gains: StabiliserGains, info: &RobotInfo) -> Stabiliser {
+        let mut s = Stabiliser::new(gains);
+        s.start(info).unwrap();
+        s
+    }
+
+    #[test]
+    fn upright_and_at_rest_it_sends_the_plan_unchanged() {
+        let (_, info, input) = setup();
+        let gains = StabiliserGains { cop_damping_nm_s_per_rad: 1.0, ..StabiliserGains::default() };
+        let out = stabiliser(gains, &info).command(&input).unwrap();
+        assert_eq!(out.goal_position, input.plan.goal_position);
+        assert_eq!(out.moving_speed, input.plan.moving_speed);
+        assert_eq!(out.estimate.tilt_roll_rad, Some(0.0));
+    }
+
+    /// The sign of the attitude law, checked with the model's kinematics: the
+    /// ankle corrections the stabiliser sends for a torso rolled (pitched) by
+    /// `phi`, applied to the leg with its foot held flat on the ground, turn
+    /// the torso back by `k phi`.
+    #[test]
+    fn the_ankle_correction_turns_the_torso_back_against_the_tilt() {
+        let (robot, info, mut input) = setup();
+        let phi = 0.05f64;
+        for (axis, reading) in
+            [(0usize, [0.0, G * phi.sin(), G * phi.cos()]), (1, [-G * phi.sin(), 0.0, G * phi.cos()])]
+        {
+            input.sensors.accel_m_per_s2 = reading;
+            let k = 0.8;
+            let gains = StabiliserGains { tilt_ankle: k, rate_ankle_s: 0.0, ..StabiliserGains::default() };
+            let out = stabiliser(gains, &info).command(&input).unwrap();
+            for (s, side) in Side::BOTH.into_iter().enumerate() {
+                let leg = robot.leg(side);
+                let q_of = |goals: &[u16; 12]| {
+                    LegJoints::from_fn(|j, _| {
+                        crate::servo::stream::joint_from_units(6 * s + j, f64::from(goals[6 * s + j]))
+                    })
+                };
+                let before = leg.bbks_from_foot(&q_of(&input.plan.goal_position)).rotation;
+                let after = leg.bbks_from_foot(&q_of(&out.goal_position)).rotation;
+                // Foot fixed: the torso in the foot frame is the inverse; its change, in the torso frame.
+                let turn: UnitQuaternion<f64> = before * after.inverse();
+                let got = turn.scaled_axis()[axis];
+                // Expected -k phi, to the goals' 0.29 deg (5 mrad) rounding.
+                assert!(
+                    (got + k * phi).abs() < 6e-3,
+                    "axis {axis}, {side:?} leg: torso turned {got} rad, expected {}",
+                    -k * phi
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_bad_gain_saturates_at_the_bound_and_the_joint_range() {
+        let (_, info, mut input) = setup();
+        input.sensors.accel_m_per_s2 = [3.0, 3.0, 9.0];
+        input.sensors.gyro_rad_per_s = [50.0, -50.0, 0.0];
+        let gains = StabiliserGains {
+            tilt_ankle: 100.0,
+            tilt_hip: -100.0,
+            rate_ankle_s: 100.0,
+            rate_hip_s: 100.0,
+            ..StabiliserGains::default()
+        };
+        let mut s = stabiliser(gains, &info);
+        for period in 0..5 {
+            input.period = period;
+            input.t_s = period as f64 * 0.02;
+            let out = s.command(&input).unwrap();
+            for i in 0..12 {
+                let d = (i32::from(out.goal_position[i]) - i32::from(input.plan.goal_position[i])).abs();
+                // 10 deg is 34.1 units; the rounding adds at most one.
+                assert!(d <= 35, "joint {i}: {d} units from the plan");
+                let [lo, hi] = info.goal_limits[i];
+                assert!((lo..=hi).contains(&out.goal_position[i]));
+                assert!(out.moving_speed[i] <= 1023);
+            }
+        }
+    }
+
+    #[test]
+    fn the_moving_speed_covers_a_corrected_goal_in_one_period() {
+        let (_, info, mut input) = setup();
+        let mut s = stabiliser(StabiliserGains { tilt_ankle: 1.0, ..StabiliserGains::default() }, &info);
+        let first = s.command(&input).unwrap();
+        input.period = 1;
+        input.t_s = 0.02;
+        let phi = 0.1f64;
+        input.sensors.accel_m_per_s2 = [0.0, G * phi.sin(), G * phi.cos()];
+        let out = s.command(&input).unwrap();
+        let i = ANKLE_ROLL;
+        let moved = f64::from((i32::from(out.goal_position[i]) - i32::from(first.goal_position[i])).unsigned_abs());
+        assert!(moved > 0.0);
+        let covered = f64::from(out.moving_speed[i]) * info.speed_unit_rad_per_s / info.position_unit_rad * 0.02;
+        assert!(
+            covered >= moved,
+            "speed {} covers {covered} units in a period, the goal moved {moved}",
+            out.moving_speed[i]
+        );
+    }
+}

@@ -171,6 +171,30 @@ impl Perturbation {
                 *latency_s = v[0];
             }
         }
+        // The sensors (read by a controller; DX-117 only): biases, noise, and
+        // the noise's seed drawn with the sample (a hash of its values), so
+        // every sample of a robustness run reads its own noise.
+        if let Some(v) = self.get("gyro_bias_deg_s") {
+            cfg.sensors.gyro.bias = v[0];
+        }
+        if let Some(v) = self.get("accel_bias_m_s2") {
+            cfg.sensors.accel.bias = v[0];
+        }
+        if let Some(v) = self.get("foot_bias_n") {
+            cfg.sensors.foot_force.bias = v[0];
+        }
+        if let Some(v) = self.get("sensor_noise_scale") {
+            for c in
+                [&mut cfg.sensors.foot_force, &mut cfg.sensors.gyro, &mut cfg.sensors.accel, &mut cfg.sensors.servo]
+            {
+                c.noise_sd *= v[0];
+            }
+        }
+        cfg.sensors.seed ^= self
+            .values
+            .iter()
+            .flat_map(|(_, v)| v.iter())
+            .fold(0xcbf2_9ce4_8422_2325u64, |h, x| (h ^ x.to_bits()).wrapping_mul(0x0000_0100_0000_01b3));
         if let Some(v) = self.get("floor_tilt_deg") {
             cfg.floor_tilt_rad = v[0];
         }
