@@ -76,6 +76,26 @@ fn the_python_example_gives_the_built_in_stabilisers_report() {
     assert!(ca == cb, "sim.csv differs between the built-in and the Python stabiliser");
 }
 
+/// The example's defaults are the built-in stabiliser's (`StabiliserGains::default`).
+#[test]
+fn the_python_examples_defaults_are_the_built_in_ones() {
+    let (a, b) = (dir("builtin_defaults"), dir("python_defaults"));
+    let o = biped(&["simulate", scenario(&a, "").to_str().unwrap(), "--stabiliser", "--out", a.to_str().unwrap()]);
+    assert!(o.status.code() == Some(0), "{}", text(&o));
+    let o = biped(&[
+        "simulate",
+        scenario(&b, "").to_str().unwrap(),
+        "--controller",
+        "python3 tools/controller/stabiliser.py",
+        "--out",
+        b.to_str().unwrap(),
+    ]);
+    assert!(o.status.code() == Some(0), "{}", text(&o));
+    assert!(report(&a)["control"]["max_correction_deg"].as_f64().unwrap() > 0.0, "the stabiliser corrected nothing");
+    let (ca, cb) = (std::fs::read(a.join("sim.csv")).unwrap(), std::fs::read(b.join("sim.csv")).unwrap());
+    assert!(ca == cb, "sim.csv differs between --stabiliser and the Python example with its defaults");
+}
+
 /// A Python controller answering the plan's own command, with `mutate(reply, period)` applied.
 fn controller(body: &str) -> String {
     format!(

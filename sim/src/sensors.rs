@@ -30,7 +30,7 @@
 //!
 //! Defaults (each field's docs give its source): 100 Hz, no latency, the noise
 //! of parts of the thesis's time (ADXRS150 gyro, ADXL330 accelerometer, a
-//! 10-bit ADC over each range).
+//! 10-bit ADC over each range), a 20 Hz analogue filter on each.
 
 use std::collections::VecDeque;
 
@@ -132,19 +132,26 @@ pub struct SensorSpec {
     /// Sole force (N; the moments use the same channel in N m x 0.01, i.e. a
     /// noise of `noise_sd` N at 10 mm lever). Default: 100 Hz; a strain-gauge
     /// bridge on a 10-bit ADC over 0..50 N, 0.05 N per count, noise one count;
-    /// its amplifier filtered at 50 Hz.
+    /// its amplifier filtered at 20 Hz (a fifth of the sample rate, as the IMU).
     pub foot_force: Channel,
     /// Gyro (rad/s). Default: ADXRS150 (Analog Devices, 2004): noise density
     /// 0.05 deg/s/sqrt(Hz) over a 50 Hz bandwidth, ~0.45 deg/s rms; a 10-bit
-    /// ADC over +-150 deg/s, 0.29 deg/s per count; its internal 40 Hz filter.
+    /// ADC over +-150 deg/s, 0.29 deg/s per count. Bandwidth 20 Hz: the part's
+    /// is set by a capacitor, chosen here for the 100 Hz sampling (a fifth of
+    /// the rate: a first-order filter at Nyquist/2.5 still lets an eighth of the
+    /// servos' 200 Hz buzz alias; at 50 Hz the tilt estimate was 2-3 deg off standing).
     pub gyro: Channel,
     /// Accelerometer (m/s^2). Default: ADXL330 (Analog Devices, 2006): 280
     /// ug/sqrt(Hz) over 50 Hz, ~0.025 m/s^2 rms; a 10-bit ADC over +-3 g,
-    /// 0.057 m/s^2 per count; 50 Hz (0.1 uF on its filter pins, the datasheet's table).
+    /// 0.057 m/s^2 per count; 20 Hz (0.27 uF on its filter pins, the datasheet's
+    /// `f = 5 uF / C`), as the gyro.
     pub accel: Channel,
     /// Time constant of the tilt estimate's complementary filter (s): gyro
-    /// above `1 / (2 pi tau)`, accelerometer below. Default 0.5 s, the
-    /// order S. Colton's "The Balance Filter" (MIT, 2007) recommends.
+    /// above `1 / (2 pi tau)`, accelerometer below. Default 1 s, the order S.
+    /// Colton's "The Balance Filter" (MIT, 2007) recommends: a gyro bias `b`
+    /// then costs `b tau` of tilt (1 deg at the 1 deg/s the thesis robot's
+    /// uncertainty allows), the weight shift's lateral accelerations less than
+    /// 2 deg (on the B-spline thesis walk: 3 deg at 0.5 s, 1.5 deg at 5 s).
     pub tilt_filter_s: f64,
     /// The servos' read-back over the bus (present position in units: the
     /// channel's noise and bias in units; speed and load are read with the
@@ -166,7 +173,7 @@ impl Default for SensorSpec {
                 resolution: 0.05,
                 noise_sd: 0.05,
                 bias: 0.0,
-                bandwidth_hz: 50.0,
+                bandwidth_hz: 20.0,
             },
             gyro: Channel {
                 rate_hz: hz,
@@ -174,7 +181,7 @@ impl Default for SensorSpec {
                 resolution: (300.0f64 / 1024.0).to_radians(),
                 noise_sd: 0.45f64.to_radians(),
                 bias: 0.0,
-                bandwidth_hz: 40.0,
+                bandwidth_hz: 20.0,
             },
             accel: Channel {
                 rate_hz: hz,
@@ -182,9 +189,9 @@ impl Default for SensorSpec {
                 resolution: 6.0 * crate::GRAVITY_M_PER_S2 / 1024.0,
                 noise_sd: 0.025,
                 bias: 0.0,
-                bandwidth_hz: 50.0,
+                bandwidth_hz: 20.0,
             },
-            tilt_filter_s: 0.5,
+            tilt_filter_s: 1.0,
             servo: Channel {
                 rate_hz: hz,
                 latency_s: 0.0,

@@ -20,7 +20,7 @@
 //!   plan's design);
 //! * the IMU reads gravity: the mean specific force is `(0, 0, g)` rotated
 //!   into the torso frame to 0.1 m/s^2, the mean gyro under 0.5 deg/s. (The
-//!   accelerometer missed this: see the test for the aliased buzz.)
+//!   accelerometer missed this at its first 50 Hz bandwidth: see the test.)
 //!
 //! In MuJoCo too with the feature `mujoco`.
 
@@ -171,14 +171,14 @@ fn standing_the_imu_reads_gravity_and_no_rotation() {
             (all - expected).norm() < 0.02,
             "{engine}: true specific force {all:?} on average, expected {expected:?}"
         );
-        // The surprise (the bar stated first was 0.1 m/s^2 for the readings, and
-        // they missed it: 0.12 m/s^2 in z in rapier): the buzz is locked to the
-        // command period, so sampling it at 100 Hz aliases part of it to a
-        // constant (the truth at the sampling instants alone is 0.34 m/s^2 off);
-        // the 50 Hz filter passes about a quarter of a 200 Hz buzz. What a real
-        // robot's sampled accelerometer would show too; bounded here at 0.3 m/s^2
-        // (a tilt estimate 1.7 deg off at worst).
-        assert!((got - expected).norm() < 0.3, "{engine}: accelerometer {got:?} on average, expected {expected:?}");
+        // The readings: the bar stated first, 0.1 m/s^2. With the accelerometer
+        // first filtered at 50 Hz it failed (0.12 m/s^2 off in z, rapier): the
+        // buzz is locked to the command period, so sampling it at 100 Hz aliases
+        // part of it to a constant (the truth at the sampling instants alone is
+        // 0.34 m/s^2 off), and a first-order 50 Hz filter passes a quarter of a
+        // 200 Hz buzz. The default is now 20 Hz, a fifth of the sample rate
+        // (sim/src/sensors.rs), which holds the bar (0.06 m/s^2, rapier).
+        assert!((got - expected).norm() < 0.1, "{engine}: accelerometer {got:?} on average, expected {expected:?}");
         let w = mean(r.iter().map(|(_, c)| Vector3::from(c.sensors.gyro_rad_per_s))).norm();
         assert!(w < 0.5f64.to_radians(), "{engine}: gyro {:.2} deg/s on average standing", w.to_degrees());
     }

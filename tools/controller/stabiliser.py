@@ -144,8 +144,8 @@ class Stabiliser:
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     # Defaults: the built-in stabiliser's (StabiliserGains::default).
-    p.add_argument("--tilt-ankle", type=float, default=-3.0)
-    p.add_argument("--tilt-hip", type=float, default=3.0)
+    p.add_argument("--tilt-ankle", type=float, default=0.25)
+    p.add_argument("--tilt-hip", type=float, default=0.0)
     p.add_argument("--rate-ankle-s", type=float, default=0.0)
     p.add_argument("--rate-hip-s", type=float, default=0.0)
     p.add_argument("--cop-damping-nm-s-per-rad", type=float, default=0.0)

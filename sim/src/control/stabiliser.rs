@@ -39,6 +39,15 @@ use crate::SimError;
 use crate::sensors::FootSensorKind;
 
 /// The stabiliser's gains (`[controller]` in a scenario).
+///
+/// Defaults: the ankle strategy alone at 0.25 rad/rad, chosen on the nominal
+/// B-spline thesis walk on factory DX-117s (which walks open loop, 5.8 deg of
+/// torso tilt at most): 0.25 and 0.5 keep it walking with less tilt (3.9, 4.2
+/// deg), 0.75 makes it fall, as do every rate gain of +-0.05 s, a hip gain
+/// of +-0.5 and CoP damping below D = 20 N m s/rad (the grid in README.md,
+/// "Sensors and a stabiliser"). Through compliant, lagging servos at a 20 ms
+/// period, feedback is easily destabilising; half the smallest failing gain
+/// or less.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StabiliserGains {
     /// Ankle correction per rad of estimated tilt (rad/rad).
@@ -60,9 +69,9 @@ pub struct StabiliserGains {
 impl Default for StabiliserGains {
     fn default() -> Self {
         Self {
-            tilt_ankle: 1.0,
+            tilt_ankle: 0.25,
             tilt_hip: 0.0,
-            rate_ankle_s: 0.05,
+            rate_ankle_s: 0.0,
             rate_hip_s: 0.0,
             cop_damping_nm_s_per_rad: 0.0,
             cop_return_s: 0.2,
@@ -373,7 +382,9 @@ mod tests {
 
     #[test]
     fn the_moving_speed_covers_a_corrected_goal_in_one_period() {
-        let (_, info, mut input) = setup();
+        let (_, mut info, mut input) = setup();
+        // A filter that follows the accelerometer at once, so the second period corrects in full.
+        info.tilt_filter_s = 1e-6;
         let mut s = stabiliser(StabiliserGains { tilt_ankle: 1.0, ..StabiliserGains::default() }, &info);
         let first = s.command(&input).unwrap();
         input.period = 1;
