@@ -48,9 +48,10 @@ fn scenario(d: &Path, extra: &str) -> PathBuf {
 }
 
 const GAINS: &str = "[controller]\nkind = \"stabiliser\"\ntilt_ankle = -2.0\ntilt_hip = 1.5\nrate_ankle_s = 0.02\n\
-                     rate_hip_s = -0.01\ncop_damping_nm_s_per_rad = 0.5\ncop_return_s = 0.3\nmax_correction_deg = 8\n";
+                     rate_hip_s = -0.01\ncop_damping_nm_s_per_rad = 0.5\ncop_return_s = 0.3\nmax_correction_deg = 8\n\
+                     sag_gain_per_s = 2.0\n";
 const PY_GAINS: &str = "--tilt-ankle -2 --tilt-hip 1.5 --rate-ankle-s 0.02 --rate-hip-s -0.01 \
-                        --cop-damping-nm-s-per-rad 0.5 --cop-return-s 0.3 --max-correction-deg 8";
+                        --cop-damping-nm-s-per-rad 0.5 --cop-return-s 0.3 --max-correction-deg 8 --sag-gain-per-s 2";
 
 #[test]
 fn the_python_example_gives_the_built_in_stabilisers_report() {

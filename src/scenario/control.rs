@@ -89,6 +89,8 @@ pub struct ControllerToml {
     pub cop_return_s: Option<f64>,
     /// Stabiliser: largest correction of any joint, deg.
     pub max_correction_deg: Option<f64>,
+    /// Stabiliser: sag compensation's integral rate, 1/s (0 = off).
+    pub sag_gain_per_s: Option<f64>,
 }
 
 /// The default timeout of an external controller's reply (ms).
@@ -216,6 +218,7 @@ impl ControllerToml {
             ("cop_damping_nm_s_per_rad", self.cop_damping_nm_s_per_rad),
             ("cop_return_s", self.cop_return_s),
             ("max_correction_deg", self.max_correction_deg),
+            ("sag_gain_per_s", self.sag_gain_per_s),
         ];
         let external = [("command", self.command.as_ref().map(|_| 0.0)), ("timeout_ms", self.timeout_ms)];
         let refuse = |keys: &[(&str, Option<f64>)], only: &str| -> Result<(), ScenarioError> {
@@ -267,6 +270,7 @@ impl ControllerToml {
                             check(origin, "controller.cop_return_s", v, |x| x > 0.0 && x <= 100.0, "0 < T_c <= 100 s")?
                         }
                     },
+                    sag_gain_per_s: gain("sag_gain_per_s", self.sag_gain_per_s, d.sag_gain_per_s)?,
                     max_correction_rad: match self.max_correction_deg {
                         None => d.max_correction_rad,
                         Some(v) => check(

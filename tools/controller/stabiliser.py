@@ -50,7 +50,9 @@ class Stabiliser:
         self.tilt = None
         self.last_t = None
         self.foot_rotation = [[0.0, 0.0], [0.0, 0.0]]
-        self.last_goal = None
+        self.last_correction = [0] * 12
+        self.sag_rad = [0.0] * 12
+        self.last_plan_goal = None
 
     def start(self, robot):
         self.robot = robot
@@ -115,24 +117,35 @@ class Stabiliser:
             delta[ir] += r[0] * sign(axes[ir][0])
             delta[ip] += r[1] * sign(axes[ip][1])
 
-        # Bounded, in servo units, and the moving speed to reach it.
+        # 4. Sag compensation: integral action on each servo's read-back.
+        if self.last_plan_goal is not None:
+            for i in range(12):
+                err_units = float(self.last_plan_goal[i]) - float(s["servos"][i]["position"])
+                err_rad = robot["motor_sign"][i] * err_units * robot["position_unit_rad"]
+                self.sag_rad[i] = clamp(self.sag_rad[i] + period_s * g["sag_gain_per_s"] * err_rad,
+                                        -g["max_correction_rad"], g["max_correction_rad"])
+        self.last_plan_goal = list(plan["goal_position"])
+        for i in range(12):
+            delta[i] += self.sag_rad[i]
+
+        # Bounded, in servo units; the moving speed is the plan's plus what
+        # the correction's change since the last period needs.
         units_per_speed_unit = robot["speed_unit_rad_per_s"] / robot["position_unit_rad"]
-        goal_position, moving_speed = [0] * 12, [0] * 12
+        goal_position, moving_speed, correction = [0] * 12, [0] * 12, [0] * 12
         for i in range(12):
             d = clamp(delta[i], -g["max_correction_rad"], g["max_correction_rad"])
             goal = float(plan["goal_position"][i]) + robot["motor_sign"][i] * d / robot["position_unit_rad"]
             lo, hi = robot["goal_limits"][i]
             goal_position[i] = int(clamp(rust_round(goal), float(lo), float(hi)))
+            correction[i] = goal_position[i] - plan["goal_position"][i]
             planned = plan["moving_speed"][i]
+            changed = float(abs(correction[i] - self.last_correction[i]))
             if planned == 0:
                 moving_speed[i] = 0
-            elif self.last_goal is None:
-                moving_speed[i] = planned
             else:
-                moved = abs(float(goal_position[i]) - float(self.last_goal[i]))
-                needed = int(min(math.ceil(moved / period_s / units_per_speed_unit), 1023.0))
-                moving_speed[i] = max(planned, needed)
-        self.last_goal = goal_position
+                extra = math.ceil(changed / period_s / units_per_speed_unit)
+                moving_speed[i] = int(min(float(planned) + extra, 1023.0))
+        self.last_correction = correction
         return {
             "period": msg["period"],
             "goal_position": goal_position,
@@ -151,6 +164,7 @@ def main():
     p.add_argument("--cop-damping-nm-s-per-rad", type=float, default=0.0)
     p.add_argument("--cop-return-s", type=float, default=0.2)
     p.add_argument("--max-correction-deg", type=float, default=10.0)
+    p.add_argument("--sag-gain-per-s", type=float, default=0.0)
     a = p.parse_args()
     gains = {
         "tilt_ankle": a.tilt_ankle,
@@ -160,6 +174,7 @@ def main():
         "cop_damping_nm_s_per_rad": a.cop_damping_nm_s_per_rad,
         "cop_return_s": a.cop_return_s,
         "max_correction_rad": math.radians(a.max_correction_deg),
+        "sag_gain_per_s": a.sag_gain_per_s,
     }
     ctl = Stabiliser(gains)
     for line in sys.stdin:

@@ -25,11 +25,17 @@
 //!    force-moment sensor; off with force-only sensors and in double support
 //!    (where it decays with `T_c`).
 //!
+//! 4. **Sag compensation** (integral action on the servos' read-back, the
+//!    usual remedy for hobby servos' proportional-only position loop): each
+//!    joint's correction grows by `k_s T (q_goal,last - q_present)`, the servo's
+//!    error against the plan's previous goal, so a joint that sags under its
+//!    load is driven back to the plan in about `1 / k_s`. Off by default.
+//!
 //! Every joint's total correction is clamped to `+-max_correction_rad` and
 //! every goal to the joint's range, so a bad gain saturates, never explodes.
 //! The goal is the plan's plus the correction in servo units, rounded; the
-//! moving speed is the plan's, raised when the goal moved further since the
-//! last period than the plan's speed covers in one period.
+//! moving speed is the plan's plus what the correction's change since the
+//! last period needs in one period (so with zero gains the stream is the plan's).
 //!
 //! `tools/controller/stabiliser.py` is the same law in Python for the
 //! external-controller protocol; `tests/cli_controller.rs` checks that both give the same report.
@@ -64,6 +70,11 @@ pub struct StabiliserGains {
     pub cop_return_s: f64,
     /// Largest correction of any joint (rad).
     pub max_correction_rad: f64,
+    /// Sag compensation's integral rate (1/s): each joint's correction grows
+    /// by `rate T` times its servo's error (the plan's last goal minus the
+    /// present position read back); 0 = off.
+    #[serde(default)]
+    pub sag_gain_per_s: f64,
 }
 
 impl Default for StabiliserGains {
@@ -76,6 +87,7 @@ impl Default for StabiliserGains {
             cop_damping_nm_s_per_rad: 0.0,
             cop_return_s: 0.2,
             max_correction_rad: 10f64.to_radians(),
+            sag_gain_per_s: 0.0,
         }
     }
 }
@@ -94,6 +106,7 @@ impl StabiliserGains {
         gain(self.tilt_hip, "controller.tilt_hip")?;
         gain(self.rate_ankle_s, "controller.rate_ankle_s")?;
         gain(self.rate_hip_s, "controller.rate_hip_s")?;
+        gain(self.sag_gain_per_s, "controller.sag_gain_per_s")?;
         let d = self.cop_damping_nm_s_per_rad;
         if !(d.is_finite() && (d == 0.0 || d >= 0.01)) {
             return Err(SimError::InvalidConfig {
@@ -138,13 +151,27 @@ pub struct Stabiliser {
     last_t_s: Option<f64>,
     /// CoP damping's foot rotations (rad; left, right; about x, y).
     foot_rotation: [[f64; 2]; 2],
-    last_goal: Option<[u16; 12]>,
+    /// The last period's correction (goal minus the plan's, units).
+    last_correction: [i32; 12],
+    /// The sag compensation's integrals (rad, per joint).
+    sag_rad: [f64; 12],
+    /// The plan's goals of the last period: where each servo should be now.
+    last_plan_goal: Option<[u16; 12]>,
 }
 
 impl Stabiliser {
     /// A stabiliser with these gains.
     pub fn new(gains: StabiliserGains) -> Self {
-        Self { gains, robot: None, tilt: None, last_t_s: None, foot_rotation: [[0.0; 2]; 2], last_goal: None }
+        Self {
+            gains,
+            robot: None,
+            tilt: None,
+            last_t_s: None,
+            foot_rotation: [[0.0; 2]; 2],
+            last_correction: [0; 12],
+            sag_rad: [0.0; 12],
+            last_plan_goal: None,
+        }
     }
 }
 
@@ -244,27 +271,42 @@ impl Controller for Stabiliser {
             delta[ip] += r[1] * axis_sign(ip, 1);
         }
 
-        // Bounded, in servo units, and the moving speed to reach it.
+        // 4. Sag compensation: integral action on each servo's read-back.
+        if let Some(prev) = self.last_plan_goal {
+            for i in 0..12 {
+                let err_units = f64::from(prev[i]) - f64::from(s.servos[i].position);
+                let err_rad = robot.motor_sign[i] * err_units * robot.position_unit_rad;
+                self.sag_rad[i] = (self.sag_rad[i] + period_s * g.sag_gain_per_s * err_rad)
+                    .clamp(-g.max_correction_rad, g.max_correction_rad);
+            }
+        }
+        self.last_plan_goal = Some(input.plan.goal_position);
+        for i in 0..12 {
+            delta[i] += self.sag_rad[i];
+        }
+
+        // Bounded, in servo units; the moving speed is the plan's plus what
+        // the correction's change since the last period needs.
         let units_per_speed_unit = robot.speed_unit_rad_per_s / robot.position_unit_rad;
         let mut goal_position = [0u16; 12];
         let mut moving_speed = [0u16; 12];
+        let mut correction = [0i32; 12];
         for i in 0..12 {
             let d = delta[i].clamp(-g.max_correction_rad, g.max_correction_rad);
             let goal = f64::from(input.plan.goal_position[i]) + robot.motor_sign[i] * d / robot.position_unit_rad;
             let [lo, hi] = robot.goal_limits[i];
             goal_position[i] = goal.round().clamp(f64::from(lo), f64::from(hi)) as u16;
+            correction[i] = i32::from(goal_position[i]) - i32::from(input.plan.goal_position[i]);
             let planned = input.plan.moving_speed[i];
-            moving_speed[i] = match self.last_goal {
-                _ if planned == 0 => 0,
-                None => planned,
-                Some(last) => {
-                    let moved = (f64::from(goal_position[i]) - f64::from(last[i])).abs();
-                    let needed = (moved / period_s / units_per_speed_unit).ceil().min(1023.0) as u16;
-                    planned.max(needed)
-                }
+            let changed = f64::from((correction[i] - self.last_correction[i]).unsigned_abs());
+            moving_speed[i] = if planned == 0 {
+                0
+            } else {
+                let extra = (changed / period_s / units_per_speed_unit).ceil();
+                (f64::from(planned) + extra).min(1023.0) as u16
             };
         }
-        self.last_goal = Some(goal_position);
+        self.last_correction = correction;
         Ok(ControlOutput {
             period: input.period,
             goal_position,
@@ -349,6 +391,30 @@ mod tests {
                     -k * phi
                 );
             }
+        }
+    }
+
+    #[test]
+    fn with_zero_gains_it_is_the_open_loop_whatever_the_sensors_read() {
+        let (_, info, mut input) = setup();
+        let zero = StabiliserGains {
+            tilt_ankle: 0.0,
+            tilt_hip: 0.0,
+            rate_ankle_s: 0.0,
+            rate_hip_s: 0.0,
+            cop_damping_nm_s_per_rad: 0.0,
+            ..StabiliserGains::default()
+        };
+        let mut s = stabiliser(zero, &info);
+        for period in 0..20u64 {
+            input.period = period;
+            input.t_s = period as f64 * 0.02;
+            let x = period as f64;
+            input.sensors.accel_m_per_s2 = [(0.3 * x).sin(), (0.7 * x).cos(), G];
+            input.sensors.gyro_rad_per_s = [(1.1 * x).sin(), (0.5 * x).cos(), 0.2];
+            let out = s.command(&input).unwrap();
+            assert_eq!(out.goal_position, input.plan.goal_position);
+            assert_eq!(out.moving_speed, input.plan.moving_speed);
         }
     }
 
