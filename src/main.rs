@@ -5,7 +5,7 @@
 //! violations); 4 a scenario's `[expect]` failed; 5 numerical failure in the
 //! simulation; 6 an I/O or environment failure (a file or folder the system
 //! refuses to write or read, a full disk, an output folder locked by another
-//! run); 130 a sweep interrupted by Ctrl-C; 141 stdout or stderr closed by its
+//! run); 7 no MuJoCo in this build; 8 the run's controller failed; 130 a sweep interrupted by Ctrl-C; 141 stdout or stderr closed by its
 //! reader (a broken pipe, `biped urdf | head -1`: quiet, as a Unix tool). See
 //! `biped --help`. [`exit_code`] decides between 2 and 6 from the error's chain.
 
@@ -138,7 +138,8 @@ enum Command {
     },
     /// Plan and simulate a walk in physics (rapier3d); report.json and sim.csv in --out.
     #[command(after_help = "Exit codes: 0 simulated and the scenario's [expect] holds; 2 bad input; \
-                            4 an [expect] of the scenario failed; 5 the simulation blew up (numerical failure).")]
+                            4 an [expect] of the scenario failed; 5 the simulation blew up (numerical failure); \
+                            8 the run's controller failed (--controller, [controller]).")]
     Simulate {
         #[command(flatten)]
         gait: cli::plan::GaitArgs,
