@@ -46,14 +46,18 @@ use crate::sensors::FootSensorKind;
 
 /// The stabiliser's gains (`[controller]` in a scenario).
 ///
-/// Defaults: the ankle strategy alone at 0.25 rad/rad, chosen on the nominal
-/// B-spline thesis walk on factory DX-117s (which walks open loop, 5.8 deg of
-/// torso tilt at most): 0.25 and 0.5 keep it walking with less tilt (3.9, 4.2
-/// deg), 0.75 makes it fall, as do every rate gain of +-0.05 s, a hip gain
-/// of +-0.5 and CoP damping below D = 20 N m s/rad (the grid in README.md,
-/// "Sensors and a stabiliser"). Through compliant, lagging servos at a 20 ms
-/// period, feedback is easily destabilising; half the smallest failing gain
-/// or less.
+/// Defaults: the ankle strategy alone at 0.25 rad/rad. Chosen on the B-spline
+/// thesis walk on factory DX-117s at the default 0.5 ms step, where it walked
+/// open loop (5.8 deg of torso tilt at most): 0.25 and 0.5 kept it walking with
+/// less tilt (3.9, 4.2 deg), 0.75 made it fall, as did every rate gain of
+/// +-0.05 s, a hip gain of +-0.5 and CoP damping below D = 20 N m s/rad. That
+/// run was not converged in the step (at 0.125 ms the walk falls at 3.2 s
+/// whatever the gains), so the choice rests on a step-size artefact; kept
+/// because no gain did better at the converged step. On the walk that stands
+/// (`scenarios/thesis-walk-bspline-stiff.toml`) these defaults keep the nominal
+/// robot walking but make 35-50 % of the plausible robots fall (README,
+/// "Sensors, a stabiliser, and your own controller"): through compliant,
+/// lagging servos at a 20 ms period, feedback is easily destabilising.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StabiliserGains {
     /// Ankle correction per rad of estimated tilt (rad/rad).
