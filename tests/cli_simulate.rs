@@ -227,7 +227,7 @@ fn the_default_run_takes_out_and_ends_with_what_it_means_and_what_next() {
     assert!(o.status.success(), "{}", text(&o));
     assert!(d.join("report.json").is_file());
     let out = String::from_utf8_lossy(&o.stdout);
-    let tail: Vec<&str> = out.lines().rev().take(5).collect();
+    let tail: Vec<&str> = out.lines().rev().take(6).collect();
     let tail = tail.into_iter().rev().collect::<Vec<_>>().join("\n");
     assert!(tail.contains("meaning: the robot fell at 0."), "{tail}");
     assert!(tail.contains("the static plan predicted a stable walk"), "{tail}");

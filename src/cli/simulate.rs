@@ -443,6 +443,7 @@ pub fn meaning(plan: &Plan, r: &SimReport) -> String {
 /// The built-in run's next step (`cargo run` with no arguments).
 const NEXT_AFTER_THE_THESIS_WALK: &str = "\
 This is the testbed's first finding: on factory-set DX-117 servos (compliance slope 32) the
-  thesis gait falls in its first step. Next: a walk that stands (slope 2, 3 s per step; rapier
-  and MuJoCo agree, docs/crosscheck.md): `cargo run -- simulate scenarios/thesis-walk-stiff-slow.toml`;
+  thesis gait falls in its first step. Next, walks that stand (rapier and MuJoCo agree): slope 2 at
+  3 s per step, `cargo run -- simulate scenarios/thesis-walk-stiff-slow.toml`, or at the thesis's 2 s on its
+  B-spline, `scenarios/thesis-walk-bspline-stiff.toml`; close the loop: `--stabiliser`, `--controller CMD`;
   watch one: add `--rrd out/walk.rrd`; every command: `cargo run -- --help`.";
