@@ -214,6 +214,14 @@ pub const KEYS: &[Key] = &[
         to_si: 1.0,
     },
     Key {
+        name: "sensor_seed",
+        shape: Shape::Scalar,
+        ok: |x| (0.0..=1e15).contains(&x),
+        expected: "a seed in [0, 1e15] (its whole part seeds the sensors' noise)",
+        servo: true,
+        to_si: 1.0,
+    },
+    Key {
         name: "floor_tilt_deg",
         shape: Shape::Scalar,
         ok: |x| (0.0..=28.0).contains(&x),

@@ -172,8 +172,8 @@ impl Perturbation {
             }
         }
         // The sensors (read by a controller; DX-117 only): biases, noise, and
-        // the noise's seed drawn with the sample (a hash of its values), so
-        // every sample of a robustness run reads its own noise.
+        // the noise's seed (`sensor_seed`: its whole part), so that every
+        // sample of a robustness run can read its own noise.
         if let Some(v) = self.get("gyro_bias_deg_s") {
             cfg.sensors.gyro.bias = v[0];
         }
@@ -190,11 +190,9 @@ impl Perturbation {
                 c.noise_sd *= v[0];
             }
         }
-        cfg.sensors.seed ^= self
-            .values
-            .iter()
-            .flat_map(|(_, v)| v.iter())
-            .fold(0xcbf2_9ce4_8422_2325u64, |h, x| (h ^ x.to_bits()).wrapping_mul(0x0000_0100_0000_01b3));
+        if let Some(v) = self.get("sensor_seed") {
+            cfg.sensors.seed = v[0].floor() as u64;
+        }
         if let Some(v) = self.get("floor_tilt_deg") {
             cfg.floor_tilt_rad = v[0];
         }
