@@ -83,11 +83,11 @@ impl Dist {
     }
 }
 
-/// Box-Muller: one standard normal draw.
+/// One standard normal draw: the sensors' Box-Muller (`biped_sim::sensors::box_muller`, one law).
 fn standard_normal(rng: &mut impl rand::Rng) -> f64 {
     let u1: f64 = 1.0 - rng.random::<f64>(); // (0, 1]
     let u2: f64 = rng.random::<f64>();
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    biped_sim::sensors::box_muller(u1, u2)
 }
 
 pub(super) fn resolve_dist(origin: &str, k: &Key, d: &DistToml) -> Result<Dist, ScenarioError> {
