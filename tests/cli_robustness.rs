@@ -451,3 +451,23 @@ fn a_locked_folder_is_exit_6_and_ctrl_c_stops_between_rows_then_resumes() {
         assert_eq!(read(&out.join(f)), read(&whole.join(f)), "{f}");
     }
 }
+
+/// `--engine drake` on a DX-117 scenario is bad input naming the servo key,
+/// refused before anything runs (and before Drake is looked for, so this
+/// holds on a machine without it); the same in `biped sweep`.
+#[test]
+fn drake_refuses_the_dx117_before_any_work() {
+    let out = dir("drake-dx117");
+    let p = write("dx117-plain.toml", &format!("{SHORT}[uncertainty]\nfriction = {{ min = 0.5, max = 1.0 }}\n"));
+    let (p, o) = (p.to_str().unwrap(), out.to_str().unwrap());
+    for args in [
+        vec!["robustness", p, "--samples", "2", "--engine", "drake", "--out", o],
+        vec!["sweep", "--scenario", p, "--grid", "friction=0.8", "--engine", "drake", "--out", o],
+    ] {
+        let run = biped(&args);
+        assert_eq!(run.status.code(), Some(2), "{args:?}: {}", text(&run));
+        let err = String::from_utf8_lossy(&run.stderr);
+        assert!(err.contains("--engine drake") && err.contains("model = \"ideal\""), "{args:?}: {err}");
+        assert!(!out.join("rows.csv").exists() && !out.join("sweep.csv").exists(), "{args:?}: nothing ran");
+    }
+}

@@ -80,9 +80,11 @@ struct RunArgs {
     /// Skip the PNG pictures.
     #[arg(long)]
     no_plots: bool,
-    /// The physics engine of every sample: rapier, or mujoco (MuJoCo 3.17 through the same
-    /// loop; a build with the `mujoco` feature), or both: every sample in each engine, into
-    /// DIR/rapier and DIR/mujoco, and P(fall) side by side with the samples where they differ.
+    /// The physics engine of every sample: rapier; mujoco (MuJoCo 3.17 through the same
+    /// loop; a build with the `mujoco` feature); drake (Drake 1.51's discrete plant through
+    /// the same loop, `.ci/install-drake.sh`; the ideal servo only); or both: every sample in
+    /// rapier and in MuJoCo, into DIR/rapier and DIR/mujoco, and P(fall) side by side with
+    /// the samples where they differ.
     #[arg(long, value_enum, default_value = "rapier")]
     engine: biped::sweep::Engine,
 }
@@ -123,12 +125,8 @@ fn run(args: &RunArgs) -> Result<ExitCode> {
         Some(n) => n,
         None => crate::cli::sweep::cores(),
     };
-    match args.engine {
-        biped::sweep::Engine::Both => return both(args),
-        biped::sweep::Engine::Mujoco => {
-            biped::crosscheck::mujoco_available()?;
-        }
-        biped::sweep::Engine::Rapier => {}
+    if args.engine == biped::sweep::Engine::Both {
+        return both(args);
     }
     let shard = match &args.shard {
         Some(s) => Shard::parse(s)?,
@@ -152,6 +150,8 @@ fn run(args: &RunArgs) -> Result<ExitCode> {
         }
     };
     crate::cli::simulate::check_walk_duration(&setup.scenario)?;
+    args.engine.check_scenario(&setup.scenario.physics).context("--engine drake")?;
+    args.engine.check_available()?;
     let u = &setup.scenario.uncertainty;
     eprintln!(
         "robustness: {samples} samples of {} (shard {}/{}), {} uncertain parameters in {} keys, seed {}, {jobs} threads, out {}",

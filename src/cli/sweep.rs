@@ -113,7 +113,9 @@ struct SweepArgs {
     #[arg(long, value_name = "FILE", requires = "samples")]
     uncertainty: Option<PathBuf>,
     /// The physics engine of every variant: rapier; mujoco (MuJoCo 3.17 through the same loop,
-    /// as `biped crosscheck` runs it; a build with the `mujoco` feature); both (rapier's verdict in the usual columns, MuJoCo's
+    /// as `biped crosscheck` runs it; a build with the `mujoco` feature); drake (Drake 1.51's
+    /// discrete plant through the same loop, `.ci/install-drake.sh`; the ideal servo only);
+    /// both (rapier's verdict in the usual columns, MuJoCo's
     /// beside it, the engines' agreement in sweep.csv and sweep.json, and a map of where
     /// they disagree).
     #[arg(long, value_enum, default_value = "rapier")]
@@ -214,9 +216,6 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
         }),
     };
     let uncertainty = uncertainty_table(samples.as_ref())?;
-    if args.engine != Engine::Rapier {
-        biped::crosscheck::mujoco_available()?;
-    }
     // A value out of a parameter's range (friction -1, lowering 300 mm) is bad input,
     // not an outcome: every variant's scenario is validated here, before any work.
     for i in 0..grid.len() {
@@ -226,6 +225,7 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
         let mut variant = Scenario::resolve(grid.apply(&toml, i), &origin, dir.as_deref())?;
         // A walk that would be simulated for ever is bad input too (as in `simulate`).
         crate::cli::simulate::check_walk_duration(&variant)?;
+        args.engine.check_scenario(&variant.physics).with_context(|| format!("{origin}: --engine drake"))?;
         if let Some(s) = &samples {
             with_uncertainty(&mut variant, s, uncertainty.as_ref())?;
             if variant.uncertainty.is_empty() {
@@ -235,6 +235,7 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
             }
         }
     }
+    args.engine.check_available()?;
     let robot = robot_for(&Scenario::resolve(toml.clone(), &source, dir.as_deref())?)?;
     let spec = SweepSpec {
         base_source: source.clone(),

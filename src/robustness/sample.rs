@@ -4,7 +4,6 @@
 
 use super::rows::{OUTCOME_COLUMNS, parameter_fields};
 use super::setup::Setup;
-use crate::runner::simulate_physics;
 use crate::scenario::Scenario;
 use crate::scenario::uncertainty::{Uncertainty, perturbation_table, resolve_perturbation};
 use crate::store::fixed6 as num;
@@ -51,13 +50,9 @@ pub fn run_sample(setup: &Setup, i: usize) -> (Vec<String>, String) {
     row.extend(parameter_fields(u, setup.spec.seed, i));
     let origin = format!("{} sample {i}", setup.spec.scenario_source);
     let result = sample_physics(&setup.scenario, setup.toml.perturbation.as_ref(), setup.spec.seed, i, &origin)
-        .and_then(|physics| match setup.spec.engine.as_deref() {
-            Some("mujoco") => {
-                crate::crosscheck::simulate_mujoco(&setup.robot, &setup.plan, &physics, &Default::default(), None)
-                    .map(|(run, _, _)| run)
-                    .map_err(|e| format!("{origin}: MuJoCo: {e}"))
-            }
-            _ => simulate_physics(&setup.robot, &setup.plan, &physics, None).map_err(|e| format!("{origin}: {e}")),
+        .and_then(|physics| {
+            let engine = crate::sweep::Engine::from_spec_name(setup.spec.engine.as_deref())?;
+            crate::sweep::simulate_in(engine, &setup.robot, &setup.plan, &physics).map_err(|e| format!("{origin}: {e}"))
         });
     let b = |x: bool| if x { "1".to_string() } else { "0".to_string() };
     let o = |x: Option<f64>| x.map(num).unwrap_or_default();

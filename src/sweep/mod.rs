@@ -51,7 +51,7 @@ pub use rows::{
 };
 pub use shard::Shard;
 pub use summary::summary_json;
-pub use variant::{Engine, run_samples, run_variant};
+pub use variant::{Engine, run_samples, run_variant, simulate_in};
 
 use crate::store::StoreError;
 use thiserror::Error;

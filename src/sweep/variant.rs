@@ -22,6 +22,10 @@ pub enum Engine {
     Rapier,
     /// MuJoCo (feature `mujoco`, the loop `biped crosscheck` runs).
     Mujoco,
+    /// Drake 1.51 (`.ci/install-drake.sh`): its discrete plant at the
+    /// scenario's `dt`, the ideal servo and the stated sole law only; a
+    /// DX-117 run is refused with the reason, per row.
+    Drake,
     /// Both: rapier's verdict in the usual columns, MuJoCo's beside it.
     Both,
 }
@@ -32,8 +36,75 @@ impl Engine {
         match self {
             Engine::Rapier => None,
             Engine::Mujoco => Some("mujoco".into()),
+            Engine::Drake => Some("drake".into()),
             Engine::Both => Some("both".into()),
         }
+    }
+
+    /// The engine a stored spec names ([`Self::spec_name`]); `None` is rapier.
+    /// An unknown name is an error naming it.
+    pub fn from_spec_name(name: Option<&str>) -> Result<Self, String> {
+        match name {
+            None | Some("rapier") => Ok(Engine::Rapier),
+            Some("mujoco") => Ok(Engine::Mujoco),
+            Some("drake") => Ok(Engine::Drake),
+            Some("both") => Ok(Engine::Both),
+            Some(other) => Err(format!("engine = {other:?}: expected rapier, mujoco, drake or both")),
+        }
+    }
+
+    /// Whether this engine can run here: MuJoCo's library, Drake's Python (the
+    /// error says how to install it). rapier always can.
+    pub fn check_available(self) -> Result<(), crate::crosscheck::CrosscheckError> {
+        match self {
+            Engine::Rapier => Ok(()),
+            Engine::Mujoco | Engine::Both => crate::crosscheck::mujoco_available().map(|_| ()),
+            Engine::Drake => {
+                let python = biped_sim::engine::drake::drake_python();
+                biped_sim::engine::drake::drake_available(&python)
+                    .map_err(|reason| crate::crosscheck::CrosscheckError::DrakeMissing { reason })
+            }
+        }
+    }
+}
+
+impl Engine {
+    /// Whether this engine can run a scenario's physics at all (Drake's plant
+    /// has no DX-117, no friction strips, no fixed torso; the error says
+    /// which): checked on the base scenario before any work.
+    pub fn check_scenario(self, physics: &crate::scenario::PhysicsSpec) -> Result<(), biped_sim::SimError> {
+        match self {
+            Engine::Drake => biped_sim::engine::drake::check_supported(&crate::runner::sim_config(physics)),
+            _ => Ok(()),
+        }
+    }
+}
+
+/// A scenario's physics run in one engine and judged by the same monitors:
+/// the one place a many-runs command (sweep, robustness) picks its engine.
+/// [`Engine::Both`] is two engines and is refused here (its callers run
+/// rapier and MuJoCo each). The error is one line.
+pub fn simulate_in(
+    engine: Engine,
+    robot: &Robot,
+    plan: &biped_gait::Plan,
+    physics: &crate::scenario::PhysicsSpec,
+) -> Result<biped_sim::SimRun, String> {
+    match engine {
+        Engine::Rapier => crate::runner::simulate_physics(robot, plan, physics, None).map_err(|e| e.to_string()),
+        Engine::Mujoco => crate::crosscheck::simulate_mujoco(robot, plan, physics, &Default::default(), None)
+            .map(|(run, _, _)| run)
+            .map_err(|e| format!("MuJoCo: {e}")),
+        Engine::Drake => {
+            let settings = biped_sim::engine::drake::DrakeSettings {
+                plant: biped_sim::engine::drake::DrakePlant::Discrete,
+                ..Default::default()
+            };
+            crate::crosscheck::simulate_drake(robot, plan, physics, &settings)
+                .map(|(run, _)| run)
+                .map_err(|e| format!("Drake: {e}"))
+        }
+        Engine::Both => Err("--engine both runs two engines: call simulate_in for each".into()),
     }
 }
 
@@ -74,20 +145,15 @@ pub fn run_variant(
         // IK failures or joint ranges: the robot cannot follow this plan; no physics.
         return r;
     }
-    if engine != Engine::Mujoco {
-        match crate::runner::simulate_physics(robot, &plan, &scenario.physics, None) {
-            Ok(run) => r.sim = Some(sim_fields(&run.report)),
-            Err(e) => r.error = Some(VariantError::Simulation(format!("{origin}: {e}"))),
-        }
+    let first = if engine == Engine::Both { Engine::Rapier } else { engine };
+    match simulate_in(first, robot, &plan, &scenario.physics) {
+        Ok(run) => r.sim = Some(sim_fields(&run.report)),
+        Err(e) => r.error = Some(VariantError::Simulation(format!("{origin}: {e}"))),
     }
-    if engine != Engine::Rapier {
-        let mujoco = simulate_mujoco(robot, &plan, &scenario.physics);
-        match (engine, mujoco) {
-            (Engine::Both, Ok(s)) => r.mujoco = Some(Some(s)),
-            (Engine::Both, Err(_)) => {} // no MuJoCo verdict: empty columns
-            (_, Ok(s)) => r.sim = Some(s),
-            (_, Err(e)) => r.error = Some(VariantError::Simulation(format!("{origin}: MuJoCo: {e}"))),
-        }
+    if engine == Engine::Both {
+        // No MuJoCo verdict: empty columns.
+        r.mujoco =
+            Some(simulate_in(Engine::Mujoco, robot, &plan, &scenario.physics).ok().map(|run| sim_fields(&run.report)));
     }
     r
 }
@@ -104,16 +170,6 @@ pub fn sim_fields(s: &biped_sim::SimReport) -> SimFields {
         simulated_min_margin_mm: s.simulated_min_margin_mm,
         prediction_held: s.prediction_held,
     }
-}
-
-/// A variant in MuJoCo ([`crate::crosscheck::simulate_mujoco`]), in process, no files.
-pub fn simulate_mujoco(
-    robot: &Robot,
-    plan: &biped_gait::Plan,
-    physics: &crate::scenario::PhysicsSpec,
-) -> Result<SimFields, crate::crosscheck::CrosscheckError> {
-    let run = crate::crosscheck::simulate_mujoco(robot, plan, physics, &Default::default(), None)?;
-    Ok(sim_fields(&run.0.report))
 }
 
 /// An `--uncertainty` file's `[uncertainty]` table, by parameter.
@@ -182,14 +238,10 @@ pub fn run_samples(
             else {
                 return ((0, 0), (0, 0));
             };
-            let rapier = || {
-                crate::runner::simulate_physics(robot, &plan, &physics, None).ok().map(|run| sim_fields(&run.report))
-            };
-            let mujoco = || simulate_mujoco(robot, &plan, &physics).ok();
+            let run = |e: Engine| simulate_in(e, robot, &plan, &physics).ok().map(|run| sim_fields(&run.report));
             match engine {
-                Engine::Rapier => (count(rapier()), (0, 0)),
-                Engine::Mujoco => (count(mujoco()), (0, 0)),
-                Engine::Both => (count(rapier()), count(mujoco())),
+                Engine::Both => (count(run(Engine::Rapier)), count(run(Engine::Mujoco))),
+                one => (count(run(one)), (0, 0)),
             }
         })
         .reduce(|| ((0, 0), (0, 0)), |a, b| ((a.0.0 + b.0.0, a.0.1 + b.0.1), (a.1.0 + b.1.0, a.1.1 + b.1.1)));

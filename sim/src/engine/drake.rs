@@ -119,6 +119,29 @@ fn refused(reason: String) -> SimError {
     SimError::Engine { engine: "drake", reason }
 }
 
+/// Whether Drake's plant can run `cfg`, without starting it: the ideal servo,
+/// a floating torso, the stated sole contact law, one ground friction; else
+/// the reason (a many-runs command checks its base scenario with it before
+/// any work).
+pub fn check_supported(cfg: &SimConfig) -> Result<(), SimError> {
+    if !matches!(cfg.servo, ServoModel::Ideal(_)) {
+        return Err(refused(
+            "the ideal servo only ([servo] model = \"ideal\"): the DX-117's armature, gear friction and backlash hinge are not in the Drake plant"
+                .into(),
+        ));
+    }
+    if !matches!(cfg.base, crate::Base::Floating) {
+        return Err(refused("a floating torso only (a walk)".into()));
+    }
+    if cfg.contact.law().is_none() {
+        return Err(refused("the stated sole contact law only ([contact] law = \"hunt-crossley\")".into()));
+    }
+    if !cfg.ground_regions.is_empty() {
+        return Err(refused("one friction for the whole ground (no friction strips)".into()));
+    }
+    Ok(())
+}
+
 /// The Drake child process holding the robot.
 pub struct DrakeEngine {
     child: Child,
@@ -151,21 +174,13 @@ fn side_friction(target: f64, floor: f64) -> f64 {
 impl DrakeEngine {
     /// The robot of `cfg` in Drake at `start`, or the reason Drake cannot run it.
     pub fn new(robot: &Robot, cfg: &SimConfig, start: &Start, settings: &DrakeSettings) -> Result<Self, SimError> {
-        if !matches!(cfg.servo, ServoModel::Ideal(_)) {
-            return Err(refused(
-                "the ideal servo only: the DX-117's armature, gear friction and backlash hinge are not in the Drake plant"
-                    .into(),
-            ));
-        }
+        check_supported(cfg)?;
         if !matches!(start.base, crate::Base::Floating) {
             return Err(refused("a floating torso only (a walk)".into()));
         }
         let Some(law) = cfg.contact.law() else {
             return Err(refused("the stated sole contact law only ([contact] law = \"hunt-crossley\")".into()));
         };
-        if !cfg.ground_regions.is_empty() {
-            return Err(refused("one friction for the whole ground (no friction strips)".into()));
-        }
         drake_available(&settings.python).map_err(refused)?;
         let g = cfg.world_config().gravity_m_per_s2;
         let mu = cfg.friction;
