@@ -148,19 +148,25 @@ pub fn step_physics(
 }
 
 /// What [`step_physics`] steps: the physical robot (`None` = the planned one),
-/// the configuration and the servo command stream.
+/// the configuration and the servo command stream. The one place a scenario's
+/// physics becomes a setup: rapier, MuJoCo and Drake runs, the fingerprint and
+/// the re-judge all take it from here.
 pub fn physics_setup(
     robot: &Robot,
     plan: &Plan,
     physics: &PhysicsSpec,
     replay: Option<&ServoStream>,
-) -> Result<(Option<Robot>, SimConfig, Option<ServoStream>)> {
+) -> Result<(Option<Robot>, SimConfig, Option<ServoStream>), biped_sim::SimError> {
     let stream = servo_stream(plan, physics, replay)?;
     let cfg = sim_config(physics);
     Ok(match &physics.perturbation {
         None => (None, cfg, stream),
+        // The plan is the nominal robot's; the physics runs the perturbed one.
         Some(p) => {
-            let (physical, cfg) = p.apply(robot, cfg)?;
+            let (physical, cfg) = p.apply(robot, cfg).map_err(|e| biped_sim::SimError::InvalidRobot {
+                link: e.to_string(),
+                reason: "the [perturbation] cannot be applied to this robot",
+            })?;
             (Some(physical), cfg, stream)
         }
     })
@@ -180,24 +186,13 @@ pub fn setup_fingerprint(
 }
 
 /// Simulates `plan` with a scenario's physics and servos (commanded by
-/// `replay`, or by the plan's own stream).
+/// `replay`, or by the plan's own stream), in rapier.
 pub fn simulate_physics(
     robot: &Robot,
     plan: &Plan,
     physics: &PhysicsSpec,
     replay: Option<&ServoStream>,
 ) -> Result<SimRun, biped_sim::SimError> {
-    let stream = servo_stream(plan, physics, replay)?;
-    match &physics.perturbation {
-        None => biped_sim::simulate::simulate_with_stream(robot, plan, &sim_config(physics), stream.as_ref()),
-        // The plan is the nominal robot's; the physics runs the perturbed one.
-        Some(p) => {
-            let (physical, cfg) =
-                p.apply(robot, sim_config(physics)).map_err(|e| biped_sim::SimError::InvalidRobot {
-                    link: e.to_string(),
-                    reason: "the [perturbation] cannot be applied to this robot",
-                })?;
-            biped_sim::simulate_physical(robot, &physical, plan, &cfg, stream.as_ref())
-        }
-    }
+    let (physical, cfg, stream) = physics_setup(robot, plan, physics, replay)?;
+    biped_sim::simulate_physical(robot, physical.as_ref().unwrap_or(robot), plan, &cfg, stream.as_ref())
 }

@@ -205,8 +205,7 @@ pub fn simulate_mujoco(
     dir: Option<&Path>,
 ) -> Result<(biped_sim::SimRun, Trace, MujocoTiming), CrosscheckError> {
     // The setup assembled where rapier's is (one place: runner::physics_setup).
-    let (physical, cfg, stream) = crate::runner::physics_setup(robot, plan, physics, None)
-        .map_err(|e| CrosscheckError::Unsupported { reason: format!("{e:#}") })?;
+    let (physical, cfg, stream) = crate::runner::physics_setup(robot, plan, physics, None)?;
     let (trace, timing) = run_mujoco(physical.as_ref().unwrap_or(robot), plan, &cfg, stream.as_ref(), experiment, dir)?;
     let run = biped_sim::rejudge(robot, plan, &trace, &cfg.criteria())?;
     Ok((run, trace, timing))
@@ -223,8 +222,7 @@ pub fn simulate_drake(
 ) -> Result<(biped_sim::SimRun, f64), CrosscheckError> {
     biped_sim::engine::drake::drake_available(&settings.python)
         .map_err(|reason| CrosscheckError::DrakeMissing { reason })?;
-    let (physical, cfg, _) = crate::runner::physics_setup(robot, plan, physics, None)
-        .map_err(|e| CrosscheckError::Unsupported { reason: format!("{e:#}") })?;
+    let (physical, cfg, _) = crate::runner::physics_setup(robot, plan, physics, None)?;
     let (trace, wall) = biped_sim::step::step_drake(physical.as_ref().unwrap_or(robot), plan, &cfg, settings)?;
     let run = biped_sim::rejudge(robot, plan, &trace, &cfg.criteria())?;
     Ok((run, wall))
