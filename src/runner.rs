@@ -48,7 +48,10 @@ pub fn sim_config(p: &PhysicsSpec) -> SimConfig {
         }
     }
     if let Some(t) = p.fall_tilt_rad {
-        c.criteria.fall_tilt_rad = t;
+        c = c.with_fall_tilt(t);
+    }
+    if let Some(n) = p.link_touch_n {
+        c = c.with_link_touch(n);
     }
     c.torso_mass_scale = p.torso_mass_scale;
     c.ground_regions = p

@@ -109,6 +109,7 @@ const SCENARIO_KEYS: &[(&str, &[&str])] = &[
             "kd_nm_s_per_rad",
             "torso_mass_scale",
             "fall_tilt_deg",
+            "link_touch_n",
         ],
     ),
     ("expect", &["fell", "statically_stable", "distance_mm_at_least", "max_tilt_deg_at_most"]),

@@ -216,7 +216,8 @@ impl ServoHinge {
     }
 }
 
-/// Per-joint servo statistics over the walk and hold (report).
+/// Per-joint servo statistics over the walk and hold (report), computed by
+/// the monitors from the trace ([`crate::monitors::servo_joints`]).
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct JointServoReport {
     /// The joint's URDF name.
@@ -252,6 +253,9 @@ pub struct ServoReadout {
     pub saturated: [bool; 12],
     /// Motor side at >= 90 % of its speed limit.
     pub speed_limited: [bool; 12],
+    /// Headroom to the torque-speed envelope (N m): the envelope at the
+    /// motor's speed minus |torque| in the direction the motor drives (0 = on it).
+    pub headroom_nm: Joints12,
 }
 
 struct Dx117Run {
@@ -269,14 +273,6 @@ enum Kind {
     Dx117(Box<Dx117Run>),
 }
 
-#[derive(Clone, Copy, Default)]
-struct Stat {
-    peak_torque_nm: f64,
-    min_headroom_nm: f64,
-    saturated: u64,
-    speed_limited: u64,
-}
-
 /// The servos of one run.
 pub(crate) struct Actuators {
     kind: Kind,
@@ -284,8 +280,6 @@ pub(crate) struct Actuators {
     /// The plan's targets at the end of the current step (angles, velocities).
     targets: (Joints12, Joints12),
     last: ServoReadout,
-    stats: [Stat; 12],
-    counted: u64,
 }
 
 /// The motor-side dynamics the robot must be built with for this servo model.
@@ -341,14 +335,7 @@ impl Actuators {
             last.goal_rad = std::array::from_fn(|i| joint_from_units(i, run.state[i].goal_units));
             last.set_point_rad = last.goal_rad;
         }
-        Ok(Self {
-            kind,
-            targets: (q0, [0.0; 12]),
-            trajectory,
-            last,
-            stats: [Stat { min_headroom_nm: f64::INFINITY, ..Stat::default() }; 12],
-            counted: 0,
-        })
+        Ok(Self { kind, targets: (q0, [0.0; 12]), trajectory, last })
     }
 
     /// The plan's joint angles and velocities at the end of the current step.
@@ -424,12 +411,10 @@ impl Actuators {
         }
     }
 
-    /// Reads what the servos give after the step from the joints' state and
-    /// counts it into the report when `count`.
-    pub(crate) fn after_step(&mut self, state: &JointState, count: bool) {
+    /// Reads what the servos give after the step from the joints' state.
+    pub(crate) fn after_step(&mut self, state: &JointState) {
         let (q, qd) = (&state.q_link_rad, &state.qd_link_rad_per_s);
         let mut out = ServoReadout::default();
-        let mut headroom = [f64::INFINITY; 12];
         match &self.kind {
             Kind::Ideal { motors } => {
                 for s in 0..2 {
@@ -441,7 +426,7 @@ impl Actuators {
                         out.saturated[i] = raw.abs() >= m.max_torque_nm;
                         out.goal_rad[i] = self.targets.0[i];
                         out.set_point_rad[i] = self.targets.0[i];
-                        headroom[i] = m.max_torque_nm - clamped.abs();
+                        out.headroom_nm[i] = m.max_torque_nm - clamped.abs();
                     }
                 }
             }
@@ -461,42 +446,19 @@ impl Actuators {
                     // Envelope in the direction the motor drives.
                     let dir = if drive != 0.0 { drive.signum() } else { tau_m.signum() };
                     let envelope = servo.stall_torque_nm() * limit - servo.back_emf_nm_s_per_rad() * dir * omega_m;
-                    headroom[i] = envelope - tau_m.abs();
+                    out.headroom_nm[i] = envelope - tau_m.abs();
                 }
-            }
-        }
-        if count {
-            self.counted += 1;
-            for i in 0..12 {
-                let st = &mut self.stats[i];
-                st.peak_torque_nm = st.peak_torque_nm.max(out.torque_nm[i].abs());
-                st.min_headroom_nm = st.min_headroom_nm.min(headroom[i]);
-                st.saturated += u64::from(out.saturated[i]);
-                st.speed_limited += u64::from(out.speed_limited[i]);
             }
         }
         self.last = out;
     }
 
-    /// Per-joint statistics of the counted steps.
-    pub(crate) fn report(&self, joint_names: &[String]) -> Vec<JointServoReport> {
-        let n = self.counted.max(1) as f64;
-        (0..12)
-            .map(|i| {
-                let st = &self.stats[i];
-                let torque_limit_nm = match &self.kind {
-                    Kind::Ideal { motors } => motors[i / 6][i % 6].max_torque_nm,
-                    Kind::Dx117(run) => run.servos[i].stall_torque_nm() * run.servos[i].limit_fraction(),
-                };
-                JointServoReport {
-                    joint: joint_names.get(i).cloned().unwrap_or_default(),
-                    peak_torque_nm: st.peak_torque_nm,
-                    torque_limit_nm,
-                    min_envelope_headroom_nm: if st.min_headroom_nm.is_finite() { st.min_headroom_nm } else { 0.0 },
-                    saturated_fraction: st.saturated as f64 / n,
-                    speed_limited_fraction: st.speed_limited as f64 / n,
-                }
-            })
-            .collect()
+    /// Each servo's largest torque at standstill (N m): the DX-117's
+    /// `L tau_stall(V)` (its torque limit applied), the ideal servo's clamp.
+    pub(crate) fn torque_limits_nm(&self) -> [f64; 12] {
+        std::array::from_fn(|i| match &self.kind {
+            Kind::Ideal { motors } => motors[i / 6][i % 6].max_torque_nm,
+            Kind::Dx117(run) => run.servos[i].stall_torque_nm() * run.servos[i].limit_fraction(),
+        })
     }
 }

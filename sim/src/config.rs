@@ -130,11 +130,26 @@ pub struct Protocol {
     pub start_clearance_m: f64,
     /// Pushes on the torso.
     pub disturbances: Vec<Disturbance>,
+    /// The stepping stops when the torso tilts beyond this (rad): the stop
+    /// of the experiment, not a verdict; the monitors judge a run by any
+    /// [`crate::Criteria::fall_tilt_rad`] up to it.
+    pub stop_tilt_rad: f64,
+    /// The stepping stops when a non-sole link's ground contacts carry more
+    /// than this (N); the monitors judge by any
+    /// [`crate::Criteria::link_touch_n`] up to it.
+    pub stop_link_touch_n: f64,
 }
 
 impl Default for Protocol {
     fn default() -> Self {
-        Self { settle_s: 1.0, hold_s: 0.5, start_clearance_m: 1e-4, disturbances: Vec::new() }
+        Self {
+            settle_s: 1.0,
+            hold_s: 0.5,
+            start_clearance_m: 1e-4,
+            disturbances: Vec::new(),
+            stop_tilt_rad: 45f64.to_radians(),
+            stop_link_touch_n: 0.0,
+        }
     }
 }
 
@@ -159,7 +174,8 @@ impl Default for Protocol {
 /// | `protocol.settle_s` | 1 s | the contact springs and the servos come to rest in ~0.3 s |
 /// | `protocol.hold_s` | 0.5 s | after the last sample, holding the last pose: does it stay up? |
 /// | `protocol.start_clearance_m` | 0.1 mm | soles just above the ground at the start |
-/// | `criteria.fall_tilt_rad` | 45 deg | far beyond any recoverable lean of this robot |
+/// | `protocol.stop_tilt_rad`, `criteria.fall_tilt_rad` | 45 deg | far beyond any recoverable lean of this robot |
+/// | `protocol.stop_link_touch_n`, `criteria.link_touch_n` | 0 N | any touch of a leg link or the torso with the ground is a fall: a standing robot of this build has none |
 /// | `criteria.contact_threshold_n` | 0.3 N | 1 % of the robot's weight (29.6 N) |
 /// | `criteria.support_debounce_s` | 50 ms | 2.5 plan samples: shorter mismatches are touch-down/lift-off timing |
 #[derive(Clone, Debug, PartialEq)]
@@ -220,6 +236,7 @@ impl Default for SimConfig {
             protocol: Protocol::default(),
             criteria: crate::monitors::Criteria {
                 fall_tilt_rad: 45f64.to_radians(),
+                link_touch_n: 0.0,
                 contact_threshold_n: 0.3,
                 support_debounce_s: 0.05,
                 balance: crate::balance::BalanceConfig::default(),
@@ -253,6 +270,22 @@ impl SimConfig {
     /// The default configuration with the torso fixed in the air (servo tracking only).
     pub fn fixed_torso() -> Self {
         Self { base: Base::FixedInAir { lift_m: 0.1 }, ..Self::default() }
+    }
+
+    /// This configuration with the fall tilt `rad`, as a verdict and as the
+    /// stepping's stop: what a scenario's `fall_tilt_deg` sets.
+    pub fn with_fall_tilt(mut self, rad: f64) -> Self {
+        self.criteria.fall_tilt_rad = rad;
+        self.protocol.stop_tilt_rad = rad;
+        self
+    }
+
+    /// This configuration with a link-touch threshold `n` (N), as a verdict and
+    /// as the stepping's stop: what a scenario's `link_touch_n` sets.
+    pub fn with_link_touch(mut self, n: f64) -> Self {
+        self.criteria.link_touch_n = n;
+        self.protocol.stop_link_touch_n = n;
+        self
     }
 
     /// Checks every value's range; the error names the field.
@@ -330,7 +363,13 @@ impl SimConfig {
             p.start_clearance_m,
             "0..=50 mm",
         )?;
+        let tilt = p.stop_tilt_rad;
+        check(tilt.is_finite() && tilt > 0.0 && tilt <= std::f64::consts::PI, "stop_tilt_rad", tilt, "0 < tilt <= pi")?;
+        finite_non_negative("stop_link_touch_n", p.stop_link_touch_n)?;
         self.criteria.validate()?;
+        self.criteria
+            .judgeable(p.stop_tilt_rad, p.stop_link_touch_n)
+            .map_err(|(field, value, expected)| SimError::InvalidConfig { field, value, expected })?;
         check(
             self.torso_mass_scale.is_finite() && self.torso_mass_scale > 0.0,
             "torso_mass_scale",

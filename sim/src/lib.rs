@@ -191,7 +191,11 @@
 //!
 //! * **Fall**: the torso's z axis tilts more than [`Criteria::fall_tilt_rad`]
 //!   (45 deg) from the vertical, or a non-sole collider (thigh, shin, upper
-//!   body) carries load from the ground. The run stops there.
+//!   body) carries more than [`Criteria::link_touch_n`] (0 N) from the ground
+//!   (Drake's plant has no link colliders: there only the tilt). The stepping
+//!   stops at the protocol's own stop ([`Protocol::stop_tilt_rad`],
+//!   [`Protocol::stop_link_touch_n`]; the same values by default), and the
+//!   judged run ends at the first fall the criteria find.
 //! * **Disagreement** with the plan: a foot whose contact differs from the
 //!   plan's support schedule for longer than [`Criteria::support_debounce_s`]
 //!   (50 ms: 2.5 plan samples; shorter mismatches are touch-down and lift-off

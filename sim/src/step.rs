@@ -17,9 +17,8 @@ use crate::trace::Trace;
 /// commanded by `stream` (DX-117; `None` = the plan's own stream).
 ///
 /// Stops after the hold, at a blow-up (in [`crate::trace::TraceMeta::failure`]),
-/// or when the torso tilts beyond [`Criteria::fall_tilt_rad`](crate::Criteria::fall_tilt_rad)
-/// or a non-sole link touches the ground (the fall stop; the monitors decide
-/// what it was).
+/// or at the protocol's fall stop ([`crate::Protocol::stop_tilt_rad`],
+/// [`crate::Protocol::stop_link_touch_n`]; the monitors decide what it was).
 pub fn step_rapier(
     robot: &Robot,
     plan: &Plan,

@@ -21,17 +21,34 @@
 //! force magnitude), `cop_l_{x,y,z}` and `contacts_l` (the contact points,
 //! `x y z` triples separated by `;`); then per joint `j` 0..12 (left leg then
 //! right, thesis order): `q_j`, `qd_j`, `target_j`, `goal_j`, `setpoint_j`,
-//! `tau_j`, `sat_j` (0/1); and `touching` (a non-sole link on the ground, or
-//! empty).
+//! `tau_j`, `sat_j` (0/1), `headroom_j` (N m to the torque-speed envelope),
+//! `vlim_j` (0/1: the motor at 90 % of its speed limit or more); `touching` and
+//! `touching_n` (the most loaded non-sole link on the ground and its normal
+//! force, or empty); then the controller's columns.
+//!
+//! The metadata carries [`TRACE_FORMAT`]; a file of another format is refused
+//! with what to do (re-run it).
 
 use std::io::{BufRead, Write};
 
 use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion};
 
 use crate::SimError;
-use crate::actuation::JointServoReport;
 use crate::servo::ServoModel;
 use crate::trajectory::Joints12;
+
+/// The trace file format this build writes and reads (`trace_format` in the
+/// metadata): 2 added the servo envelope columns and the link-touch force.
+pub const TRACE_FORMAT: u32 = 2;
+
+/// A non-sole link on the ground after a step: the most loaded one.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinkTouch {
+    /// The link's URDF name.
+    pub link: String,
+    /// The total normal force of its ground contacts (N, >= 0).
+    pub normal_force_n: f64,
+}
 
 /// One foot after one step.
 #[derive(Clone, Debug, PartialEq)]
@@ -73,8 +90,12 @@ pub struct TraceStep {
     pub torque_nm: Joints12,
     /// Each servo's drive at its limit in the step.
     pub saturated: [bool; 12],
-    /// A non-sole link touching the ground, by name.
-    pub touching: Option<String>,
+    /// Each servo's headroom to its torque-speed envelope (N m; 0 = on it).
+    pub headroom_nm: Joints12,
+    /// Each servo's motor side at >= 90 % of its speed limit (DX-117; never for the ideal servo).
+    pub speed_limited: [bool; 12],
+    /// The most loaded non-sole link in contact with the ground, if any.
+    pub touching: Option<LinkTouch>,
     /// The controller's last period at this step (held until the next):
     /// sensor readings, estimate, correction; `None` without sensors (ideal servo).
     pub control: Option<std::sync::Arc<crate::control::ControlSample>>,
@@ -107,7 +128,7 @@ impl TraceStep {
         com_in_world: Point3<f64>,
         feet: [(Isometry3<f64>, Vec<crate::ContactPoint>); 2],
         joints: &crate::JointState,
-        touching: Option<String>,
+        touching: Option<LinkTouch>,
     ) -> Self {
         let all: Vec<crate::ContactPoint> = feet.iter().flat_map(|(_, c)| c.iter().cloned()).collect();
         TraceStep {
@@ -122,6 +143,8 @@ impl TraceStep {
             q_set_point_rad: [0.0; 12],
             torque_nm: [0.0; 12],
             saturated: [false; 12],
+            headroom_nm: [0.0; 12],
+            speed_limited: [false; 12],
             touching,
             control: None,
         }
@@ -147,17 +170,25 @@ pub struct TraceMeta {
     pub fixed_torso: bool,
     /// Simulated robot mass (kg).
     pub mass_kg: f64,
-    /// The stepping stopped at a torso tilt beyond this (rad) or a non-sole
-    /// link on the ground: a fall criterion looser than this cannot be judged.
+    /// The trace file format ([`TRACE_FORMAT`]).
+    pub trace_format: u32,
+    /// The stepping stopped at a torso tilt beyond this (rad)
+    /// ([`crate::Protocol::stop_tilt_rad`]): a fall criterion looser than this
+    /// cannot be judged.
     pub stop_tilt_rad: f64,
+    /// The stepping stopped at a non-sole link on the ground with more than
+    /// this normal force (N) ([`crate::Protocol::stop_link_touch_n`]): a
+    /// link-touch criterion above it cannot be judged.
+    pub stop_link_touch_n: f64,
     /// The physics blew up: walk time (s) and message.
     pub failure: Option<(f64, String)>,
     /// URDF joint names in the order of the joint columns.
     pub joint_names: Vec<String>,
     /// The actuator model, as stepped.
     pub servo: ServoModel,
-    /// Per joint: the servo's envelope statistics over the walk and hold, as the stepping counted them.
-    pub servo_joints: Vec<JointServoReport>,
+    /// Per joint: the servo's largest torque at standstill (N m), the
+    /// envelope's top ([`crate::JointServoReport::torque_limit_nm`]).
+    pub servo_torque_limit_nm: Vec<f64>,
     /// Solver iterations (substeps) per step.
     pub solver_iterations: usize,
     /// Wall-clock time of the stepping (s): the only non-deterministic field.
@@ -219,7 +250,11 @@ pub fn setup_fingerprint(
     cfg: &crate::SimConfig,
     stream: Option<&crate::ServoStream>,
 ) -> String {
-    let cfg = crate::SimConfig { criteria: crate::Criteria::default(), ..cfg.clone() };
+    let mut cfg = crate::SimConfig { criteria: crate::Criteria::default(), ..cfg.clone() };
+    // The stop is checked on its own (Criteria::judgeable), so a run stepped
+    // to a stricter stop re-judges with the flags it was made with.
+    let stop = crate::Protocol::default();
+    (cfg.protocol.stop_tilt_rad, cfg.protocol.stop_link_touch_n) = (stop.stop_tilt_rad, stop.stop_link_touch_n);
     format!("{:016x}", fnv1a(format!("{robot:?}|{cfg:?}|{stream:?}").into_bytes()))
 }
 
@@ -240,7 +275,7 @@ pub fn plan_fingerprint(plan: &biped_gait::Plan) -> String {
 }
 
 const FOOT: [&str; 2] = ["l", "r"];
-const JOINT_FIELDS: [&str; 7] = ["q", "qd", "target", "goal", "setpoint", "tau", "sat"];
+const JOINT_FIELDS: [&str; 9] = ["q", "qd", "target", "goal", "setpoint", "tau", "sat", "headroom", "vlim"];
 
 /// The CSV header of a trace file.
 pub fn columns() -> Vec<String> {
@@ -259,6 +294,7 @@ pub fn columns() -> Vec<String> {
         c.extend(JOINT_FIELDS.map(|f| format!("{f}_{j}")));
     }
     c.push("touching".into());
+    c.push("touching_n".into());
     c.extend(control_columns());
     c
 }
@@ -356,8 +392,13 @@ pub fn write_trace(trace: &Trace, mut out: impl Write, path: &str) -> Result<(),
                 .map(|v| v.to_string()),
             );
             row.push(u8::from(s.saturated[j]).to_string());
+            row.push(s.headroom_nm[j].to_string());
+            row.push(u8::from(s.speed_limited[j]).to_string());
         }
-        row.push(s.touching.clone().unwrap_or_default());
+        match &s.touching {
+            Some(t) => row.extend([t.link.clone(), t.normal_force_n.to_string()]),
+            None => row.extend([String::new(), String::new()]),
+        }
         control_cells(s.control.as_deref(), &mut row);
         w.write_record(&row).map_err(|e| io_error(path, e))?;
     }
@@ -375,6 +416,20 @@ pub fn read_trace(mut input: impl BufRead, file: &str) -> Result<Trace, SimError
         .trim_end()
         .strip_prefix("# ")
         .ok_or_else(|| bad(1, "expected `# ` and the run's metadata as JSON on the first line".into()))?;
+    let format = serde_json::from_str::<serde_json::Value>(json)
+        .map_err(|e| bad(1, format!("metadata: {e}")))?
+        .get("trace_format")
+        .and_then(serde_json::Value::as_u64)
+        .unwrap_or(1);
+    if format != u64::from(TRACE_FORMAT) {
+        return Err(bad(
+            1,
+            format!(
+                "trace_format {format}: this build reads format {TRACE_FORMAT} (written by another version of biped); \
+                 run the scenario again to get a trace it can judge"
+            ),
+        ));
+    }
     let meta: TraceMeta = serde_json::from_str(json).map_err(|e| bad(1, format!("metadata: {e}")))?;
     if !(meta.dt_s.is_finite() && meta.dt_s > 0.0) {
         return Err(bad(1, format!("dt_s = {}: expected a positive step", meta.dt_s)));
@@ -471,19 +526,43 @@ pub fn read_trace(mut input: impl BufRead, file: &str) -> Result<Trace, SimError
         }
         let mut j12 = [[0.0; 12]; 6];
         let mut saturated = [false; 12];
+        let mut headroom_nm = [0.0; 12];
+        let mut speed_limited = [false; 12];
+        let flag = |c: usize| match cells[c] {
+            "0" => Ok(false),
+            "1" => Ok(true),
+            v => Err(bad(line, format!("{} = `{v}`: expected 0 or 1", expected[c]))),
+        };
         for j in 0..12 {
             for (k, arr) in j12.iter_mut().enumerate() {
                 arr[j] = f(c + k)?;
             }
-            saturated[j] = match cells[c + 6] {
-                "0" => false,
-                "1" => true,
-                v => return Err(bad(line, format!("{} = `{v}`: expected 0 or 1", expected[c + 6]))),
-            };
-            c += 7;
+            saturated[j] = flag(c + 6)?;
+            headroom_nm[j] = f(c + 7)?;
+            speed_limited[j] = flag(c + 8)?;
+            c += JOINT_FIELDS.len();
         }
-        let touching = (!cells[c].is_empty()).then(|| cells[c].to_string());
-        c += 1;
+        let touching = match (cells[c].is_empty(), cells[c + 1].is_empty()) {
+            (true, true) => None,
+            (false, false) => {
+                let normal_force_n = f(c + 1)?;
+                if normal_force_n < 0.0 {
+                    return Err(bad(line, format!("touching_n = {normal_force_n}: expected a force >= 0 N")));
+                }
+                Some(LinkTouch { link: cells[c].to_string(), normal_force_n })
+            }
+            _ => {
+                return Err(bad(
+                    line,
+                    format!(
+                        "touching = `{}`, touching_n = `{}`: expected both (a link and its force) or neither",
+                        cells[c],
+                        cells[c + 1]
+                    ),
+                ));
+            }
+        };
+        c += 2;
         let control = if cells[c].is_empty() {
             None
         } else {
@@ -543,6 +622,8 @@ pub fn read_trace(mut input: impl BufRead, file: &str) -> Result<Trace, SimError
             q_set_point_rad,
             torque_nm,
             saturated,
+            headroom_nm,
+            speed_limited,
             touching,
             control,
         });

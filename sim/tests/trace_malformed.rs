@@ -104,3 +104,51 @@ fn a_bad_cell_is_refused_at_its_line_naming_the_column() {
     l[3] = l[3].rsplit_once(',').unwrap().0.to_string();
     assert!(matches!(read(&join(&l)), Err(SimError::InvalidTrace { line: 4, .. })), "{:?}", read(&join(&l)).err());
 }
+
+/// Sets one cell of data row `row` (0 = the start state) by column name.
+fn with_cell(row: usize, column: &str, value: &str) -> String {
+    let mut l = lines();
+    let header: Vec<String> = l[1].split(',').map(String::from).collect();
+    let col = header.iter().position(|h| h == column).unwrap_or_else(|| panic!("no column {column}"));
+    let mut cells: Vec<String> = l[2 + row].split(',').map(String::from).collect();
+    cells[col] = value.into();
+    l[2 + row] = cells.join(",");
+    join(&l)
+}
+
+#[test]
+fn a_trace_of_another_format_is_refused_with_what_to_do() {
+    let format = format!("\"trace_format\":{}", biped_sim::trace::TRACE_FORMAT);
+    assert!(valid().lines().next().unwrap().contains(&format), "the metadata carries the format");
+    let mut l = lines();
+    l[0] = l[0].replacen(&format, "\"trace_format\":1", 1);
+    refused(&join(&l), 1, "trace_format 1");
+    refused(&join(&l), 1, "run the scenario again");
+    // A format-1 file has no such key at all: the same refusal.
+    let mut l = lines();
+    l[0] = l[0].replacen(&format!("{format},"), "", 1);
+    refused(&join(&l), 1, "trace_format 1");
+}
+
+#[test]
+fn a_link_touch_reads_back_and_needs_both_its_link_and_its_force() {
+    let text = with_cell(3, "touching", "left_shank");
+    refused(&text, 6, "expected both");
+    let both = {
+        let mut l: Vec<String> = text.lines().map(String::from).collect();
+        let header: Vec<String> = l[1].split(',').map(String::from).collect();
+        let col = header.iter().position(|h| h == "touching_n").unwrap();
+        let mut cells: Vec<String> = l[5].split(',').map(String::from).collect();
+        cells[col] = "1.5".into();
+        l[5] = cells.join(",");
+        join(&l)
+    };
+    let trace = read(&both).unwrap();
+    let t = trace.steps[3].touching.as_ref().expect("the touch reads back");
+    assert_eq!((t.link.as_str(), t.normal_force_n), ("left_shank", 1.5));
+    assert!(trace.steps[2].touching.is_none());
+    refused(&both.replacen(",1.5,", ",-1.5,", 1), 6, "touching_n");
+    // The servo envelope columns are checked as the others.
+    refused(&with_cell(3, "vlim_0", "2"), 6, "vlim_0");
+    refused(&with_cell(3, "headroom_11", "x"), 6, "headroom_11");
+}

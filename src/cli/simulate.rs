@@ -246,6 +246,11 @@ pub struct JudgeArgs {
     /// stepped with (the stepping stopped there).
     #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
     pub fall_tilt_deg: Option<f64>,
+    /// A non-sole link on the ground is a fall above this normal force, N [default: the
+    /// scenario's `link_touch_n`, else 0]: a fresh run is stepped until it; with --rejudge
+    /// at most the force the run was stepped with.
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    pub link_touch_n: Option<f64>,
     /// A foot is in contact above this ground force, N [default: 0.3].
     #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub contact_threshold_n: Option<f64>,
@@ -263,6 +268,12 @@ impl JudgeArgs {
                 return Err(bad("fall-tilt-deg", d, "an angle in (0, 90] deg"));
             }
             criteria.fall_tilt_rad = d.to_radians();
+        }
+        if let Some(n) = self.link_touch_n {
+            if !(n.is_finite() && (0.0..=1000.0).contains(&n)) {
+                return Err(bad("link-touch-n", n, "a force in [0, 1000] N"));
+            }
+            criteria.link_touch_n = n;
         }
         if let Some(n) = self.contact_threshold_n {
             if !(n.is_finite() && n >= 0.0) {
@@ -325,6 +336,7 @@ pub fn simulate(gait: &GaitArgs, physics: &PhysicsArgs, opts: &SimOptions) -> Re
         // A fresh run is stepped until the fall criterion it is judged by.
         let criteria = opts.judge.apply(biped::runner::sim_config(&scenario.physics).criteria())?;
         scenario.physics.fall_tilt_rad = Some(criteria.fall_tilt_rad);
+        scenario.physics.link_touch_n = Some(criteria.link_touch_n);
     }
     // The output folders exist before the run, so a folder that cannot be made
     // fails in a moment, not after the whole walk.

@@ -122,6 +122,8 @@ pub struct PhysicsToml {
     pub kd_nm_s_per_rad: Option<f64>,
     /// Torso tilt counted as a fall, deg.
     pub fall_tilt_deg: Option<f64>,
+    /// A non-sole link on the ground is a fall above this normal force, N.
+    pub link_touch_n: Option<f64>,
     /// Simulated torso (upper body) mass over the planned one (1.2 = 20 % heavier).
     pub torso_mass_scale: Option<f64>,
     /// Ground patches with their own friction.
@@ -241,6 +243,7 @@ impl PhysicsToml {
             kp_nm_per_rad,
             kd_nm_s_per_rad,
             fall_tilt_deg,
+            link_touch_n,
             torso_mass_scale,
             friction_region
         );

@@ -46,8 +46,11 @@ pub struct PhysicsSpec {
     pub kp_nm_per_rad: Option<f64>,
     /// PD damping, N m s/rad.
     pub kd_nm_s_per_rad: Option<f64>,
-    /// Fall threshold, rad.
+    /// Fall threshold, rad (a verdict and the stepping's stop).
     pub fall_tilt_rad: Option<f64>,
+    /// A non-sole link on the ground is a fall above this force, N (a verdict
+    /// and the stepping's stop).
+    pub link_touch_n: Option<f64>,
     /// Torso mass scale of the simulated robot.
     pub torso_mass_scale: f64,
     /// Ground patches (x_min_m, x_max_m, friction).
@@ -149,6 +152,12 @@ impl PhysicsToml {
                 "an angle in (0, 90] deg",
             )?
             .map(f64::to_radians),
+            link_touch_n: opt(
+                "link_touch_n",
+                self.link_touch_n,
+                &|x| (0.0..=1000.0).contains(&x),
+                "a force in [0, 1000] N",
+            )?,
             torso_mass_scale: opt(
                 "torso_mass_scale",
                 self.torso_mass_scale,

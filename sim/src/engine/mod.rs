@@ -161,9 +161,10 @@ pub fn command_stream(
 /// servos commanded by `stream` (DX-117; `None` = the plan's own).
 ///
 /// Stops after the hold, at a blow-up (in [`TraceMeta::failure`]), or when the
-/// torso tilts beyond [`Criteria::fall_tilt_rad`](crate::Criteria::fall_tilt_rad)
-/// or a non-sole link touches the ground (the fall stop; the monitors decide
-/// what it was). Returns the engine too, for what it measured of itself.
+/// torso tilts beyond [`Protocol::stop_tilt_rad`](crate::Protocol::stop_tilt_rad)
+/// or a non-sole link's ground force exceeds
+/// [`Protocol::stop_link_touch_n`](crate::Protocol::stop_link_touch_n) (the
+/// fall stop; the monitors decide what it was). Returns the engine too, for what it measured of itself.
 pub fn run<E: Engine>(
     robot: &Robot,
     plan: &Plan,
@@ -208,6 +209,8 @@ pub fn run<E: Engine>(
         step.q_set_point_rad = r.set_point_rad;
         step.torque_nm = r.torque_nm;
         step.saturated = r.saturated;
+        step.headroom_nm = r.headroom_nm;
+        step.speed_limited = r.speed_limited;
     };
     let mut steps = Vec::with_capacity(total_steps as usize + 1);
     let mut joints = engine.joints()?;
@@ -293,15 +296,16 @@ pub fn run<E: Engine>(
         }
         joints = engine.joints()?;
         let mut step = engine.measure(&joints, soles)?;
-        let in_walk = t_next > t0 + 0.5 * dt;
-        actuators.after_step(&joints, in_walk);
+        actuators.after_step(&joints);
         fill(&mut step, &actuators);
         if let Some(sensors) = sensors.as_mut() {
             sensors.record(t_next, &step, &step.torque_nm);
             step.control = last_control.clone();
         }
         let tilt = (step.torso.rotation * Vector3::z()).angle(&Vector3::z());
-        let stop = !fixed && (tilt > cfg.criteria.fall_tilt_rad || step.touching.is_some());
+        let p = &cfg.protocol;
+        let touched = step.touching.as_ref().is_some_and(|t| t.normal_force_n > p.stop_link_touch_n);
+        let stop = !fixed && (tilt > p.stop_tilt_rad || touched);
         steps.push(step);
         if stop {
             break;
@@ -319,9 +323,11 @@ pub fn run<E: Engine>(
             hold_steps,
             fixed_torso: fixed,
             mass_kg: engine.total_mass_kg(),
-            stop_tilt_rad: cfg.criteria.fall_tilt_rad,
+            trace_format: crate::trace::TRACE_FORMAT,
+            stop_tilt_rad: cfg.protocol.stop_tilt_rad,
+            stop_link_touch_n: cfg.protocol.stop_link_touch_n,
             failure,
-            servo_joints: actuators.report(&joint_names),
+            servo_torque_limit_nm: actuators.torque_limits_nm().to_vec(),
             joint_names,
             servo: cfg.servo.clone(),
             solver_iterations: engine.solver_iterations(),

@@ -48,7 +48,7 @@ pub use super::mjcf::{MjcfNames, MujocoSettings};
 use super::{Drive, Engine, JointState, Start};
 use crate::config::SimConfig;
 use crate::contact::ContactPoint;
-use crate::trace::TraceStep;
+use crate::trace::{LinkTouch, TraceStep};
 use crate::{Base, BlowUpLimits, SimError};
 
 /// The MuJoCo release the bindings are generated for (the library linked must be it).
@@ -358,7 +358,7 @@ impl Engine for MujocoEngine {
     fn measure(&mut self, joints: &JointState, soles: Option<[Vec<ContactPoint>; 2]>) -> Result<TraceStep, SimError> {
         let given = soles.is_some();
         let mut points: [Vec<ContactPoint>; 2] = soles.unwrap_or_default();
-        let mut touching = None;
+        let mut link_force: std::collections::BTreeMap<&str, f64> = std::collections::BTreeMap::new();
         for (c, con) in self.data.contact().iter().enumerate() {
             if con.efc_address < 0 {
                 continue;
@@ -389,10 +389,17 @@ impl Engine for MujocoEngine {
                     });
                 }
             }
-            if touching.is_none() && f[0] > 0.0 {
-                touching = self.idx.fall_geoms.get(&other).cloned();
+            if f[0] > 0.0
+                && let Some(name) = self.idx.fall_geoms.get(&other)
+            {
+                *link_force.entry(name.as_str()).or_insert(0.0) += f[0];
             }
         }
+        // The most loaded non-sole link on the ground (the first of equals by name).
+        let touching = link_force.into_iter().fold(None::<LinkTouch>, |best, (link, force)| match best {
+            Some(b) if b.normal_force_n >= force => Some(b),
+            _ => Some(LinkTouch { link: link.to_string(), normal_force_n: force }),
+        });
         let [left, right] = points;
         let feet = [(self.pose(self.idx.foot_body[0]), left), (self.pose(self.idx.foot_body[1]), right)];
         let mut weighted = Vector3::zeros();

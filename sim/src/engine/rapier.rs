@@ -10,7 +10,7 @@ use super::{Drive, Engine, JointState, Start};
 use crate::config::SimConfig;
 use crate::contact::ContactPoint;
 use crate::robot::{BuildOptions, SimRobot, build_robot};
-use crate::trace::TraceStep;
+use crate::trace::{LinkTouch, TraceStep};
 use crate::{PhysicsWorld, SimError};
 
 /// A rapier world holding the robot.
@@ -139,15 +139,21 @@ impl Engine for RapierEngine<'_> {
         for &(body, mass) in &self.sim.bodies {
             weighted += world.body_com_in_world(body)?.coords * mass;
         }
-        let touching = world.ground().and_then(|ground| {
-            self.sim.fall_colliders.iter().find_map(|(name, c)| {
-                ground
+        // The most loaded non-sole link on the ground (the first of equals).
+        let mut touching: Option<LinkTouch> = None;
+        if let Some(ground) = world.ground() {
+            for (name, c) in &self.sim.fall_colliders {
+                let force: f64 = ground
                     .colliders
                     .iter()
-                    .any(|&g| world.contacts_between(*c, g).iter().any(|p| p.normal_force_n > 0.0))
-                    .then(|| name.clone())
-            })
-        });
+                    .flat_map(|&g| world.contacts_between(*c, g))
+                    .map(|p| p.normal_force_n.max(0.0))
+                    .sum();
+                if force > 0.0 && touching.as_ref().is_none_or(|t| force > t.normal_force_n) {
+                    touching = Some(LinkTouch { link: name.clone(), normal_force_n: force });
+                }
+            }
+        }
         let com = Point3::from(weighted / self.sim.total_mass_kg);
         Ok(TraceStep::measured(self.sim.world_from_ukks(world)?, com, feet, joints, touching))
     }

@@ -70,6 +70,68 @@ impl SlipTracker {
     }
 }
 
+/// Each sole's slide over the walk and hold (left, right): the largest net
+/// slide of a contact episode (m), its largest path (m) and the peak slip
+/// speed (m/s). Counted from the walk's start.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Slip {
+    /// Largest net horizontal slide of one contact episode (m).
+    pub max_slip_m: [f64; 2],
+    /// Largest path the centre of pressure slid in one episode (m).
+    pub max_path_m: [f64; 2],
+    /// Peak slip speed (m/s).
+    pub max_speed_m_per_s: [f64; 2],
+}
+
+/// Walks the span's feet through the slip trackers: `visit(k, feet, speeds,
+/// in_walk, trackers)` for the start state (`k = 0`, no speeds) and then for
+/// every state `k` after its step, its feet carrying their slip fields and
+/// `speeds` each sole's slip speed in that step (m/s; `None` out of contact).
+/// The trackers restart at the walk's start (the settle's last state), before
+/// the step out of it.
+pub(crate) fn track(
+    robot: &biped_model::Robot,
+    span: &super::span::Span,
+    mut visit: impl FnMut(usize, &[FootState; 2], [Option<f64>; 2], bool, &mut [SlipTracker; 2]),
+) {
+    let (criteria, dt) = (span.criteria, span.trace.meta.dt_s);
+    let settle_end = span.settle_end();
+    let mut trackers = [SlipTracker::default(), SlipTracker::default()];
+    let mut last = super::span::feet_of(robot, &span.trace.steps[0], criteria);
+    if settle_end == Some(0) {
+        trackers.iter_mut().for_each(SlipTracker::restart);
+    }
+    visit(0, &last, [None, None], false, &mut trackers);
+    for step in span.steps() {
+        let mut feet = super::span::feet_of(robot, step.now, criteria);
+        let mut speeds = [None, None];
+        for (s, tracker) in trackers.iter_mut().enumerate() {
+            speeds[s] = tracker.update(step.t_s, dt, criteria.support_debounce_s, &last[s], &mut feet[s]);
+        }
+        if settle_end == Some(step.k) {
+            // Slip is counted from the start of the walk.
+            trackers.iter_mut().for_each(SlipTracker::restart);
+        }
+        visit(step.k, &feet, speeds, step.in_walk, &mut trackers);
+        last = feet;
+    }
+}
+
+/// The slip verdict of a span: each sole's slide in the walk and hold.
+pub fn slip(robot: &biped_model::Robot, span: &super::span::Span) -> Slip {
+    let mut out = Slip::default();
+    track(robot, span, |_, _, speeds, in_walk, trackers| {
+        for s in 0..2 {
+            if let (true, Some(speed)) = (in_walk, speeds[s]) {
+                out.max_speed_m_per_s[s] = out.max_speed_m_per_s[s].max(speed);
+                out.max_slip_m[s] = out.max_slip_m[s].max(trackers[s].net.norm());
+                out.max_path_m[s] = out.max_path_m[s].max(trackers[s].path_m);
+            }
+        }
+    });
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -54,6 +54,73 @@ impl MismatchTracker {
     }
 }
 
+/// The support verdict of a span: where the feet's contact differed from the
+/// plan's for longer than the debounce, in the walk and hold.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SupportVerdict {
+    /// Each confirmed episode as it was confirmed: its start (walk time, s)
+    /// and what it was.
+    pub episodes: Vec<(f64, String)>,
+    /// The first tipping episode's start (s).
+    pub first_tip_s: Option<f64>,
+    /// The first scuffing episode's start (s).
+    pub first_scuff_s: Option<f64>,
+    /// Total time of confirmed tipping (s).
+    pub tip_time_s: f64,
+    /// Total time of confirmed scuffing (s).
+    pub scuff_time_s: f64,
+}
+
+impl SupportVerdict {
+    fn count(&mut self, m: Mismatch, duration_s: f64) {
+        if m.tipping {
+            self.tip_time_s += duration_s;
+        } else {
+            self.scuff_time_s += duration_s;
+        }
+    }
+}
+
+/// Tipping and scuffing episodes against the plan's support schedule
+/// (none with a fixed torso: no ground).
+pub fn support(plan: &biped_gait::Plan, span: &super::span::Span) -> SupportVerdict {
+    use biped_model::Side;
+    let mut out = SupportVerdict::default();
+    if span.trace.meta.fixed_torso {
+        return out;
+    }
+    let criteria = span.criteria;
+    let mut trackers = [MismatchTracker::default(), MismatchTracker::default()];
+    for step in span.steps().filter(|s| s.in_walk) {
+        let support = plan.support_points.support_at(step.t_s);
+        let planned = [support.left_down(), support.right_down()];
+        for side in Side::BOTH {
+            let s = side.index();
+            let contact = step.now.feet[s].normal_force_n > criteria.contact_threshold_n;
+            let (confirmed, ended) = trackers[s].update(step.t_s, planned[s], contact, criteria.support_debounce_s);
+            if let Some(m) = confirmed {
+                let (first, what) = if m.tipping {
+                    (&mut out.first_tip_s, format!("planned stance foot {side} off the ground (tipping)"))
+                } else {
+                    (&mut out.first_scuff_s, format!("planned swing foot {side} on the ground (scuffing)"))
+                };
+                first.get_or_insert(m.start_s);
+                out.episodes.push((m.start_s, what));
+            }
+            if let Some((m, duration_s)) = ended {
+                out.count(m, duration_s);
+            }
+        }
+    }
+    let t_stop = span.trace.time_of(span.steps_taken());
+    for t in &trackers {
+        if let Some((m, duration_s)) = t.finish(t_stop) {
+            out.count(m, duration_s);
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
