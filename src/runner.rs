@@ -20,11 +20,11 @@ pub fn robot_for(scenario: &Scenario) -> Result<Robot> {
 pub fn sim_config(p: &PhysicsSpec) -> SimConfig {
     let mut c = SimConfig::default();
     if let Some(mu) = p.friction {
-        c.friction = mu;
+        c.physical.friction = mu;
     }
-    c.sole_friction = p.foot_friction;
-    c.contact = p.contact;
-    c.sensors = p.sensors.clone();
+    c.physical.sole_friction = p.foot_friction;
+    c.physical.contact = p.contact;
+    c.physical.sensors = p.sensors.clone();
     c.controller = p.controller.clone();
     if let Some(dt) = p.dt_s {
         c.solver.dt_s = dt;
@@ -38,8 +38,8 @@ pub fn sim_config(p: &PhysicsSpec) -> SimConfig {
     if let Some(s) = p.hold_s {
         c.protocol.hold_s = s;
     }
-    c.servo = p.servo.model.clone();
-    if let biped_sim::ServoModel::Ideal(gains) = &mut c.servo {
+    c.physical.servo = p.servo.model.clone();
+    if let biped_sim::ServoModel::Ideal(gains) = &mut c.physical.servo {
         if let Some(kp) = p.kp_nm_per_rad {
             gains.kp_nm_per_rad = kp;
         }
@@ -53,8 +53,8 @@ pub fn sim_config(p: &PhysicsSpec) -> SimConfig {
     if let Some(n) = p.link_touch_n {
         c = c.with_link_touch(n);
     }
-    c.torso_mass_scale = p.torso_mass_scale;
-    c.ground_regions = p
+    c.physical.torso_mass_scale = p.torso_mass_scale;
+    c.physical.ground_regions = p
         .friction_regions
         .iter()
         .map(|&(x_min_m, x_max_m, friction)| GroundRegion { x_min_m, x_max_m, friction })

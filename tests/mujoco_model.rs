@@ -33,7 +33,8 @@ fn the_exported_model_has_the_urdf_mass_com_feet_and_joint_axes() {
         let model = biped_model_json();
 
         // Mass: the URDF's links, plus 12 backlash bodies of 0.1 g with backlash.
-        let backlash_kg = if cfg.servo.name() == "dx117" { 12.0 * biped_sim::BACKLASH_BODY_MASS_KG } else { 0.0 };
+        let backlash_kg =
+            if cfg.physical.servo.name() == "dx117" { 12.0 * biped_sim::BACKLASH_BODY_MASS_KG } else { 0.0 };
         let mass = mj.mass_kg - backlash_kg;
         let urdf_mass = f(&model["total_mass_g"]) * 1e-3;
         assert!((mass - urdf_mass).abs() < 1e-9, "MuJoCo mass {mass} kg, biped model {urdf_mass} kg");

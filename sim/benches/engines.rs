@@ -29,7 +29,10 @@ fn engines(c: &mut Criterion) {
     let stiff =
         Dx117 { control: ControlTable { cw_slope: 2, ccw_slope: 2, ..ControlTable::FACTORY }, ..Dx117::default() };
     let dx117 = SimConfig {
-        servo: ServoModel::Dx117 { servos: Box::new([stiff; 12]), command_period_s: None, latency_s: 0.0 },
+        physical: biped_sim::PhysicalSetup {
+            servo: ServoModel::Dx117 { servos: Box::new([stiff; 12]), command_period_s: None, latency_s: 0.0 },
+            ..SimConfig::default().physical
+        },
         ..SimConfig::default()
     };
     let mj = MujocoSettings::default();

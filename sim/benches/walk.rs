@@ -49,7 +49,10 @@ fn walk(c: &mut Criterion) {
             ..Dx117::default()
         };
         SimConfig {
-            servo: ServoModel::Dx117 { servos: Box::new([d; 12]), command_period_s: None, latency_s: 0.0 },
+            physical: biped_sim::PhysicalSetup {
+                servo: ServoModel::Dx117 { servos: Box::new([d; 12]), command_period_s: None, latency_s: 0.0 },
+                ..SimConfig::default().physical
+            },
             ..SimConfig::default()
         }
     };

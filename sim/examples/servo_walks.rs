@@ -48,8 +48,8 @@ fn main() {
         &robot,
         &p,
         &SimConfig {
-            servo,
             solver: biped_sim::SolverOptions { dt_s, pgs_iterations: pgs, ..Default::default() },
+            physical: biped_sim::PhysicalSetup { servo, ..SimConfig::default().physical },
             ..SimConfig::default()
         },
     )

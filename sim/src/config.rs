@@ -153,24 +153,25 @@ impl Default for Protocol {
     }
 }
 
-/// Everything a simulated walk is run with, in four parts: the physical setup
-/// (ground, friction, servos, joint limits, base, the physical robot's
-/// deviations: torso mass, floor tilt, start-pose error) and the solver
-/// options as fields of their own, the experiment ([`Protocol`]) and the
-/// verdicts' thresholds ([`crate::Criteria`]: they change on a re-judge
-/// without stepping again).
+/// Everything a simulated walk is run with, in five parts: the solver
+/// options ([`SolverOptions`]), the physical setup ([`PhysicalSetup`]: ground,
+/// friction, sole contact, servos, sensors, joint limits, base, the physical
+/// robot's deviations: torso mass, floor tilt, start-pose error), the
+/// experiment ([`Protocol`]), the verdicts' thresholds ([`crate::Criteria`]:
+/// they change on a re-judge without stepping again) and who commands the
+/// servos ([`crate::control::ControllerSpec`]).
 ///
 /// Defaults ([`SimConfig::default`]) and why:
 ///
 /// | field | default | why |
 /// |---|---|---|
 /// | `solver.dt_s` | 0.5 ms | the stated sole contact law is explicit and stable to 0.64 ms on the thesis robot's 20 g corner ([`crate::sole_contact`]); 40 physics steps per 20 ms plan sample; converged on 8 of the 10 shipped scenarios (`biped crosscheck --convergence`) |
-/// | `contact` | the stated law ([`crate::SoleContactLaw::default`]) | Hunt-Crossley + stick spring at the sole corners, the same in every engine |
+/// | `physical.contact` | the stated law ([`crate::SoleContactLaw::default`]) | Hunt-Crossley + stick spring at the sole corners, the same in every engine |
 /// | `solver.solver_iterations` | 1 | each is a substep of `dt_s`; see the crate docs' speed notes |
 /// | `solver.pgs_iterations` | 4 | converged: 20 change the walk by < 0.5 mm |
 /// | `solver.length_unit_m` | 0.1 m | the size of a foot: 0.5 mm allowed error, 2 mm contact prediction |
-/// | `friction` | 0.8 | rubber-like sole on a hard floor |
-/// | `servo` | twelve DX-117s at their defaults ([`crate::servo`]) | the robot's actual actuator, commanded as the robot is |
+/// | `physical.friction` | 0.8 | rubber-like sole on a hard floor |
+/// | `physical.servo` | twelve DX-117s at their defaults ([`crate::servo`]) | the robot's actual actuator, commanded as the robot is |
 /// | `protocol.settle_s` | 1 s | the contact springs and the servos come to rest in ~0.3 s |
 /// | `protocol.hold_s` | 0.5 s | after the last sample, holding the last pose: does it stay up? |
 /// | `protocol.start_clearance_m` | 0.1 mm | soles just above the ground at the start |
@@ -182,6 +183,24 @@ impl Default for Protocol {
 pub struct SimConfig {
     /// How the physics is integrated: step, solver iterations, tolerances, blow-up limits.
     pub solver: SolverOptions,
+    /// The physical setup: the ground, the sole contact, the servos and
+    /// sensors, the base, and the physical robot's deviations from the planned one.
+    pub physical: PhysicalSetup,
+    /// The experiment: settle, hold, start clearance, pushes, the fall stop.
+    pub protocol: Protocol,
+    /// What the monitors judge the run by.
+    pub criteria: crate::monitors::Criteria,
+    /// Who sends the servos their goals every command period ([`crate::control`]):
+    /// the plan's stream unchanged (default), the built-in stabiliser, or an external program.
+    pub controller: crate::control::ControllerSpec,
+}
+
+/// The physical setup of a run: what a real robot on a real floor would
+/// differ in — the ground and its friction, the sole contact, the servos, the
+/// sensors, the joint stops, the base, and the physical robot's deviations
+/// from the planned one (torso mass, floor tilt, start-pose error). SI units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PhysicalSetup {
     /// Ground friction coefficient (Coulomb, static = kinetic).
     pub friction: f64,
     /// Strips of the ground along world x with their own friction.
@@ -198,10 +217,6 @@ pub struct SimConfig {
     pub joint_limits: bool,
     /// Free-floating torso (a walk) or fixed in the air (servo tracking only; no ground).
     pub base: Base,
-    /// The experiment: settle, hold, start clearance, pushes.
-    pub protocol: Protocol,
-    /// What the monitors judge the run by (the fall tilt is also where the stepping stops).
-    pub criteria: crate::monitors::Criteria,
     /// Scale of the simulated torso's mass and inertia: a mass error of the
     /// physical robot against the planned one (the plan keeps the nominal robot).
     pub torso_mass_scale: f64,
@@ -217,15 +232,11 @@ pub struct SimConfig {
     /// The robot's sensors ([`crate::sensors`]): read every command period by
     /// the controller (DX-117 only; the ideal servo has no command period).
     pub sensors: crate::sensors::SensorSpec,
-    /// Who sends the servos their goals every command period ([`crate::control`]):
-    /// the plan's stream unchanged (default), the built-in stabiliser, or an external program.
-    pub controller: crate::control::ControllerSpec,
 }
 
-impl Default for SimConfig {
+impl Default for PhysicalSetup {
     fn default() -> Self {
         Self {
-            solver: SolverOptions::default(),
             friction: 0.8,
             ground_regions: Vec::new(),
             contact: crate::SoleContact::default(),
@@ -233,6 +244,20 @@ impl Default for SimConfig {
             servo: crate::servo::ServoModel::default(),
             joint_limits: true,
             base: Base::Floating,
+            torso_mass_scale: 1.0,
+            floor_tilt_rad: 0.0,
+            floor_tilt_direction_rad: 0.0,
+            start_pose_error_rad: [0.0; 12],
+            sensors: crate::sensors::SensorSpec::default(),
+        }
+    }
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        Self {
+            solver: SolverOptions::default(),
+            physical: PhysicalSetup::default(),
             protocol: Protocol::default(),
             criteria: crate::monitors::Criteria {
                 fall_tilt_rad: 45f64.to_radians(),
@@ -241,11 +266,6 @@ impl Default for SimConfig {
                 support_debounce_s: 0.05,
                 balance: crate::balance::BalanceConfig::default(),
             },
-            torso_mass_scale: 1.0,
-            floor_tilt_rad: 0.0,
-            floor_tilt_direction_rad: 0.0,
-            start_pose_error_rad: [0.0; 12],
-            sensors: crate::sensors::SensorSpec::default(),
             controller: crate::control::ControllerSpec::default(),
         }
     }
@@ -264,12 +284,16 @@ impl SimConfig {
     /// instead of the DX-117 model: the actuator of every run before the servo
     /// model existed, kept for comparison and for the tests that characterise it.
     pub fn ideal() -> Self {
-        Self { servo: crate::servo::ServoModel::ideal(), ..Self::default() }
+        let mut c = Self::default();
+        c.physical.servo = crate::servo::ServoModel::ideal();
+        c
     }
 
     /// The default configuration with the torso fixed in the air (servo tracking only).
     pub fn fixed_torso() -> Self {
-        Self { base: Base::FixedInAir { lift_m: 0.1 }, ..Self::default() }
+        let mut c = Self::default();
+        c.physical.base = Base::FixedInAir { lift_m: 0.1 };
+        c
     }
 
     /// This configuration with the fall tilt `rad`, as a verdict and as the
@@ -308,11 +332,11 @@ impl SimConfig {
             self.solver.length_unit_m,
             "> 0 m",
         )?;
-        finite_non_negative("friction", self.friction)?;
-        for mu in self.sole_friction.iter().flatten() {
+        finite_non_negative("friction", self.physical.friction)?;
+        for mu in self.physical.sole_friction.iter().flatten() {
             finite_non_negative("sole_friction", *mu)?;
         }
-        if let crate::servo::ServoModel::Ideal(g) = &self.servo {
+        if let crate::servo::ServoModel::Ideal(g) = &self.physical.servo {
             check(
                 g.kp_nm_per_rad.is_finite() && g.kp_nm_per_rad > 0.0,
                 "gains.kp_nm_per_rad",
@@ -324,11 +348,11 @@ impl SimConfig {
                 check(max.is_finite() && max > 0.0, "gains.max_torque_nm", max, "a finite torque > 0")?;
             }
         }
-        self.servo.validate()?;
-        self.sensors.validate()?;
+        self.physical.servo.validate()?;
+        self.physical.sensors.validate()?;
         self.controller.validate()?;
         if !matches!(self.controller, crate::control::ControllerSpec::OpenLoop)
-            && !matches!(self.servo, crate::servo::ServoModel::Dx117 { .. })
+            && !matches!(self.physical.servo, crate::servo::ServoModel::Dx117 { .. })
         {
             return Err(SimError::InvalidConfig {
                 field: "controller.kind",
@@ -336,22 +360,22 @@ impl SimConfig {
                 expected: "the open loop with the ideal servo: a controller sends goal positions and moving speeds, which only the DX-117 model (servo.model = \"dx117\") takes",
             });
         }
-        if let Base::FixedInAir { lift_m } = self.base {
+        if let Base::FixedInAir { lift_m } = self.physical.base {
             check(lift_m.is_finite() && lift_m > 0.0, "base.lift_m", lift_m, "a finite height > 0")?;
         }
         check(
-            self.floor_tilt_rad.is_finite() && self.floor_tilt_rad.abs() <= 0.5,
+            self.physical.floor_tilt_rad.is_finite() && self.physical.floor_tilt_rad.abs() <= 0.5,
             "floor_tilt_rad",
-            self.floor_tilt_rad,
+            self.physical.floor_tilt_rad,
             "|tilt| <= 0.5 rad (28.6 deg)",
         )?;
         check(
-            self.floor_tilt_direction_rad.is_finite(),
+            self.physical.floor_tilt_direction_rad.is_finite(),
             "floor_tilt_direction_rad",
-            self.floor_tilt_direction_rad,
+            self.physical.floor_tilt_direction_rad,
             "a finite angle",
         )?;
-        for e in self.start_pose_error_rad {
+        for e in self.physical.start_pose_error_rad {
             check(e.is_finite() && e.abs() <= 0.5, "start_pose_error_rad", e, "|error| <= 0.5 rad per joint")?;
         }
         let p = &self.protocol;
@@ -371,9 +395,9 @@ impl SimConfig {
             .judgeable(p.stop_tilt_rad, p.stop_link_touch_n)
             .map_err(|(field, value, expected)| SimError::InvalidConfig { field, value, expected })?;
         check(
-            self.torso_mass_scale.is_finite() && self.torso_mass_scale > 0.0,
+            self.physical.torso_mass_scale.is_finite() && self.physical.torso_mass_scale > 0.0,
             "torso_mass_scale",
-            self.torso_mass_scale,
+            self.physical.torso_mass_scale,
             "a finite scale > 0",
         )?;
         for d in &self.protocol.disturbances {
@@ -398,7 +422,7 @@ impl SimConfig {
                 }
             }
         }
-        if let Some(law) = self.contact.law() {
+        if let Some(law) = self.physical.contact.law() {
             law.validate()?;
         }
         self.world_config().validate()
@@ -416,16 +440,19 @@ impl SimConfig {
             length_unit_m: self.solver.length_unit_m,
             contact_recycling: false,
             static_contact_hz: crate::WorldConfig::default().static_contact_hz,
-            ground: match self.base {
+            ground: match self.physical.base {
                 Base::Floating => Some(crate::GroundConfig {
-                    friction: self.friction,
-                    regions: self.ground_regions.clone(),
+                    friction: self.physical.friction,
+                    regions: self.physical.ground_regions.clone(),
                     world_from_ground: nalgebra::Isometry3::identity(),
                 }),
                 Base::FixedInAir { .. } => None,
             },
             limits: self.solver.limits.clone(),
-            gravity_m_per_s2: crate::world::gravity_for_floor_tilt(self.floor_tilt_rad, self.floor_tilt_direction_rad),
+            gravity_m_per_s2: crate::world::gravity_for_floor_tilt(
+                self.physical.floor_tilt_rad,
+                self.physical.floor_tilt_direction_rad,
+            ),
         }
     }
 
@@ -438,7 +465,7 @@ impl SimConfig {
     /// else the defaults (the DX-117 model uses them only to hold the start
     /// pose until its first step).
     pub fn gains(&self) -> MotorGains {
-        match &self.servo {
+        match &self.physical.servo {
             crate::servo::ServoModel::Ideal(g) => *g,
             crate::servo::ServoModel::Dx117 { .. } => MotorGains::default(),
         }
@@ -473,7 +500,10 @@ mod tests {
     #[test]
     fn errors_name_the_field() {
         let cfg = SimConfig {
-            servo: crate::servo::ServoModel::Ideal(MotorGains { kp_nm_per_rad: -1.0, ..MotorGains::default() }),
+            physical: crate::PhysicalSetup {
+                servo: crate::servo::ServoModel::Ideal(MotorGains { kp_nm_per_rad: -1.0, ..MotorGains::default() }),
+                ..SimConfig::default().physical
+            },
             ..SimConfig::default()
         };
         assert!(matches!(cfg.validate(), Err(SimError::InvalidConfig { field: "gains.kp_nm_per_rad", .. })));

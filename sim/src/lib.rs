@@ -83,7 +83,7 @@
 //! # The sole contact
 //!
 //! The soles touch the ground through **one stated law** in every engine
-//! ([`sole_contact`], [`SimConfig::contact`]): Hunt-Crossley normal force and
+//! ([`sole_contact`], [`PhysicalSetup::contact`]): Hunt-Crossley normal force and
 //! a stick-slip spring at the four corners of each sole, with parameters a
 //! user can measure (N/m per corner, s/m), computed by the loop from the foot
 //! poses and applied as forces, the engines' own sole contact off (Drake
@@ -94,7 +94,7 @@
 //!
 //! # The actuators
 //!
-//! Two models ([`ServoModel`], [`SimConfig::servo`]):
+//! Two models ([`ServoModel`], [`PhysicalSetup::servo`]):
 //!
 //! * **DX-117** (the default, [`servo`]): the Dynamixel as its owner configures
 //!   it — control table (compliance margin and slope per direction, punch,
@@ -213,9 +213,9 @@
 //!
 //! [`Disturbance`]s push the torso's centre of mass in the world frame: an
 //! impulse as the force `J / dt` for one step, or a force over an interval.
-//! Friction per sole ([`SimConfig::sole_friction`]; a contact takes the lower
+//! Friction per sole ([`PhysicalSetup::sole_friction`]; a contact takes the lower
 //! of the sole's and the ground's coefficient) and per ground strip
-//! ([`SimConfig::ground_regions`]). [`SimConfig::torso_mass_scale`] simulates a
+//! ([`PhysicalSetup::ground_regions`]). [`PhysicalSetup::torso_mass_scale`] simulates a
 //! robot heavier or lighter than the planned one.
 //!
 //! # The thesis walk, measured
@@ -345,7 +345,8 @@ pub mod world;
 
 pub use actuation::{Drive, JointServoReport, JointState, ServoAxis, ServoHinge, ServoReadout};
 pub use config::{
-    DEFAULT_KD_NM_S_PER_RAD, DEFAULT_KP_NM_PER_RAD, Disturbance, MotorGains, Protocol, SimConfig, SolverOptions,
+    DEFAULT_KD_NM_S_PER_RAD, DEFAULT_KP_NM_PER_RAD, Disturbance, MotorGains, PhysicalSetup, Protocol, SimConfig,
+    SolverOptions,
 };
 pub use contact::{ContactPoint, center_of_pressure, total_force_in_world};
 pub use error::SimError;

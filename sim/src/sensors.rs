@@ -23,7 +23,7 @@
 //! index ([`noise`]), so the same seed gives the same readings however often a
 //! controller reads. The true values behind the readings are the engine's
 //! measurement after each physics step: the feet's contact forces and centres
-//! of pressure ([`crate::FootMeasure`]), the torso's pose differenced for its
+//! of pressure ([`crate::trace::FootMeasure`]), the torso's pose differenced for its
 //! angular velocity and (twice) its acceleration — so the vibration the servos
 //! cause is in the IMU's signal as the physics has it — and the joints' state
 //! and the servo torque estimate.

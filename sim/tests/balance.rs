@@ -96,8 +96,8 @@ fn on_a_slow_walk_the_planned_zmp_predicts_the_cop() {
     // soles moves the CoP by more (the bound broke at t = 1.08 s by 1.4 mm:
     // 14.87 mm against 13.46 mm). Recorded, not hidden.
     let sim = SimConfig {
-        contact: biped_sim::SoleContact::Native,
         solver: biped_sim::SolverOptions { dt_s: 1e-3, ..Default::default() },
+        physical: biped_sim::PhysicalSetup { contact: biped_sim::SoleContact::Native, ..SimConfig::ideal().physical },
         ..SimConfig::ideal()
     };
     let run = simulate(&robot, &p, &sim).unwrap();

@@ -60,11 +60,17 @@ fn a_slippery_strip_under_the_robot_makes_the_soles_slide() {
     // The ground from x = -0.2 m to 0.3 m (everything the walk touches) at
     // friction 0.1 instead of 0.8: built as boxes instead of the half-space.
     let cfg = SimConfig {
-        ground_regions: vec![GroundRegion { x_min_m: -0.2, x_max_m: 0.3, friction: 0.1 }],
+        physical: biped_sim::PhysicalSetup {
+            ground_regions: vec![GroundRegion { x_min_m: -0.2, x_max_m: 0.3, friction: 0.1 }],
+            ..SimConfig::ideal().physical
+        },
         ..SimConfig::ideal()
     };
     let slippery = report(&cfg);
-    let uniform = report(&SimConfig { friction: 0.1, ..SimConfig::ideal() });
+    let uniform = report(&SimConfig {
+        physical: biped_sim::PhysicalSetup { friction: 0.1, ..SimConfig::ideal().physical },
+        ..SimConfig::ideal()
+    });
     assert!(!slippery.numerical_failure);
     assert!(
         slippery.max_slip_mm.left > 5.0 && slippery.max_slip_mm.right > 5.0,
@@ -82,7 +88,10 @@ fn a_slippery_left_sole_slides_more_than_the_right() {
     // Left sole at friction 0.1 (a contact takes the lower of the sole's and
     // the ground's 0.8), right sole unchanged. On the default ground both soles
     // slip ~2 mm in an episode (the solver's creep, see the crate docs).
-    let cfg = SimConfig { sole_friction: [Some(0.1), None], ..SimConfig::ideal() };
+    let cfg = SimConfig {
+        physical: biped_sim::PhysicalSetup { sole_friction: [Some(0.1), None], ..SimConfig::ideal().physical },
+        ..SimConfig::ideal()
+    };
     let r = report(&cfg);
     assert!(!r.numerical_failure);
     assert!(r.max_slip_mm.left > 5.0, "left sole slid {} mm", r.max_slip_mm.left);
@@ -97,7 +106,10 @@ fn a_slippery_left_sole_slides_more_than_the_right() {
 #[test]
 fn a_heavier_torso_than_planned_is_simulated_not_planned() {
     // The plan keeps the nominal robot; the physics torso weighs 30 % more.
-    let cfg = SimConfig { torso_mass_scale: 1.3, ..SimConfig::ideal() };
+    let cfg = SimConfig {
+        physical: biped_sim::PhysicalSetup { torso_mass_scale: 1.3, ..SimConfig::ideal().physical },
+        ..SimConfig::ideal()
+    };
     let r = report(&cfg);
     let nominal = 3.016585192;
     assert!((r.plan_mass_kg - nominal).abs() < 1e-6);
@@ -122,7 +134,17 @@ fn a_heavier_torso_rocks_more_and_then_tips_over_sideways() {
     cfg.params.step_duration_s = 3.0;
     let p = &plan(&robot, &cfg).unwrap();
     let robot = &robot;
-    let run = |k: f64| simulate(robot, p, &SimConfig { torso_mass_scale: k, ..SimConfig::ideal() }).unwrap();
+    let run = |k: f64| {
+        simulate(
+            robot,
+            p,
+            &SimConfig {
+                physical: biped_sim::PhysicalSetup { torso_mass_scale: k, ..SimConfig::ideal().physical },
+                ..SimConfig::ideal()
+            },
+        )
+        .unwrap()
+    };
     let (nominal, heavier, heavy) = (run(1.0), run(1.1), run(1.3));
     for (k, r) in [(1.0, &nominal), (1.1, &heavier), (1.3, &heavy)] {
         println!(

@@ -55,7 +55,7 @@ fn standing_the_ground_carries_the_weight_under_the_centre_of_mass() {
             assert!(
                 (normal - weight).abs() < 0.01 * weight,
                 "{engine}, {}: soles carry {normal:.3} N, the robot weighs {weight:.3} N",
-                cfg.servo.name()
+                cfg.physical.servo.name()
             );
             let last = &trace.steps[n];
             // Static: the centre of pressure is under the centre of mass, on the
@@ -74,7 +74,7 @@ fn standing_the_ground_carries_the_weight_under_the_centre_of_mass() {
             let off = ((cop.x - com.x).powi(2) + (cop.y - com.y).powi(2)).sqrt();
             println!(
                 "{engine}, {}: weight {weight:.3} N, soles {normal:.3} N, CoP-COM {:.2} mm",
-                cfg.servo.name(),
+                cfg.physical.servo.name(),
                 off * 1e3
             );
             assert!(off < 5e-3, "{engine}: mean CoP {cop} vs mean COM {com}");
@@ -86,7 +86,7 @@ fn standing_the_ground_carries_the_weight_under_the_centre_of_mass() {
             // its drive would reach the limit and the joint give way.
             for i in 0..12 {
                 let err = (last.q_rad[i] - trace.steps[0].q_rad[i]).abs();
-                let bound = match &cfg.servo {
+                let bound = match &cfg.physical.servo {
                     ServoModel::Ideal(_) => 1f64.to_radians(),
                     ServoModel::Dx117 { servos, .. } => {
                         let (m, s) = servos[i].margin_and_slope(1.0);
@@ -97,7 +97,7 @@ fn standing_the_ground_carries_the_weight_under_the_centre_of_mass() {
                 assert!(
                     err < bound,
                     "{engine}, {}: joint {i} moved {:.2} deg (bound {:.2} deg)",
-                    cfg.servo.name(),
+                    cfg.physical.servo.name(),
                     err.to_degrees(),
                     bound.to_degrees()
                 );

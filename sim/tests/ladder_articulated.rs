@@ -28,9 +28,12 @@ fn setup(dt_s: f64) -> (Robot, Plan, SimConfig) {
     let robot = Robot::thesis();
     let plan = plan(&robot, &PlanConfig::thesis()).unwrap();
     let cfg = SimConfig {
-        base: Base::FixedInAir { lift_m: 0.3 },
-        joint_limits: false,
         solver: SolverOptions { dt_s, ..SimConfig::ideal().solver },
+        physical: biped_sim::PhysicalSetup {
+            base: Base::FixedInAir { lift_m: 0.3 },
+            joint_limits: false,
+            ..SimConfig::ideal().physical
+        },
         ..SimConfig::ideal()
     };
     (robot, plan, cfg)

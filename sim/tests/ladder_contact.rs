@@ -82,7 +82,14 @@ fn x_at(trace: &Trace, t: f64) -> f64 {
 }
 
 fn on_ramp(tilt_deg: f64) -> Vec<(&'static str, Trace)> {
-    let cfg = SimConfig { friction: 0.1, floor_tilt_rad: tilt_deg.to_radians(), ..standing(3.0) };
+    let cfg = SimConfig {
+        physical: biped_sim::PhysicalSetup {
+            friction: 0.1,
+            floor_tilt_rad: tilt_deg.to_radians(),
+            ..standing(3.0).physical
+        },
+        ..standing(3.0)
+    };
     engines(&cfg)
 }
 

@@ -25,7 +25,10 @@ fn a_near_massless_torso_goes_non_finite_and_is_a_numerical_failure() {
     // multibody's mass matrix becomes singular at the first step and rapier
     // quarantines the body. The configuration is valid (any scale > 0 is);
     // the physics cannot take it.
-    let r = thesis_run(&SimConfig { torso_mass_scale: 1e-30, ..SimConfig::ideal() });
+    let r = thesis_run(&SimConfig {
+        physical: biped_sim::PhysicalSetup { torso_mass_scale: 1e-30, ..SimConfig::ideal().physical },
+        ..SimConfig::ideal()
+    });
     println!("{:?} at t = {:?} s", r.numerical_failure_message, r.numerical_failure_time_s);
     assert_numerical_failure(&r);
     assert!(r.numerical_failure_message.as_deref().unwrap().contains("non-finite"));

@@ -189,7 +189,7 @@ enum Incline {
     /// The ground turned about world y.
     Ground,
     /// The ground flat, gravity tilted towards +x: the simulation's floor tilt
-    /// (`SimConfig::floor_tilt_rad`, `gravity_for_floor_tilt`).
+    /// (`PhysicalSetup::floor_tilt_rad`, `gravity_for_floor_tilt`).
     Gravity,
 }
 

@@ -44,7 +44,10 @@ fn standing(kind: FootSensorKind) -> Vec<(&'static str, Trace)> {
     let (robot, plan) = short();
     let cfg = SimConfig {
         protocol: Protocol { settle_s: 1.0, hold_s: 0.0, ..Protocol::default() },
-        sensors: SensorSpec { foot_kind: kind, ..SensorSpec::default() },
+        physical: biped_sim::PhysicalSetup {
+            sensors: SensorSpec { foot_kind: kind, ..SensorSpec::default() },
+            ..SimConfig::default().physical
+        },
         ..SimConfig::default()
     };
     let mut cut = plan.clone();

@@ -351,7 +351,11 @@ fn goals_change_only_when_a_command_arrives_and_the_set_point_keeps_to_the_movin
         latency_s: latency,
     };
     let protocol = biped_sim::Protocol { settle_s: 0.2, hold_s: 0.2, ..Default::default() };
-    let cfg = SimConfig { servo, protocol, ..SimConfig::fixed_torso() };
+    let cfg = SimConfig {
+        protocol,
+        physical: biped_sim::PhysicalSetup { servo, ..SimConfig::fixed_torso().physical },
+        ..SimConfig::fixed_torso()
+    };
     let run = simulate(&robot, &p, &cfg).unwrap();
     let stream = ServoStream::from_plan(&p, Some(period)).unwrap();
     let fastest = stream

@@ -14,8 +14,14 @@ fn servos_track_the_thesis_trajectory_within_one_degree_rms() {
     // this in the air with 0.79 deg RMS, up to 1.05 deg per joint: its dead band
     // of +-1 unit plus a ramp of 32 units to full drive. Characterisation, from
     // this test with `SimConfig::fixed_torso()`.)
-    let cfg = SimConfig { servo: biped_sim::ServoModel::ideal(), ..SimConfig::fixed_torso() };
-    assert!(matches!(cfg.base, Base::FixedInAir { .. }));
+    let cfg = SimConfig {
+        physical: biped_sim::PhysicalSetup {
+            servo: biped_sim::ServoModel::ideal(),
+            ..SimConfig::fixed_torso().physical
+        },
+        ..SimConfig::fixed_torso()
+    };
+    assert!(matches!(cfg.physical.base, Base::FixedInAir { .. }));
     let run = simulate(&robot, &p, &cfg).unwrap();
     let r = &run.report;
     // Per joint: RMS over the walk of the samples' errors.

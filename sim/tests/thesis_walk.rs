@@ -105,7 +105,7 @@ fn halving_the_timestep_keeps_the_outcome() {
             &p,
             &SimConfig {
                 solver: biped_sim::SolverOptions { dt_s, ..Default::default() },
-                torso_mass_scale: 1.2,
+                physical: biped_sim::PhysicalSetup { torso_mass_scale: 1.2, ..SimConfig::ideal().physical },
                 ..SimConfig::ideal()
             },
         )

@@ -145,7 +145,7 @@ pub fn run_mujoco(
 ) -> Result<(Trace, MujocoTiming), CrosscheckError> {
     mujoco_available()?;
     cfg.validate()?;
-    if !matches!(cfg.base, biped_sim::Base::Floating) {
+    if !matches!(cfg.physical.base, biped_sim::Base::Floating) {
         return Err(CrosscheckError::Unsupported { reason: "the torso is fixed in the air (no walk)".into() });
     }
     if let Some(dir) = dir {

@@ -124,19 +124,19 @@ fn refused(reason: String) -> SimError {
 /// the reason (a many-runs command checks its base scenario with it before
 /// any work).
 pub fn check_supported(cfg: &SimConfig) -> Result<(), SimError> {
-    if !matches!(cfg.servo, ServoModel::Ideal(_)) {
+    if !matches!(cfg.physical.servo, ServoModel::Ideal(_)) {
         return Err(refused(
             "the ideal servo only ([servo] model = \"ideal\"): the DX-117's armature, gear friction and backlash hinge are not in the Drake plant"
                 .into(),
         ));
     }
-    if !matches!(cfg.base, crate::Base::Floating) {
+    if !matches!(cfg.physical.base, crate::Base::Floating) {
         return Err(refused("a floating torso only (a walk)".into()));
     }
-    if cfg.contact.law().is_none() {
+    if cfg.physical.contact.law().is_none() {
         return Err(refused("the stated sole contact law only ([contact] law = \"hunt-crossley\")".into()));
     }
-    if !cfg.ground_regions.is_empty() {
+    if !cfg.physical.ground_regions.is_empty() {
         return Err(refused("one friction for the whole ground (no friction strips)".into()));
     }
     Ok(())
@@ -178,12 +178,12 @@ impl DrakeEngine {
         if !matches!(start.base, crate::Base::Floating) {
             return Err(refused("a floating torso only (a walk)".into()));
         }
-        let Some(law) = cfg.contact.law() else {
+        let Some(law) = cfg.physical.contact.law() else {
             return Err(refused("the stated sole contact law only ([contact] law = \"hunt-crossley\")".into()));
         };
         drake_available(&settings.python).map_err(refused)?;
         let g = cfg.world_config().gravity_m_per_s2;
-        let mu = cfg.friction;
+        let mu = cfg.physical.friction;
         let legs: Vec<Value> = Side::BOTH
             .iter()
             .map(|&side| {
@@ -209,12 +209,12 @@ impl DrakeEngine {
                 o.insert("com".into(), json!([s.com.x, s.com.y, s.com.z]));
                 o.insert("inertia".into(), matrix_json(&s.inertia));
                 o.insert("corners".into(), json!(leg.sole_corners.map(|c| [c.x, c.y, leg.sole_z])));
-                let target = cfg.sole_friction[side.index()].map_or(mu, |m| m.min(mu));
+                let target = cfg.physical.sole_friction[side.index()].map_or(mu, |m| m.min(mu));
                 json!({"links": links, "sole": sole, "friction": side_friction(target, mu)})
             })
             .collect();
         let t = &robot.torso;
-        let scale = cfg.torso_mass_scale;
+        let scale = cfg.physical.torso_mass_scale;
         // Frames and units of the spec: SI; a joint's `xyz`/`quat_wxyz` is
         // parent_from_joint (parent link frame; the torso's is UKKS), a sole's is
         // ankle_from_foot; masses kg, `com` and `inertia` (about the COM) in the
@@ -225,7 +225,7 @@ impl DrakeEngine {
             "plant": settings.plant.key(),
             "accuracy": settings.accuracy,
             "gravity_m_per_s2": [g.x, g.y, g.z],
-            "joint_limits": cfg.joint_limits,
+            "joint_limits": cfg.physical.joint_limits,
             "law": law,
             "ground_friction": mu,
             "torso": {"name": t.name, "mass_kg": t.mass * scale, "com": [t.com.x, t.com.y, t.com.z],

@@ -265,7 +265,7 @@ pub fn model_xml(
     settings: &MujocoSettings,
     world_from_torso: &Isometry3<f64>,
 ) -> (String, MjcfNames) {
-    let joint = crate::actuation::joint_dynamics(&cfg.servo);
+    let joint = crate::actuation::joint_dynamics(&cfg.physical.servo);
     let dynamics = std::array::from_fn(|i| {
         let d = &joint[i / 6][i % 6];
         [d.armature_kg_m2, d.damping_nm_s_per_rad, d.coulomb_friction_nm, d.backlash_rad]
@@ -279,13 +279,13 @@ pub fn model_xml(
             dt_s: cfg.solver.dt_s,
             gravity_m_per_s2: [g.x, g.y, g.z],
             ground,
-            sole_friction: cfg.sole_friction,
-            torso_mass_scale: cfg.torso_mass_scale,
-            joint_limits: cfg.joint_limits,
+            sole_friction: cfg.physical.sole_friction,
+            torso_mass_scale: cfg.physical.torso_mass_scale,
+            joint_limits: cfg.physical.joint_limits,
             dynamics,
             settings: settings.clone(),
-            fixed_torso: matches!(cfg.base, crate::Base::FixedInAir { .. }).then_some(*world_from_torso),
-            native_sole_contact: cfg.contact.law().is_none(),
+            fixed_torso: matches!(cfg.physical.base, crate::Base::FixedInAir { .. }).then_some(*world_from_torso),
+            native_sole_contact: cfg.physical.contact.law().is_none(),
         },
     )
 }

@@ -111,7 +111,7 @@ pub struct Start {
     /// ground ([`crate::Protocol::start_clearance_m`]) or lifted for a fixed base.
     pub world_from_torso: Isometry3<f64>,
     /// Joint angles at the start (left, right; rad): the plan's first pose
-    /// plus [`SimConfig::start_pose_error_rad`].
+    /// plus [`crate::PhysicalSetup::start_pose_error_rad`].
     pub q: [LegJoints; 2],
     /// Every joint's ideal PD servo (gains, torque limit; [`SimConfig::motor`]).
     pub motors: [[PdMotor; 6]; 2],
@@ -123,10 +123,10 @@ pub struct Start {
 pub fn start(robot: &Robot, plan: &Plan, cfg: &SimConfig) -> Result<Start, SimError> {
     let trajectory = JointTrajectory::from_plan(plan)?;
     let (q0, _) = trajectory.at(trajectory.start_s());
-    let e = &cfg.start_pose_error_rad;
+    let e = &cfg.physical.start_pose_error_rad;
     let q = [LegJoints::from_fn(|k, _| q0[k] + e[k]), LegJoints::from_fn(|k, _| q0[6 + k] + e[6 + k])];
     let height = -lowest_sole_corner_in_ukks(robot, &q)
-        + match cfg.base {
+        + match cfg.physical.base {
             Base::Floating => cfg.protocol.start_clearance_m,
             Base::FixedInAir { lift_m } => lift_m,
         };
@@ -135,11 +135,11 @@ pub fn start(robot: &Robot, plan: &Plan, cfg: &SimConfig) -> Result<Start, SimEr
         std::array::from_fn(|k| cfg.motor(leg.joints[k].effort))
     });
     Ok(Start {
-        base: cfg.base,
+        base: cfg.physical.base,
         world_from_torso: Isometry3::from_parts(Translation3::new(0.0, 0.0, height), UnitQuaternion::identity()),
         q,
         motors,
-        dynamics: joint_dynamics(&cfg.servo),
+        dynamics: joint_dynamics(&cfg.physical.servo),
     })
 }
 
@@ -150,7 +150,7 @@ pub fn command_stream(
     cfg: &SimConfig,
     stream: Option<&ServoStream>,
 ) -> Result<Option<ServoStream>, SimError> {
-    Ok(match (&cfg.servo, stream) {
+    Ok(match (&cfg.physical.servo, stream) {
         (ServoModel::Ideal(_), _) => None,
         (ServoModel::Dx117 { .. }, Some(s)) => Some(s.clone()),
         (ServoModel::Dx117 { command_period_s, .. }, None) => Some(ServoStream::from_plan(plan, *command_period_s)?),
@@ -177,20 +177,20 @@ pub fn run<E: Engine>(
     let dt = cfg.solver.dt_s;
     let t0 = trajectory.start_s();
     let t_end = trajectory.end_s();
-    let fixed = matches!(cfg.base, Base::FixedInAir { .. });
+    let fixed = matches!(cfg.physical.base, Base::FixedInAir { .. });
     let start = start(robot, plan, cfg)?;
     let world = cfg.world_config();
     let mut engine = build(&start)?;
-    let mut law = match (cfg.contact.law(), world.ground) {
+    let mut law = match (cfg.physical.contact.law(), world.ground) {
         (Some(law), Some(ground)) if !engine.native_sole_law() => {
             law.check_dt(robot, dt)?;
-            Some(SoleContactState::new(*law, robot, ground, cfg.sole_friction))
+            Some(SoleContactState::new(*law, robot, ground, cfg.physical.sole_friction))
         }
         _ => None,
     };
     let stream = command_stream(plan, cfg, stream)?;
     let setup = if engine.rejudgeable() { setup_fingerprint(robot, cfg, stream.as_ref()) } else { String::new() };
-    let mut actuators = Actuators::new(&cfg.servo, start.motors, trajectory.clone(), stream)?;
+    let mut actuators = Actuators::new(&cfg.physical.servo, start.motors, trajectory.clone(), stream)?;
     let joint_names: Vec<String> =
         Side::BOTH.iter().flat_map(|&s| robot.leg(s).joints.iter().map(|j| j.name.clone())).collect();
 
@@ -217,9 +217,10 @@ pub fn run<E: Engine>(
     let mut first = engine.measure(&joints, law.as_ref().map(|_| [Vec::new(), Vec::new()]))?;
     fill(&mut first, &actuators);
     // Sensors and the controller, at the DX-117's command periods.
-    let mut sensors = match cfg.servo {
+    let mut sensors = match cfg.physical.servo {
         ServoModel::Dx117 { .. } => {
-            let mut s = Sensors::new(cfg.sensors.clone(), world.gravity_m_per_s2, dt, actuators.stall_torques_nm())?;
+            let mut s =
+                Sensors::new(cfg.physical.sensors.clone(), world.gravity_m_per_s2, dt, actuators.stall_torques_nm())?;
             s.record(time_of(0), &first, &first.torque_nm);
             Some(s)
         }
@@ -329,7 +330,7 @@ pub fn run<E: Engine>(
             failure,
             servo_torque_limit_nm: actuators.torque_limits_nm().to_vec(),
             joint_names,
-            servo: cfg.servo.clone(),
+            servo: cfg.physical.servo.clone(),
             solver_iterations: engine.solver_iterations(),
             wall_time_s,
             plan_fingerprint: plan_fingerprint(plan),
@@ -368,7 +369,7 @@ pub fn robot_info(robot: &Robot, plan: &Plan, cfg: &SimConfig) -> RobotInfo {
         };
         [range(|p| p.x), range(|p| p.y)]
     });
-    let period_s = match &cfg.servo {
+    let period_s = match &cfg.physical.servo {
         ServoModel::Dx117 { command_period_s: Some(p), .. } => *p,
         _ => plan.config.dt_s,
     };
@@ -381,8 +382,8 @@ pub fn robot_info(robot: &Robot, plan: &Plan, cfg: &SimConfig) -> RobotInfo {
         period_s,
         position_unit_rad: crate::servo::POSITION_UNIT_RAD,
         speed_unit_rad_per_s: crate::servo::SPEED_UNIT_RAD_S,
-        foot_sensor: cfg.sensors.foot_kind,
-        tilt_filter_s: cfg.sensors.tilt_filter_s,
+        foot_sensor: cfg.physical.sensors.foot_kind,
+        tilt_filter_s: cfg.physical.sensors.tilt_filter_s,
     }
 }
 

@@ -34,11 +34,11 @@ impl<'a> RapierEngine<'a> {
                 world_from_torso: start.world_from_torso,
                 q: start.q,
                 motors: start.motors,
-                torso_mass_scale: cfg.torso_mass_scale,
-                sole_friction: cfg.sole_friction,
-                joint_limits: cfg.joint_limits,
+                torso_mass_scale: cfg.physical.torso_mass_scale,
+                sole_friction: cfg.physical.sole_friction,
+                joint_limits: cfg.physical.joint_limits,
                 dynamics: start.dynamics,
-                native_sole_contact: cfg.contact.law().is_none(),
+                native_sole_contact: cfg.physical.contact.law().is_none(),
             },
         )?;
         Ok(Self {

@@ -140,9 +140,9 @@ impl Perturbation {
     pub fn apply(&self, robot: &Robot, mut cfg: SimConfig) -> Result<(Robot, SimConfig), biped_model::ModelError> {
         let physical = biped_model::perturb::perturbed(robot, &self.robot())?;
         if let Some(v) = self.get("friction") {
-            cfg.friction = v[0];
+            cfg.physical.friction = v[0];
         }
-        if let biped_sim::SoleContact::Law(law) = &mut cfg.contact {
+        if let biped_sim::SoleContact::Law(law) = &mut cfg.physical.contact {
             if let Some(v) = self.get("contact_stiffness_scale") {
                 law.stiffness_n_per_m *= v[0];
                 law.tangential_stiffness_n_per_m *= v[0];
@@ -151,7 +151,7 @@ impl Perturbation {
                 law.dissipation_s_per_m = v[0];
             }
         }
-        if let ServoModel::Dx117 { servos, latency_s, .. } = &mut cfg.servo {
+        if let ServoModel::Dx117 { servos, latency_s, .. } = &mut cfg.physical.servo {
             for (j, s) in servos.iter_mut().enumerate() {
                 if let Some(v) = self.get("compliance_slope") {
                     s.control.cw_slope = v[j] as u8;
@@ -175,32 +175,35 @@ impl Perturbation {
         // the noise's seed (`sensor_seed`: its whole part), so that every
         // sample of a robustness run can read its own noise.
         if let Some(v) = self.get("gyro_bias_deg_s") {
-            cfg.sensors.gyro.bias = v[0];
+            cfg.physical.sensors.gyro.bias = v[0];
         }
         if let Some(v) = self.get("accel_bias_m_s2") {
-            cfg.sensors.accel.bias = v[0];
+            cfg.physical.sensors.accel.bias = v[0];
         }
         if let Some(v) = self.get("foot_bias_n") {
-            cfg.sensors.foot_force.bias = v[0];
+            cfg.physical.sensors.foot_force.bias = v[0];
         }
         if let Some(v) = self.get("sensor_noise_scale") {
-            for c in
-                [&mut cfg.sensors.foot_force, &mut cfg.sensors.gyro, &mut cfg.sensors.accel, &mut cfg.sensors.servo]
-            {
+            for c in [
+                &mut cfg.physical.sensors.foot_force,
+                &mut cfg.physical.sensors.gyro,
+                &mut cfg.physical.sensors.accel,
+                &mut cfg.physical.sensors.servo,
+            ] {
                 c.noise_sd *= v[0];
             }
         }
         if let Some(v) = self.get("sensor_seed") {
-            cfg.sensors.seed = v[0].floor() as u64;
+            cfg.physical.sensors.seed = v[0].floor() as u64;
         }
         if let Some(v) = self.get("floor_tilt_deg") {
-            cfg.floor_tilt_rad = v[0];
+            cfg.physical.floor_tilt_rad = v[0];
         }
         if let Some(v) = self.get("floor_tilt_direction_deg") {
-            cfg.floor_tilt_direction_rad = v[0];
+            cfg.physical.floor_tilt_direction_rad = v[0];
         }
         if let Some(v) = self.get("start_pose_error_deg") {
-            cfg.start_pose_error_rad = std::array::from_fn(|j| v[j]);
+            cfg.physical.start_pose_error_rad = std::array::from_fn(|j| v[j]);
         }
         if let (Some(j), Some(t)) = (self.get("push_impulse_n_s"), self.get("push_t_s")) {
             let dir = self.get("push_direction_deg").map_or(0.0, |d| d[0]);
@@ -257,7 +260,7 @@ mod tests {
         let p = resolve_perturbation("w.toml", &table, &ServoModel::default()).unwrap();
         let (_, cfg) = p.apply(&biped_model::Robot::thesis(), biped_sim::SimConfig::default()).unwrap();
         let d = biped_sim::SoleContactLaw::default();
-        let law = cfg.contact.law().copied().expect("the stated law");
+        let law = cfg.physical.contact.law().copied().expect("the stated law");
         assert_eq!(law.stiffness_n_per_m, 0.5 * d.stiffness_n_per_m);
         assert_eq!(law.tangential_stiffness_n_per_m, 0.5 * d.tangential_stiffness_n_per_m);
         assert_eq!(law.dissipation_s_per_m, 7.0);
