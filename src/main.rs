@@ -166,6 +166,10 @@ enum Command {
     /// P(fall) with its interval, the parameters that matter, the worst sample.
     #[command(after_help = cli::robustness::AFTER_HELP)]
     Robustness(cli::robustness::RobustnessCmd),
+    /// Search a space of gait and servo parameters for the walk most likely to succeed
+    /// (P(walk) over perturbed robots): best.toml, its servo export and control table.
+    #[command(after_help = cli::tune::AFTER_HELP)]
+    Tune(cli::tune::TuneArgs),
     /// Print the URDF generated from the thesis tables (the source of assets/fellmann_biped.urdf).
     Urdf,
     /// One DX-117 configuration's characteristic, without physics: drive and torque against
@@ -292,6 +296,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::Sweep(cmd)) => cli::sweep::sweep(&cmd),
         Some(Command::Crosscheck(cmd)) => cli::crosscheck::crosscheck(&cmd),
         Some(Command::Robustness(cmd)) => cli::robustness::robustness(&cmd),
+        Some(Command::Tune(args)) => cli::tune::tune(&args),
         Some(Command::Servo(cmd)) => cli::servo::servo(&cmd),
         Some(Command::Model { robot }) => cli::model::model(&robot),
         Some(Command::Fk { leg, deg, robot }) => cli::model::fk(leg, &deg, &robot),

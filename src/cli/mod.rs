@@ -10,3 +10,4 @@ pub mod robustness;
 pub mod servo;
 pub mod simulate;
 pub mod sweep;
+pub mod tune;

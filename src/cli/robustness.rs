@@ -119,12 +119,7 @@ fn run(args: &RunArgs) -> Result<ExitCode> {
     if samples == 0 || samples > 10_000_000 {
         bail!("--samples {samples}: expected 1 to 10000000 samples");
     }
-    let jobs = match args.jobs {
-        Some(0) => bail!("--jobs 0: expected at least 1 thread"),
-        Some(n) if n > 1024 => bail!("--jobs {n}: expected at most 1024 threads"),
-        Some(n) => n,
-        None => crate::cli::sweep::cores(),
-    };
+    let jobs = crate::cli::sweep::jobs(args.jobs)?;
     if args.engine == biped::sweep::Engine::Both {
         return both(args);
     }

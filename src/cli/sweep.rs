@@ -190,12 +190,7 @@ fn run(args: &SweepArgs) -> Result<ExitCode> {
         Some(s) => Shard::parse(s)?,
         None => Shard::from_env(|k| std::env::var(k).ok(), args.shard_count)?.unwrap_or(Shard::ALL),
     };
-    let jobs = match args.jobs {
-        Some(0) => bail!("--jobs 0: expected at least 1 thread"),
-        Some(n) if n > 1024 => bail!("--jobs {n}: expected at most 1024 threads (this machine has {} cores)", cores()),
-        Some(n) => n,
-        None => cores(),
-    };
+    let jobs = jobs(args.jobs)?;
     for m in &args.plots.map {
         map_axes(&grid, m)?;
     }
@@ -313,6 +308,16 @@ pub(crate) fn stop_on_ctrl_c() -> &'static AtomicBool {
         eprintln!("sweep: cannot install a Ctrl-C handler ({e}); Ctrl-C will stop at once");
     }
     &STOP
+}
+
+/// `--jobs`: the thread count asked for (1 to 1024), or every core.
+pub(crate) fn jobs(asked: Option<usize>) -> Result<usize> {
+    match asked {
+        Some(0) => bail!("--jobs 0: expected at least 1 thread"),
+        Some(n) if n > 1024 => bail!("--jobs {n}: expected at most 1024 threads (this machine has {} cores)", cores()),
+        Some(n) => Ok(n),
+        None => Ok(cores()),
+    }
 }
 
 /// The machine's cores (1 if it cannot tell).
