@@ -72,7 +72,16 @@ fn a_study_hands_out_a_replayable_winner_and_is_the_same_for_any_jobs_and_resume
     let a = dir("a");
     let o = study(&a, "3", "2");
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
-    for f in ["trials.jsonl", "trials.csv", "study.json", "best.toml", "best-servo.csv", "best-control-table.csv"] {
+    for f in [
+        "trials.jsonl",
+        "trials.csv",
+        "study.json",
+        "best.toml",
+        "best-servo.csv",
+        "best-control-table.csv",
+        "history.png",
+        "importance.png",
+    ] {
         assert!(a.join(f).is_file(), "{f} missing: {}", text(&o));
     }
     let json: serde_json::Value =

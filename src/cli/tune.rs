@@ -27,7 +27,9 @@ with --recheck-samples; the winner is the best re-run.
 Output in --out: trials.jsonl (one trial per line, appended and fsynced: run the same command again to
 resume, or with a larger --trials to extend), trials.csv, study.json, best.toml (`biped simulate
 best.toml` replays the winner; `biped robustness best.toml --samples N` measures it), best-servo.csv
-(the servo export of its plan) and best-control-table.csv (the control table to flash per servo ID).
+(the servo export of its plan), best-control-table.csv (the control table to flash per servo ID),
+history.png (each trial's objective, the best so far) and importance.png (|Spearman rho| of each
+parameter with the objective).
 
 Exit codes: 0 done; 2 bad input (scenario, space, uncertainty, a folder of another study);
 6 I/O or environment (the folder locked by another run); 7 --engine mujoco|both without MuJoCo.";
@@ -68,6 +70,9 @@ pub struct TuneArgs {
     /// Output folder.
     #[arg(long, default_value = "out/tune", value_name = "DIR")]
     out: PathBuf,
+    /// Skip the PNG pictures (history.png, importance.png).
+    #[arg(long)]
+    no_plots: bool,
 }
 
 fn read(path: &Path, what: &str) -> Result<String> {
@@ -183,7 +188,16 @@ pub fn tune(args: &TuneArgs) -> Result<ExitCode> {
         done,
         |i, point, best| {
             let s = pool.install(|| tune::evaluate(&setup, point, args.samples, args.seed, best));
-            let shown: Vec<String> = point.iter().map(ToString::to_string).collect();
+            let shown: Vec<String> = setup
+                .space
+                .params
+                .iter()
+                .zip(point)
+                .map(|(p, v)| match v {
+                    tune::Value::Number(x) => format!("{} {}", p.key, (x * 1e3).round() / 1e3),
+                    tune::Value::Name(n) => format!("{} {n}", p.key),
+                })
+                .collect();
             eprintln!(
                 "  trial {i:>4}: {:<20} {:>7}  [{}]{}",
                 s.status.name(),
@@ -203,6 +217,14 @@ pub fn tune(args: &TuneArgs) -> Result<ExitCode> {
     let trials = &trials[..args.trials.min(trials.len())];
     let wall = start.elapsed().as_secs_f64();
     write_trials_csv(&setup, trials, &out.join("trials.csv"))?;
+    if !args.no_plots {
+        tune::plots::write_all(
+            &setup.space,
+            trials,
+            &format!("{} ({:?})", setup.spec.scenario_source, args.sampler),
+            &out,
+        )?;
+    }
 
     // The best few again, on fresh robots with more samples.
     let recheck_seed = args.seed.wrapping_add(1_000_003);
@@ -328,6 +350,7 @@ fn study_json(
         "by_status": {"ok": count(Status::Ok), "infeasible": count(Status::Infeasible),
             "statically_unstable": count(Status::StaticallyUnstable), "error": count(Status::Error)},
         "stopped_early": trials.iter().filter(|t| t.score.stopped_early).count(),
+        "importance": tune::plots::importance(&setup.space, trials).into_iter().map(|(k, rho)| serde_json::json!({"key": k, "abs_spearman_rho": rho})).collect::<Vec<_>>(),
         "best_so_far": best_so_far,
         "recheck": {"samples": recheck, "seed": recheck_seed, "trials": rechecked.iter().map(|(t, s)| serde_json::json!({
             "trial": t.trial, "point": point_json(setup, t), "study": score_json(setup, &t.score), "recheck": score_json(setup, s)})).collect::<Vec<_>>()},

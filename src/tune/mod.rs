@@ -27,6 +27,7 @@
 //! fresh robots (another seed) with more samples; the winner's P(fall) is that
 //! re-run's.
 
+pub mod plots;
 pub mod space;
 pub mod study;
 
