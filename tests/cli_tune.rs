@@ -171,3 +171,35 @@ fn bad_input_names_the_file_and_the_key() {
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     assert!(String::from_utf8_lossy(&o.stderr).contains("no [uncertainty]"), "{}", text(&o));
 }
+
+#[test]
+fn a_killed_study_resumes_with_nothing_lost() {
+    // Uninterrupted: the reference.
+    let whole = dir("whole");
+    let o = study(&whole, "3", "1");
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    // Killed as soon as its first trial is on disk (SIGKILL: no handler runs), then the same command.
+    let killed = dir("killed");
+    let s = write("short.toml", SHORT);
+    let space = write("space.toml", SPACE);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_biped"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["tune", s.to_str().unwrap(), "--space", space.to_str().unwrap(), "--trials", "3", "--samples", "2"])
+        .args(["--recheck-samples", "1", "--seed", "5", "--jobs", "1", "--out", killed.to_str().unwrap()])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let jsonl = killed.join("trials.jsonl");
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(300);
+    while std::fs::read_to_string(&jsonl).map_or(0, |t| t.lines().count()) < 1 {
+        assert!(std::time::Instant::now() < deadline, "no trial within 300 s");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let o = study(&killed, "3", "1");
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let read = |d: &Path| std::fs::read_to_string(d.join("trials.jsonl")).unwrap();
+    assert_eq!(read(&whole), read(&killed), "the killed and resumed study is the uninterrupted one");
+}
