@@ -16,7 +16,10 @@ The space file (TOML) gives each parameter's key, kind and range:
   [params.steps]             kind = \"integer\", min = 3, max = 5
   [params.compliance_slope]  kind = \"ordinal\", values = [2, 4, 8, 16, 32]
   [params.interp]            kind = \"categorical\", values = [\"cubic\", \"bspline\"]
-(keys: those of `biped sweep --grid`, and interp). Example: scenarios/tune/thesis-walk.toml.
+(keys: those of `biped sweep --grid`; a joint group's control table hips_KEY, knees_KEY, ankles_KEY for
+compliance_slope, compliance_margin, punch, torque_limit; the stabiliser's gains tilt_ankle, tilt_hip,
+rate_ankle_s, rate_hip_s, cop_damping_nm_s_per_rad, sag_gain_per_s (one of them turns it on); and interp).
+Example: scenarios/tune/thesis-walk.toml.
 
 Each trial's objective is the lower end of the 95 % Wilson interval of P(walk) over --samples perturbed
 robots (the scenario's [uncertainty] or --uncertainty's; the same robots in every trial), the worse

@@ -328,4 +328,31 @@ mod tests {
             assert!(err.starts_with("space.toml") && err.contains(needle), "`{text}`: {err}");
         }
     }
+
+    #[test]
+    fn a_joint_groups_control_table_and_the_stabilisers_gains_are_applied_to_the_scenario() {
+        let sp = space(
+            "[params.knees_compliance_slope]\nkind = \"ordinal\"\nvalues = [2, 32]\n\
+             [params.tilt_ankle]\nkind = \"continuous\"\nmin = 0.0\nmax = 0.5\n",
+        );
+        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/thesis-walk.toml")).unwrap();
+        let base = crate::scenario::ScenarioToml::parse(&text, "thesis-walk.toml").unwrap();
+        // Keys in order: knees_compliance_slope, tilt_ankle.
+        let t = space::apply(&base, &sp.params, &[Value::Number(2.0), Value::Number(0.3)]);
+        let s = crate::scenario::Scenario::resolve(t, "test", None).unwrap();
+        let biped_sim::ServoModel::Dx117 { servos, .. } = &s.physics.servo.model else { panic!("DX-117") };
+        // Thesis order per leg: hip roll, yaw, pitch, knee, ankle pitch, roll.
+        assert_eq!(servos[3].control.cw_slope, 2, "the left knee");
+        assert_eq!(servos[9].control.ccw_slope, 2, "the right knee");
+        assert_eq!(servos[0].control.cw_slope, 32, "a hip keeps the factory slope");
+        let biped_sim::control::ControllerSpec::Stabiliser(g) = &s.physics.controller else {
+            panic!("a stabiliser gain turns the stabiliser on: {:?}", s.physics.controller)
+        };
+        assert_eq!(g.tilt_ankle, 0.3);
+        let err = Space::parse("[params.elbows_punch]\nkind = \"integer\"\nmin = 1\nmax = 4\n", "s.toml").unwrap_err();
+        assert!(err.to_string().contains("params.elbows_punch: unknown key"), "{err}");
+        let err =
+            Space::parse("[params.knees_punch]\nkind = \"continuous\"\nmin = 1\nmax = 4\n", "s.toml").unwrap_err();
+        assert!(err.to_string().contains("whole-number key"), "{err}");
+    }
 }

@@ -20,7 +20,12 @@
 //!
 //! Keys: the sweep grid's ([`crate::sweep::KEYS`]: the gait's five parameters
 //! and its step count, friction, torso mass, the ideal servo's gains, the
-//! servos' control table and model) and `interp` (categorical only).
+//! servos' control table and model, for all twelve servos); a joint group's
+//! control table, `hips_KEY`, `knees_KEY`, `ankles_KEY` for KEY one of
+//! compliance_slope, compliance_margin, punch, torque_limit (`[servo.hips]`
+//! and so on); the built-in stabiliser's gains ([`STABILISER_KEYS`]: setting
+//! one turns the stabiliser on, `[controller] kind = "stabiliser"`); and
+//! `interp` (categorical only).
 //! Units as the key names say (mm, s, deg; register values for the control
 //! table).
 
@@ -139,6 +144,24 @@ pub struct Space {
 /// Keys whose values are whole numbers (register contents, the step count).
 const WHOLE: [&str; 6] = ["steps", "compliance_slope", "compliance_margin", "punch", "torque_limit", "moving_speed"];
 
+/// The joint groups whose control table a space may vary on its own.
+pub const GROUPS: [&str; 3] = ["hips", "knees", "ankles"];
+
+/// The control-table keys of a joint group (`hips_compliance_slope`, ...).
+pub const GROUP_KEYS: [&str; 4] = ["compliance_slope", "compliance_margin", "punch", "torque_limit"];
+
+/// The built-in stabiliser's gains a space may vary (`[controller]` keys).
+pub const STABILISER_KEYS: [&str; 6] =
+    ["tilt_ankle", "tilt_hip", "rate_ankle_s", "rate_hip_s", "cop_damping_nm_s_per_rad", "sag_gain_per_s"];
+
+/// A joint group's key (`knees_compliance_slope`): `(group, control-table key)`.
+fn group_key(key: &str) -> Option<(&str, &str)> {
+    GROUPS.iter().find_map(|g| {
+        let k = key.strip_prefix(g)?.strip_prefix('_')?;
+        GROUP_KEYS.contains(&k).then_some((*g, k))
+    })
+}
+
 impl Space {
     /// Parses a space file's `text`; `file` names it in errors.
     pub fn parse(text: &str, file: &str) -> Result<Space, SpaceError> {
@@ -153,12 +176,20 @@ impl Space {
         let mut params = Vec::new();
         for (key, p) in t.params {
             let bad = |reason: String| SpaceError::Param { file: file.into(), key: key.clone(), reason };
-            let numeric = KEYS.iter().any(|(k, _)| *k == key);
+            let numeric = KEYS.iter().any(|(k, _)| *k == key)
+                || group_key(&key).is_some()
+                || STABILISER_KEYS.contains(&key.as_str());
             if !numeric && key != "interp" {
-                let known: Vec<&str> = KEYS.iter().map(|(k, _)| *k).chain(["interp"]).collect();
+                let known: Vec<String> = KEYS
+                    .iter()
+                    .map(|(k, _)| k.to_string())
+                    .chain(["GROUP_KEY (GROUP hips, knees, ankles; KEY compliance_slope, compliance_margin, punch, torque_limit)".into()])
+                    .chain(STABILISER_KEYS.iter().map(|k| k.to_string()))
+                    .chain(["interp".into()])
+                    .collect();
                 return Err(bad(format!("unknown key; expected one of {}", known.join(", "))));
             }
-            let whole = WHOLE.contains(&key.as_str());
+            let whole = WHOLE.contains(&key.as_str()) || group_key(&key).is_some();
             let range = || -> Result<(f64, f64), SpaceError> {
                 if p.values.is_some() {
                     return Err(bad(format!("kind = \"{}\" takes min and max, not values", p.kind)));
@@ -273,6 +304,35 @@ pub fn apply(base: &ScenarioToml, params: &[Param], point: &[Value]) -> Scenario
     let mut t = base.clone();
     for (p, v) in params.iter().zip(point) {
         match v {
+            Value::Number(x) if group_key(&p.key).is_some() => {
+                let (g, k) = group_key(&p.key).expect("checked");
+                let table = match g {
+                    "hips" => &mut t.servo.hips,
+                    "knees" => &mut t.servo.knees,
+                    _ => &mut t.servo.ankles,
+                };
+                let table = table.get_or_insert_with(Default::default);
+                let v = Some(*x as i64);
+                match k {
+                    "compliance_slope" => table.compliance_slope = v,
+                    "compliance_margin" => table.compliance_margin = v,
+                    "punch" => table.punch = v,
+                    _ => table.torque_limit = v,
+                }
+            }
+            Value::Number(x) if STABILISER_KEYS.contains(&p.key.as_str()) => {
+                let c = &mut t.controller;
+                c.kind = Some("stabiliser".into());
+                let v = Some(*x);
+                match p.key.as_str() {
+                    "tilt_ankle" => c.tilt_ankle = v,
+                    "tilt_hip" => c.tilt_hip = v,
+                    "rate_ankle_s" => c.rate_ankle_s = v,
+                    "rate_hip_s" => c.rate_hip_s = v,
+                    "cop_damping_nm_s_per_rad" => c.cop_damping_nm_s_per_rad = v,
+                    _ => c.sag_gain_per_s = v,
+                }
+            }
             Value::Number(x) => axes.push(Axis { key: p.key.clone(), values: vec![*x] }),
             Value::Name(name) => {
                 let g = ScenarioToml::parse(&format!("[gait]\ninterp = \"{name}\"\n"), "space")
