@@ -112,22 +112,29 @@ fn bars(ranking: &[(String, Option<f64>)], title: &str, path: &Path) -> Result<(
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(200)
-        .build_cartesian_2d(0f64..1.0, (0..n).into_segmented())
+        .build_cartesian_2d(0f64..1.0, 0f64..n as f64)
         .map_err(pe)?;
+    // One row per parameter, its name at the row's centre.
     chart
         .configure_mesh()
         .x_desc("|Spearman rho| of the value with the objective (trials with every sample)")
-        .y_label_formatter(&|s| match s {
-            SegmentValue::CenterOf(i) => ranking.get(*i).map(|r| r.0.clone()).unwrap_or_default(),
-            _ => String::new(),
+        .y_labels(2 * n + 1)
+        .y_label_formatter(&|y| {
+            let k = (y - 0.5).round();
+            if (y - 0.5 - k).abs() < 1e-6 && k >= 0.0 {
+                ranking.get(k as usize).map(|r| r.0.clone()).unwrap_or_default()
+            } else {
+                String::new()
+            }
         })
+        .disable_y_mesh()
         .label_style((FONT, 15))
         .draw()
         .map_err(pe)?;
     chart
         .draw_series(ranking.iter().enumerate().map(|(i, (_, rho))| {
             let v = rho.unwrap_or(0.0);
-            Rectangle::new([(0.0, SegmentValue::Exact(i)), (v, SegmentValue::Exact(i + 1))], BLUE.mix(0.7).filled())
+            Rectangle::new([(0.0, i as f64 + 0.15), (v, i as f64 + 0.85)], BLUE.mix(0.7).filled())
         }))
         .map_err(pe)?;
     root.present().map_err(pe)?;
