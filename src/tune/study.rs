@@ -2,7 +2,7 @@
 //! point applied, planned, and its M perturbed robots walked in each engine.
 
 use super::space::{Param, Space, Value, apply};
-use crate::robustness::stats::wilson;
+use crate::robustness::stats::{Z95, wilson};
 use crate::scenario::uncertainty::use_uncertainty_file;
 use crate::scenario::{Scenario, ScenarioToml};
 use crate::sweep::variant::UncertaintyTable;
@@ -10,9 +10,6 @@ use crate::sweep::{Engine, simulate_in};
 use biped_model::Robot;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
-
-/// z of the two-sided 95 % interval.
-const Z95: f64 = 1.959_963_984_540_054;
 
 /// What identifies a study: the same spec resumes, another is refused.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -64,11 +61,6 @@ impl Status {
             Status::StaticallyUnstable => "statically_unstable",
             Status::Error => "error",
         }
-    }
-
-    /// The status of a name.
-    pub fn parse(s: &str) -> Option<Status> {
-        [Status::Ok, Status::Infeasible, Status::StaticallyUnstable, Status::Error].into_iter().find(|x| x.name() == s)
     }
 }
 

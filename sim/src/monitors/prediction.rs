@@ -60,7 +60,7 @@ pub fn settle(robot: &Robot, span: &Span) -> SettleReport {
         tilt_deg: 0.0,
         penetration_mm: 0.0,
         both_feet_down: false,
-        max_tracking_error_deg: super::tracking::tracking(span).settle_max_error_rad.to_degrees(),
+        max_tracking_error_deg: super::tracking::settle_max_error_rad(span).to_degrees(),
         drift_mm: 0.0,
     };
     let Some(n) = span.settle_end() else { return r };

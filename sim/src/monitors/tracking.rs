@@ -49,6 +49,15 @@ pub fn tracking(span: &Span) -> Tracking {
     t
 }
 
+/// Largest tracking error of any joint during the settle (rad): the
+/// settle's steps only, the same as [`Tracking::settle_max_error_rad`].
+pub fn settle_max_error_rad(span: &Span) -> f64 {
+    span.steps()
+        .take_while(|s| !s.in_walk)
+        .flat_map(|s| (0..12).map(move |i| (s.now.q_target_rad[i] - s.now.q_rad[i]).abs()))
+        .fold(0.0, f64::max)
+}
+
 /// Per joint: peak torque, the smallest headroom to the torque-speed
 /// envelope, and how often the drive and the motor's speed were at their
 /// limits, over the walk and hold.
