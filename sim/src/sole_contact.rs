@@ -188,10 +188,18 @@ pub fn least_corner_mass_kg(robot: &Robot, side: Side) -> f64 {
             ii + *mi * (Matrix3::identity() * d.norm_squared() - d * d.transpose())
         })
         .sum();
+    let corners = leg.sole_corners.map(|c| Point3::new(c.x, c.y, leg.sole_z));
+    least_point_mass_kg(m, &com, &inertia, &corners)
+}
+
+/// The least effective mass (kg) of a rigid body (mass `m`, centre of mass
+/// `com`, inertia `inertia` about it, all in one frame) at any of `points`,
+/// along that frame's x, y or z: `1 / (1/m + (r x e)^T I^-1 (r x e))`.
+pub fn least_point_mass_kg(m: f64, com: &Point3<f64>, inertia: &Matrix3<f64>, points: &[Point3<f64>]) -> f64 {
     let inv = inertia.try_inverse().unwrap_or_else(Matrix3::zeros);
     let mut least = f64::INFINITY;
-    for c in &leg.sole_corners {
-        let r = Point3::new(c.x, c.y, leg.sole_z) - com;
+    for c in points {
+        let r = c - com;
         for e in [Vector3::x(), Vector3::y(), Vector3::z()] {
             let a = r.cross(&e);
             least = least.min(1.0 / (1.0 / m + a.dot(&(inv * a))));
@@ -206,50 +214,77 @@ pub fn least_corner_mass_robot_kg(robot: &Robot) -> f64 {
 }
 
 /// The law's state over a run: each corner's last position and anchor.
+///
+/// The law acts on any number of bodies, each touching the ground at four
+/// named points of its own ([`Self::on_bodies`]); a run of the robot has two,
+/// the feet ([`Self::new`]), and the ladder's rungs a block or a lone foot.
 #[derive(Clone, Debug)]
 pub struct SoleContactState {
     law: SoleContactLaw,
     ground: GroundConfig,
-    sole_friction: [Option<f64>; 2],
-    corners_in_foot: [[Point3<f64>; 4]; 2],
+    /// Per body: its own friction coefficient (`None` = the ground's).
+    friction: Vec<Option<f64>>,
+    /// Per body: its four contact points (body frame).
+    corners_in_body: Vec<[Point3<f64>; 4]>,
     /// The lightest corner's effective mass (kg), for the implicit damping.
     m_min_kg: f64,
-    last: [[Option<Point3<f64>>; 4]; 2],
-    anchors: [[Option<Point3<f64>>; 4]; 2],
+    last: Vec<[Option<Point3<f64>>; 4]>,
+    anchors: Vec<[Option<Point3<f64>>; 4]>,
 }
 
 impl SoleContactState {
     /// The law on `ground` for `robot`'s soles (`sole_friction`: left, right;
-    /// `None` = the ground's).
+    /// `None` = the ground's): the four corners of each sole, in the foot
+    /// frame, the implicit damping for the lighter foot's lightest corner.
     pub fn new(law: SoleContactLaw, robot: &Robot, ground: GroundConfig, sole_friction: [Option<f64>; 2]) -> Self {
-        let corners_in_foot = Side::BOTH.map(|s| {
+        let corners = Side::BOTH.map(|s| {
             let leg = robot.leg(s);
             leg.sole_corners.map(|c| Point3::new(c.x, c.y, leg.sole_z))
         });
-        Self {
+        Self::on_bodies(
             law,
             ground,
-            sole_friction,
-            corners_in_foot,
-            m_min_kg: least_corner_mass_robot_kg(robot),
-            last: [[None; 4]; 2],
-            anchors: [[None; 4]; 2],
-        }
+            corners.into_iter().zip(sole_friction).collect(),
+            least_corner_mass_robot_kg(robot),
+        )
+    }
+
+    /// The law on `ground` for bodies each touching it at four points (body
+    /// frame) with its own friction coefficient (`None` = the ground's);
+    /// `m_min_kg` is the least effective mass at any of the points (the
+    /// implicit damping's, module docs).
+    pub fn on_bodies(
+        law: SoleContactLaw,
+        ground: GroundConfig,
+        bodies: Vec<([Point3<f64>; 4], Option<f64>)>,
+        m_min_kg: f64,
+    ) -> Self {
+        let n = bodies.len();
+        let (corners_in_body, friction) = bodies.into_iter().unzip();
+        Self { law, ground, friction, corners_in_body, m_min_kg, last: vec![[None; 4]; n], anchors: vec![[None; 4]; n] }
     }
 
     /// The forces the soles get for the next step of `dt_s`, from the foot
     /// frames (world; left, right) after the last one: per foot, its loaded
     /// corners as [`ContactPoint`]s (the point is the corner, a point of the
-    /// foot; the force is the one on the foot).
+    /// foot; the force is the one on the foot). A state made by [`Self::new`].
     pub fn forces(&mut self, world_from_foot: &[Isometry3<f64>; 2], dt_s: f64) -> [Vec<ContactPoint>; 2] {
+        let mut out = self.forces_on(world_from_foot, dt_s).into_iter();
+        [out.next().unwrap_or_default(), out.next().unwrap_or_default()]
+    }
+
+    /// The forces on each body ([`Self::on_bodies`]'s order) for the next step
+    /// of `dt_s`, from their frames (world) after the last one: per body, its
+    /// loaded points. Bodies beyond those the state was made for get none.
+    pub fn forces_on(&mut self, world_from_body: &[Isometry3<f64>], dt_s: f64) -> Vec<Vec<ContactPoint>> {
         let law = self.law;
         let n = self.ground.world_from_ground.rotation * Vector3::z();
         let origin = Point3::from(self.ground.world_from_ground.translation.vector);
         let ground_from_world = self.ground.world_from_ground.inverse();
-        let mut out = [Vec::new(), Vec::new()];
-        for s in 0..2 {
+        let mut out = vec![Vec::new(); world_from_body.len()];
+        for (s, pose) in world_from_body.iter().enumerate().take(self.corners_in_body.len()) {
             for i in 0..4 {
-                let p = world_from_foot[s] * self.corners_in_foot[s][i];
+                let p = pose * self.corners_in_body[s][i];
                 let v = self.last[s][i].map_or_else(Vector3::zeros, |q| (p - q) / dt_s);
                 self.last[s][i] = Some(p);
                 let x = -(p - origin).dot(&n);
@@ -267,7 +302,7 @@ impl SoleContactState {
                 }
                 let on_plane = p + n * x;
                 let mu_ground = self.ground.friction_at((ground_from_world * p).x);
-                let mu_s = self.sole_friction[s].map_or(mu_ground, |m| m.min(mu_ground));
+                let mu_s = self.friction[s].map_or(mu_ground, |m| m.min(mu_ground));
                 let anchor = *self.anchors[s][i].get_or_insert(on_plane);
                 let tangential = |w: Vector3<f64>| w - n * w.dot(&n);
                 let u = tangential(on_plane - anchor);

@@ -19,6 +19,19 @@
 //! (cos(alpha - theta) - cos alpha)`, and an impact keeps `r^2` of it, so
 //! `r = sqrt(V(theta_k+1) / V(theta_k))`.
 //!
+//! **On the stated sole contact law** (the walks' contact since issue 21:
+//! Hunt-Crossley normal force and a stick spring at the four bottom corners,
+//! `sim/src/sole_contact.rs`), the block is stepped by rapier, by MuJoCo and by
+//! a rigid-body integrator of the test's own at a step 50 times smaller (the
+//! reference, `support/law_box.rs`), all under the one implementation of the
+//! law. Housner's `r` is the rigid limit, not the law's: a compliant,
+//! dissipative contact takes a different share out of each impact. What is
+//! asserted is that the engines realise the law's share, within 0.005 of the
+//! reference at the walks' 0.5 ms step, and the reference itself: converged
+//! (0.001 between its two steps) and its first quarter-cycle within 2 % of the
+//! rigid block's closed form (`alpha - theta = (alpha - theta_0) cosh(p t)`,
+//! `p^2 = 3 g / (4 R)`).
+//!
 //! Checked against the closed form: each engine with a contact stiff enough
 //! to act as the rigid law assumes keeps Housner's r within 0.01 (MuJoCo at
 //! `solref` 2 ms; rapier at 1000 Hz and 8 substeps per step, its loss shrinking
@@ -26,7 +39,11 @@
 //! asserted: each engine at the settings the walks use, the ladder's finding
 //! (docs/crosscheck.md).
 
-use biped_sim::{GRAVITY_M_PER_S2, GroundConfig, PhysicsWorld, SimConfig, WorldConfig};
+#[path = "support/law_box.rs"]
+mod law_box;
+
+use biped_sim::{GRAVITY_M_PER_S2, GroundConfig, PhysicsWorld, SimConfig, SoleContactLaw, WorldConfig};
+use law_box::{LawBox, Stepper};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rapier3d::dynamics::RigidBodyBuilder;
 use rapier3d::geometry::ColliderBuilder;
@@ -139,6 +156,68 @@ fn a_block_rocking_on_a_stiff_ground_keeps_housners_ratio_in_rapier_as_the_subst
         "rapier, stiff ground, 8 substeps: {:.4} per impact, Housner {r:.4}",
         stiff[2]
     );
+}
+
+/// The block rocking on the stated law, stepped by `stepper` at `dt`: its tilt after every step.
+fn law_rocking(stepper: Stepper, dt: f64) -> Vec<f64> {
+    let block = LawBox {
+        half_m: Vector3::new(HALF_WIDTH_M, HALF_DEPTH_M, HALF_HEIGHT_M),
+        mass_kg: MASS_KG,
+        law: SoleContactLaw::default(),
+        mu: FRICTION,
+    };
+    let start = tilted(0.5 * alpha());
+    law_box::run(stepper, block, start, dt, SECONDS, |_, _| Vec::new()).iter().map(|p| tilt(&p.rotation)).collect()
+}
+
+/// The time (s) of the first zero crossing of a tilt history sampled every `dt`.
+fn first_crossing_s(history: &[f64], dt: f64) -> f64 {
+    let n = history.windows(2).position(|p| p[0].signum() != p[1].signum()).expect("the block rocks through 0");
+    // Linear between the two samples.
+    let (a, b) = (history[n], history[n + 1]);
+    (n as f64 + a / (a - b)) * dt
+}
+
+#[test]
+fn a_block_rocking_on_the_stated_law_loses_the_same_share_per_impact_in_every_engine() {
+    // Stated before the runs: the reference converged (its r moves < 0.001
+    // from 20 to 10 us), its first quarter-cycle within 2 % of the rigid
+    // block's, and every engine at the walks' 0.5 ms within 0.005 of it. The
+    // law's r itself expected above Housner's (a compliant contact spreads the
+    // impact; issue 21's Drake block on Hunt-Crossley kept 0.977-0.987): printed.
+    let (coarse, _) = ratio_from(&law_rocking(Stepper::Reference, 2e-5), 6);
+    let fine_history = law_rocking(Stepper::Reference, 1e-5);
+    let (reference, ratios) = ratio_from(&fine_history, 6);
+    assert!(ratios.len() >= 4, "reference: too few impacts to measure: {ratios:?}");
+    assert!((coarse - reference).abs() < 1e-3, "the reference is not converged: {coarse:.4} / {reference:.4}");
+
+    let (a, theta0) = (alpha(), 0.5 * alpha());
+    let radius = (HALF_WIDTH_M.powi(2) + HALF_HEIGHT_M.powi(2)).sqrt();
+    let p = (3.0 * GRAVITY_M_PER_S2 / (4.0 * radius)).sqrt();
+    let rigid_quarter = (a / (a - theta0)).acosh() / p;
+    let quarter = first_crossing_s(&fine_history, 1e-5);
+    assert!(
+        (quarter - rigid_quarter).abs() < 0.02 * rigid_quarter,
+        "first quarter-cycle {quarter:.4} s, the rigid block's {rigid_quarter:.4} s"
+    );
+
+    let mut line = format!(
+        "rocking block on the law, r per impact: reference {reference:.4} (20 us: {coarse:.4}; Housner's rigid \
+         {:.4}); first quarter-cycle {quarter:.4} s (rigid {rigid_quarter:.4} s)",
+        housner_r()
+    );
+    for stepper in Stepper::all().into_iter().filter(|s| *s != Stepper::Reference) {
+        let (r05, ratios) = ratio_from(&law_rocking(stepper, 5e-4), 6);
+        let (r025, _) = ratio_from(&law_rocking(stepper, 2.5e-4), 6);
+        line += &format!("; {} at 0.5 / 0.25 ms {r05:.4} / {r025:.4}", stepper.name());
+        assert!(ratios.len() >= 4, "{}: too few impacts to measure: {ratios:?}", stepper.name());
+        assert!(
+            (r05 - reference).abs() < 0.005,
+            "{} at 0.5 ms keeps {r05:.4} per impact, the law's reference {reference:.4}",
+            stepper.name()
+        );
+    }
+    println!("{line}");
 }
 
 #[cfg(feature = "mujoco")]
