@@ -104,7 +104,7 @@ fn convergence(
         let (run, _, _) = crosscheck::simulate_mujoco(robot, plan, &with(d, n), experiment, None)?;
         mujoco.push(StepRun::of(&run.report, d, 1));
     }
-    let (r, m) = (judge(rapier, planned), judge(mujoco, planned));
+    let (r, m) = (judge(rapier, Some(planned)), judge(mujoco, Some(planned)));
     Ok(json!({"converged": r.converged && m.converged, "rapier": r, "mujoco": m}))
 }
 

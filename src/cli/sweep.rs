@@ -410,6 +410,9 @@ fn report(spec: &SweepSpec, rows: &[Vec<String>], out: &Path, plots: &PlotArgs) 
             a["agree"], a["disagree"], a["no_verdict"]
         );
     }
+    if let Some(c) = sweep::convergence_summary(spec, rows) {
+        println!("{}", sweep::convergence_line(&c));
+    }
     println!("  wrote {} in {}", written.join(", "), out.display());
     Ok(())
 }

@@ -58,8 +58,9 @@ pub struct EngineConvergence {
 }
 
 /// Why `run` does not give `base`'s verdict, if it does not (planned distance
-/// `planned_mm`).
-pub fn differs(base: &StepRun, run: &StepRun, planned_mm: f64) -> Option<String> {
+/// `planned_mm`; `None` where it is not known, as in a sweep's rows: then
+/// distances are not judged).
+pub fn differs(base: &StepRun, run: &StepRun, planned_mm: Option<f64>) -> Option<String> {
     let at = format!("dt {:.4} ms x {} iterations", run.dt_s * 1e3, run.solver_iterations);
     if base.numerical_failure || run.numerical_failure {
         return Some(format!(
@@ -76,6 +77,7 @@ pub fn differs(base: &StepRun, run: &StepRun, planned_mm: f64) -> Option<String>
         }
         _ => {}
     }
+    let planned_mm = planned_mm?;
     if !base.fell && (base.distance_mm - run.distance_mm).abs() > DISTANCE_FRACTION * planned_mm.abs() {
         return Some(format!(
             "{at}: walks {:.1} mm, the base step {:.1} mm (bar {:.0} % of the planned {planned_mm:.1} mm)",
@@ -87,8 +89,8 @@ pub fn differs(base: &StepRun, run: &StepRun, planned_mm: f64) -> Option<String>
     None
 }
 
-/// Judges an engine's ladder (`runs[0]` the base step).
-pub fn judge(runs: Vec<StepRun>, planned_mm: f64) -> EngineConvergence {
+/// Judges an engine's ladder (`runs[0]` the base step; `planned_mm` as in [`differs`]).
+pub fn judge(runs: Vec<StepRun>, planned_mm: Option<f64>) -> EngineConvergence {
     let reasons: Vec<String> = runs.iter().skip(1).filter_map(|r| differs(&runs[0], r, planned_mm)).collect();
     EngineConvergence { converged: reasons.is_empty(), reasons, runs }
 }
@@ -110,9 +112,9 @@ mod tests {
 
     #[test]
     fn a_verdict_that_holds_at_every_step_is_converged() {
-        let c = judge(vec![run(1.0, true, Some(0.80), -2.0), run(0.5, true, Some(0.95), 5.0)], 90.0);
+        let c = judge(vec![run(1.0, true, Some(0.80), -2.0), run(0.5, true, Some(0.95), 5.0)], Some(90.0));
         assert!(c.converged, "{:?}", c.reasons);
-        let c = judge(vec![run(1.0, false, None, 90.0), run(0.5, false, None, 82.0)], 90.0);
+        let c = judge(vec![run(1.0, false, None, 90.0), run(0.5, false, None, 82.0)], Some(90.0));
         assert!(c.converged, "8 mm of 90 is within 10 %: {:?}", c.reasons);
     }
 
@@ -121,18 +123,21 @@ mod tests {
         // fell / walked
         let c = judge(
             vec![run(1.0, false, None, 90.0), run(0.5, false, None, 90.0), run(0.25, true, Some(2.6), 0.0)],
-            90.0,
+            Some(90.0),
         );
         assert!(!c.converged);
         assert_eq!(c.reasons.len(), 1);
         assert!(c.reasons[0].contains("dt 0.2500 ms"), "{}", c.reasons[0]);
         // fall times 0.3 s apart (window 0.25 s)
-        assert!(!judge(vec![run(1.0, true, Some(1.0), 0.0), run(0.5, true, Some(1.3), 0.0)], 90.0).converged);
+        assert!(!judge(vec![run(1.0, true, Some(1.0), 0.0), run(0.5, true, Some(1.3), 0.0)], Some(90.0)).converged);
         // distances 10 mm apart of a planned 90 mm (bar 9 mm)
-        assert!(!judge(vec![run(1.0, false, None, 90.0), run(0.5, false, None, 80.0)], 90.0).converged);
+        assert!(!judge(vec![run(1.0, false, None, 90.0), run(0.5, false, None, 80.0)], Some(90.0)).converged);
         // a blow-up is never a converged verdict
         let mut blown = run(0.5, false, None, 90.0);
         blown.numerical_failure = true;
-        assert!(!judge(vec![run(1.0, false, None, 90.0), blown], 90.0).converged);
+        assert!(!judge(vec![run(1.0, false, None, 90.0), blown], Some(90.0)).converged);
+        // without a planned distance, distances are not judged; the rest is
+        assert!(judge(vec![run(1.0, false, None, 90.0), run(0.5, false, None, 10.0)], None).converged);
+        assert!(!judge(vec![run(1.0, true, Some(1.0), 0.0), run(0.5, true, Some(1.3), 0.0)], None).converged);
     }
 }

@@ -50,7 +50,7 @@ pub use rows::{
     open_rows, read_rows, read_rows_for, row,
 };
 pub use shard::Shard;
-pub use summary::summary_json;
+pub use summary::{DT_AXIS, convergence_line, convergence_summary, summary_json};
 pub use variant::{Engine, run_samples, run_variant, simulate_in};
 
 use crate::store::StoreError;

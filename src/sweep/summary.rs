@@ -38,13 +38,7 @@ pub fn summary_json(spec: &SweepSpec, rows: &[Vec<String>]) -> Value {
                 let (a, b) = (base + j * stride, base + (j + 1) * stride);
                 let (ca, cb) = (class_of(&rows[a]), class_of(&rows[b]));
                 if ca != cb {
-                    let others: BTreeMap<&str, f64> = g
-                        .axes
-                        .iter()
-                        .enumerate()
-                        .filter(|(m, _)| *m != k)
-                        .map(|(m, ax)| (ax.key.as_str(), g.variant(a)[m]))
-                        .collect();
+                    let others = others_of(g, k, a);
                     changes.push(json!({
                         "between": [axis.values[j], axis.values[j + 1]],
                         "from": ca.name(),
@@ -69,7 +63,136 @@ pub fn summary_json(spec: &SweepSpec, rows: &[Vec<String>]) -> Value {
         "boundaries": boundaries,
         "predictors": crate::sweep::predictors::summary(spec, rows),
         "engines": engines_summary(spec, rows),
+        "convergence": convergence_summary(spec, rows),
     })
+}
+
+/// Variant `v`'s value on every axis but axis `k`, by key.
+fn others_of(g: &crate::sweep::Grid, k: usize, v: usize) -> BTreeMap<&str, f64> {
+    let values = g.variant(v);
+    g.axes.iter().enumerate().filter(|(m, _)| *m != k).map(|(m, ax)| (ax.key.as_str(), values[m])).collect()
+}
+
+/// The grid's physics-step axis.
+pub const DT_AXIS: &str = "sim_dt_ms";
+
+/// With a [`DT_AXIS`] of two or more steps: the cells (the variants that
+/// differ only in the step) and, per engine, whether each cell's verdict
+/// converged in the step by crosscheck's criteria
+/// ([`crate::crosscheck::convergence`]: the same `fell`, no blow-up, fall
+/// times within 0.25 s; the rows carry no planned distance, so distances are
+/// not judged), the largest step the base; with `--engine both`, whether the
+/// engines agree (at the base step) on the cells where both converged. `None`
+/// without such an axis.
+pub fn convergence_summary(spec: &SweepSpec, rows: &[Vec<String>]) -> Option<Value> {
+    use crate::crosscheck::convergence::{StepRun, judge};
+    let g = &spec.grid;
+    let k = g.axes.iter().position(|a| a.key == DT_AXIS)?;
+    let axis = &g.axes[k];
+    if axis.values.len() < 2 {
+        return None;
+    }
+    let stride: usize = g.axes[k + 1..].iter().map(|a| a.values.len()).product();
+    let len = axis.values.len();
+    // The steps largest first: the base, then the refinements.
+    let mut order: Vec<usize> = (0..len).collect();
+    order.sort_by(|&a, &b| axis.values[b].total_cmp(&axis.values[a]));
+    let h = header_for(spec);
+    let col = |name: &str| h.iter().position(|c| c == name);
+    let both = spec.engine.as_deref() == Some("both");
+    let engines: Vec<(&str, &str)> =
+        if both { vec![("rapier", ""), ("mujoco", "mujoco_")] } else { vec![("rapier", "")] };
+    let agree_col = col("engines_agree");
+    let mut cells = Vec::new();
+    let mut counts: BTreeMap<&str, [usize; 3]> = BTreeMap::new();
+    let (mut both_converged, mut agree, mut disagree) = (0usize, 0usize, 0usize);
+    for base in (0..g.len()).filter(|v| (v / stride).is_multiple_of(len)) {
+        let members: Vec<usize> = order.iter().map(|&j| base + j * stride).collect();
+        let others = others_of(g, k, base);
+        let mut cell = serde_json::Map::new();
+        cell.insert("others".into(), json!(others));
+        let mut all_converged = true;
+        for (engine, prefix) in &engines {
+            let field = |r: &Vec<String>, name: &str| col(&format!("{prefix}{name}")).and_then(|c| r.get(c)).cloned();
+            let runs: Option<Vec<StepRun>> = members
+                .iter()
+                .map(|&v| {
+                    let r = &rows[v];
+                    let fell = field(r, "fell").filter(|f| !f.is_empty())?;
+                    Some(StepRun {
+                        dt_s: g.variant(v)[k] * 1e-3,
+                        solver_iterations: 1,
+                        fell: fell == "1",
+                        fall_time_s: field(r, "fall_time_s").and_then(|t| t.parse().ok()),
+                        numerical_failure: field(r, "numerical_failure").as_deref() == Some("1"),
+                        distance_mm: field(r, "distance_mm").and_then(|t| t.parse().ok()).unwrap_or(f64::NAN),
+                    })
+                })
+                .collect();
+            let slot = counts.entry(engine).or_default();
+            match runs {
+                Some(runs) => {
+                    let c = judge(runs, None);
+                    slot[if c.converged { 0 } else { 1 }] += 1;
+                    all_converged &= c.converged;
+                    cell.insert((*engine).into(), json!(c));
+                }
+                None => {
+                    slot[2] += 1;
+                    all_converged = false;
+                    cell.insert((*engine).into(), Value::Null);
+                }
+            }
+        }
+        if both && all_converged {
+            both_converged += 1;
+            let verdict = agree_col.and_then(|c| rows[members[0]].get(c)).map(String::as_str);
+            match verdict {
+                Some("1") => agree += 1,
+                Some("0") => disagree += 1,
+                _ => {}
+            }
+            cell.insert("engines_agree".into(), json!(verdict == Some("1")));
+        }
+        cells.push(Value::Object(cell));
+    }
+    let per_engine: serde_json::Map<String, Value> = counts
+        .iter()
+        .map(|(e, c)| (e.to_string(), json!({"converged": c[0], "not_converged": c[1], "no_verdict": c[2]})))
+        .collect();
+    let steps: Vec<f64> = order.iter().map(|&j| axis.values[j]).collect();
+    Some(json!({
+        "axis": DT_AXIS,
+        "steps_ms": steps,
+        "criterion": "every step gives the base (largest) step's verdict: same fell, no blow-up, fall times within 0.25 s (distances not judged: no planned distance in the rows)",
+        "cells": cells.len(),
+        "engines": per_engine,
+        "both_converged": if both { json!(both_converged) } else { Value::Null },
+        "agree_where_both_converged": if both { json!({"agree": agree, "disagree": disagree}) } else { Value::Null },
+        "by_cell": cells,
+    }))
+}
+
+/// The terminal's line for [`convergence_summary`].
+pub fn convergence_line(c: &Value) -> String {
+    let steps: Vec<String> = c["steps_ms"].as_array().into_iter().flatten().map(|v| v.to_string()).collect();
+    let cells = &c["cells"];
+    let mut line = format!("  verdicts converged in the step ({DT_AXIS} {}) on", steps.join(", "));
+    for engine in ["rapier", "mujoco"] {
+        let n = &c["engines"][engine];
+        if n.is_object() {
+            let _ = write!(line, " {engine} {} of {cells} cells,", n["converged"]);
+        }
+    }
+    if c["both_converged"].is_number() {
+        let a = &c["agree_where_both_converged"];
+        let _ = write!(
+            line,
+            " both {}: the engines agree on {} of them, disagree on {}",
+            c["both_converged"], a["agree"], a["disagree"]
+        );
+    }
+    line.trim_end_matches(',').to_string()
 }
 
 /// With `--engine both`: how many variants the engines agree on, and rapier's
@@ -99,4 +222,76 @@ fn engines_summary(spec: &SweepSpec, rows: &[Vec<String>]) -> Value {
         "agreement": cell(&total),
         "by_rapier_class": by_class.iter().map(|(k, v)| (k.clone(), cell(v))).collect::<serde_json::Map<_, _>>(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sweep::Grid;
+
+    #[test]
+    fn convergence_groups_the_steps_of_a_cell_and_judges_each_engine() {
+        // Two cells (friction 0.5, 0.8) at three steps; the values set by hand.
+        let grid = Grid::parse(&["friction=0.5,0.8".into(), "sim_dt_ms=0.25,0.5,0.125".into()]).unwrap();
+        let spec = SweepSpec {
+            base_source: "test".into(),
+            base_toml: String::new(),
+            grid: grid.clone(),
+            samples: None,
+            engine: Some("both".into()),
+        };
+        let h = header_for(&spec);
+        let c = |name: &str| h.iter().position(|x| x == name).unwrap();
+        // Per variant (friction slowest; steps in the order given: 0.25, 0.5,
+        // 0.125): rapier (fell, t), MuJoCo (fell, t), agree.
+        let table = [
+            // friction 0.5: rapier falls at 1.0 / 1.1 / 1.05 s (converged), MuJoCo
+            // walks at 0.25 ms only (not converged)
+            ("1", "1.1", "0", "", "0"),
+            ("1", "1.0", "1", "1.0", "1"),
+            ("1", "1.05", "1", "1.02", "1"),
+            // friction 0.8: both walk at every step (converged, agree)
+            ("0", "", "0", "", "1"),
+            ("0", "", "0", "", "1"),
+            ("0", "", "0", "", "1"),
+        ];
+        let rows: Vec<Vec<String>> = table
+            .iter()
+            .enumerate()
+            .map(|(v, (rf, rt, mf, mt, a))| {
+                let mut r = vec![String::new(); h.len()];
+                r[0] = v.to_string();
+                for (k, x) in grid.variant(v).iter().enumerate() {
+                    r[1 + k] = x.to_string();
+                }
+                for (name, val) in [
+                    ("fell", rf),
+                    ("fall_time_s", rt),
+                    ("numerical_failure", &"0"),
+                    ("mujoco_fell", mf),
+                    ("mujoco_fall_time_s", mt),
+                    ("mujoco_numerical_failure", &"0"),
+                    ("engines_agree", a),
+                ] {
+                    r[c(name)] = val.to_string();
+                }
+                r
+            })
+            .collect();
+        let s = convergence_summary(&spec, &rows).expect("a sim_dt_ms axis");
+        assert_eq!(s["steps_ms"], json!([0.5, 0.25, 0.125]), "the largest step is the base");
+        assert_eq!(s["cells"], 2);
+        assert_eq!(s["engines"]["rapier"]["converged"], 2);
+        assert_eq!(s["engines"]["mujoco"]["converged"], 1);
+        assert_eq!(s["engines"]["mujoco"]["not_converged"], 1);
+        assert_eq!(s["both_converged"], 1);
+        assert_eq!(s["agree_where_both_converged"]["agree"], 1);
+        let reasons = &s["by_cell"][0]["mujoco"]["reasons"];
+        assert!(reasons[0].as_str().unwrap().contains("dt 0.2500 ms x 1 iterations: fell false"), "{reasons}");
+        let line = convergence_line(&s);
+        assert!(line.contains("rapier 2 of 2 cells, mujoco 1 of 2 cells, both 1"), "{line}");
+        // Without the axis, nothing.
+        let flat = SweepSpec { grid: Grid::parse(&["friction=0.5,0.8".into()]).unwrap(), ..spec };
+        assert!(convergence_summary(&flat, &rows[..2]).is_none());
+    }
 }
