@@ -220,6 +220,65 @@ fn a_block_rocking_on_the_stated_law_loses_the_same_share_per_impact_in_every_en
     println!("{line}");
 }
 
+/// The block rocking on Drake's compliant point contact (the law's normal
+/// force; friction Drake's regularised Coulomb), `tools/drake/rocking.py`:
+/// its tilt every 1 ms.
+#[cfg(feature = "drake")]
+fn drake_rocking(plant: &str, dt: f64) -> Vec<f64> {
+    use std::io::Write as _;
+    let law = SoleContactLaw::default();
+    let start = tilted(0.5 * alpha());
+    let q = start.rotation.quaternion();
+    let t = start.translation.vector;
+    let spec = serde_json::json!({
+        "half_m": [HALF_WIDTH_M, HALF_DEPTH_M, HALF_HEIGHT_M],
+        "mass_kg": MASS_KG,
+        "stiffness_n_per_m": law.stiffness_n_per_m,
+        "dissipation_s_per_m": law.dissipation_s_per_m,
+        "friction": FRICTION,
+        "start": {"xyz": [t.x, t.y, t.z], "quat_wxyz": [q.w, q.i, q.j, q.k]},
+        "seconds": SECONDS,
+        "sample_s": 1e-3,
+        "plant": plant,
+        "dt_s": dt,
+        "accuracy": 1e-6,
+    });
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/../tools/drake/rocking.py");
+    let mut child = std::process::Command::new(biped_sim::engine::drake::drake_python())
+        .arg(script)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .expect("the Drake interpreter starts (.ci/install-drake.sh)");
+    child.stdin.take().expect("stdin").write_all(spec.to_string().as_bytes()).expect("the spec is written");
+    let out = child.wait_with_output().expect("rocking.py runs");
+    assert!(out.status.success(), "rocking.py failed: {:?}", out.status);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("rocking.py writes JSON");
+    v["tilt_rad"].as_array().expect("tilt_rad").iter().map(|x| x.as_f64().expect("a number")).collect()
+}
+
+#[cfg(feature = "drake")]
+#[test]
+fn a_block_rocking_on_drakes_hunt_crossley_keeps_the_laws_share_per_impact() {
+    // Stated before the run: Drake's continuous plant (RK3, accuracy 1e-6) on
+    // its own Hunt-Crossley point contact keeps the law's r within 0.005 of the
+    // reference integrator's (the normal force is the law's exactly; only the
+    // friction differs, regularised Coulomb against the stick spring, and the
+    // block does not slide).
+    let (reference, _) = ratio_from(&law_rocking(Stepper::Reference, 1e-5), 6);
+    let (continuous, ratios) = ratio_from(&drake_rocking("continuous", 5e-4), 6);
+    let (discrete, _) = ratio_from(&drake_rocking("discrete", 5e-4), 6);
+    println!(
+        "rocking block on the law's Hunt-Crossley, r per impact: reference {reference:.4}; Drake continuous \
+         {continuous:.4} ({ratios:.4?}), discrete at 0.5 ms {discrete:.4}"
+    );
+    assert!(ratios.len() >= 4, "Drake: too few impacts to measure: {ratios:?}");
+    assert!(
+        (continuous - reference).abs() < 0.005,
+        "Drake continuous keeps {continuous:.4} per impact, the law's reference {reference:.4}"
+    );
+}
+
 #[cfg(feature = "mujoco")]
 fn mujoco_rocking(solref: Option<[f64; 2]>) -> Vec<f64> {
     use biped_sim::engine::mujoco::mujoco_rs::prelude::{MjData, MjModel};
