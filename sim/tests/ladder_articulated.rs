@@ -12,10 +12,18 @@
 //! through 180 deg there and each engine's own error grows to degrees, which
 //! makes the bar say little; over 0.1 s the legs swing ~70 deg and the errors
 //! are tenths of a degree).
+//!
+//! The next rung: **hung by its torso and tracking the plan** (actuator and
+//! dynamics, no contact), through the one stepping loop (`engine::run`: the
+//! same command stream, the same servo law), first with the ideal PD servo,
+//! then with the DX-117 and its 0.33 deg backlash, each joint driven through
+//! its play at every reversal of the plan. The bar, stated before the run: as
+//! above, the engines' link angles apart by less than 3 x the sum of their own
+//! dt-halving errors plus 0.1 mrad, over the settle and one step of the walk.
 
 #![cfg(feature = "mujoco")]
 
-use biped_gait::{Plan, PlanConfig, plan};
+use biped_gait::{GaitParams, Plan, PlanConfig, plan};
 use biped_model::Robot;
 use biped_sim::engine::mujoco::{MujocoEngine, MujocoSettings};
 use biped_sim::engine::rapier::RapierEngine;
@@ -93,4 +101,69 @@ fn hung_by_the_torso_the_legs_swing_the_same_in_both_engines() {
         gap.to_degrees(),
         bar.to_degrees()
     );
+}
+
+/// The robot hung by its torso (0.3 m up, joint limits on) tracking one step
+/// of the thesis walk through the one loop, settled 0.3 s first, with the
+/// servo of `servo`: the link angles (rad) after each step of `dt_s`, every
+/// `every`-th step.
+fn tracking(engine: &str, servo: &SimConfig, dt_s: f64, every: usize) -> Vec<[f64; 12]> {
+    let robot = Robot::thesis();
+    let cfg = PlanConfig { params: GaitParams { steps: 1, ..GaitParams::thesis() }, ..PlanConfig::thesis() };
+    let plan = plan(&robot, &cfg).unwrap();
+    let cfg = SimConfig {
+        solver: SolverOptions { dt_s, ..servo.solver.clone() },
+        physical: biped_sim::PhysicalSetup { base: Base::FixedInAir { lift_m: 0.3 }, ..servo.physical.clone() },
+        protocol: biped_sim::Protocol { settle_s: 0.3, hold_s: 0.0, ..servo.protocol.clone() },
+        ..servo.clone()
+    };
+    let trace = match engine {
+        "rapier" => biped_sim::step::step_rapier(&robot, &plan, &cfg, None).unwrap(),
+        _ => biped_sim::step::step_mujoco(&robot, &plan, &cfg, None, &MujocoSettings::default()).unwrap().0,
+    };
+    assert!(trace.meta.failure.is_none(), "{engine}: {:?}", trace.meta.failure);
+    trace.steps.iter().step_by(every).map(|s| s.q_rad).collect()
+}
+
+fn hung_and_tracking(servo: &SimConfig, what: &str) {
+    let (r1, r2) = (tracking("rapier", servo, 5e-4, 2), tracking("rapier", servo, 2.5e-4, 4));
+    let (m1, m2) = (tracking("mujoco", servo, 5e-4, 2), tracking("mujoco", servo, 2.5e-4, 4));
+    assert_eq!(r1.len(), m1.len(), "the engines ran the same steps");
+    let (err_r, err_m) = (max_gap(&r1, &r2), max_gap(&m1, &m2));
+    let gap = max_gap(&r1, &m1);
+    let travel = max_gap(&r1, &vec![r1[0]; r1.len()]);
+    println!(
+        "hung by the torso, tracking one step ({what}; largest joint travel {:.1} deg): rapier vs MuJoCo \
+         {:.4} deg; each engine's dt-halving error: rapier {:.4} deg, MuJoCo {:.4} deg",
+        travel.to_degrees(),
+        gap.to_degrees(),
+        err_r.to_degrees(),
+        err_m.to_degrees()
+    );
+    assert!(travel > 5f64.to_radians(), "the legs moved only {:.2} deg", travel.to_degrees());
+    let bar = 3.0 * (err_r + err_m) + 1e-4;
+    assert!(
+        gap < bar,
+        "{what}: rapier and MuJoCo part by {:.4} deg, more than their integration errors allow ({:.4} deg)",
+        gap.to_degrees(),
+        bar.to_degrees()
+    );
+}
+
+#[test]
+fn hung_by_the_torso_the_ideal_servos_track_the_plan_the_same_in_both_engines() {
+    hung_and_tracking(&SimConfig::ideal(), "ideal PD servo");
+}
+
+#[test]
+fn hung_by_the_torso_the_dx117s_with_backlash_track_the_plan_the_same_in_both_engines() {
+    let dx117 = SimConfig::default();
+    let biped_sim::servo::ServoModel::Dx117 { servos, .. } = &dx117.physical.servo else {
+        panic!("the default servo is the DX-117")
+    };
+    assert!(
+        servos.iter().all(|s| s.backlash_rad > 0.0),
+        "the default DX-117 has backlash: the joints go through their play"
+    );
+    hung_and_tracking(&dx117, "DX-117, 0.33 deg backlash");
 }
