@@ -13,6 +13,18 @@
 //! makes the bar say little; over 0.1 s the legs swing ~70 deg and the errors
 //! are tenths of a degree).
 //!
+//! Before it, **the robot falling freely** (floating, 1 m above the ground,
+//! no contact): the whole robot's centre of mass on the free-fall parabola
+//! `z0 - g t^2 / 2` whatever the legs do (internal torques do not move it).
+//! First written with the servos off throughout, expecting the legs to swing
+//! as when hung: they did not move at all, and rightly — in uniform gravity
+//! every body falls alike (nothing in the articulated dynamics but the
+//! joints' own torques moves the legs against the torso). So every joint is
+//! driven for the first 20 ms (a PD pull of 0.05 N m at most towards 0.5 rad
+//! away), then left free. The bars, stated before the run: the centre of mass
+//! within `g dt t` of the parabola (semi-implicit Euler's own offset is `g dt
+//! t / 2`) plus 0.05 mm, and the joints as above.
+//!
 //! The next rung: **hung by its torso and tracking the plan** (actuator and
 //! dynamics, no contact), through the one stepping loop (`engine::run`: the
 //! same command stream, the same servo law), first with the ideal PD servo,
@@ -101,6 +113,90 @@ fn hung_by_the_torso_the_legs_swing_the_same_in_both_engines() {
         gap.to_degrees(),
         bar.to_degrees()
     );
+}
+
+/// The robot released 1 m above the ground, servos off, floating: the link
+/// angles and the centre of mass every 1 ms over `SECONDS`.
+fn falling(name: &str, dt_s: f64) -> (Vec<[f64; 12]>, Vec<f64>) {
+    let robot = Robot::thesis();
+    let plan = plan(&robot, &PlanConfig::thesis()).unwrap();
+    let cfg = SimConfig {
+        solver: SolverOptions { dt_s, ..SimConfig::ideal().solver },
+        physical: biped_sim::PhysicalSetup { joint_limits: false, ..SimConfig::ideal().physical },
+        ..SimConfig::ideal()
+    };
+    let mut s = start(&robot, &plan, &cfg).unwrap();
+    s.world_from_torso.translation.vector.z += 1.0;
+    let mut engine: Box<dyn Engine> = match name {
+        "rapier" => Box::new(RapierEngine::new(&robot, &cfg, &s).unwrap()),
+        _ => Box::new(MujocoEngine::new(&robot, &cfg, &s, &MujocoSettings::default()).unwrap()),
+    };
+    let per_ms = (1e-3 / dt_s).round() as usize;
+    let com = |e: &mut Box<dyn Engine>| {
+        let j = e.joints().unwrap();
+        e.measure(&j, Some([Vec::new(), Vec::new()])).unwrap().com_in_world.z
+    };
+    let (mut q, mut z) = (vec![engine.joints().unwrap().q_link_rad], vec![com(&mut engine)]);
+    let q0 = engine.joints().unwrap().q_link_rad;
+    let pull = std::array::from_fn(|j| Drive {
+        target_rad: q0[j] + if j % 2 == 0 { 0.5 } else { -0.5 },
+        kp_nm_per_rad: 5.0,
+        max_torque_nm: 0.05,
+        ..Drive::OFF
+    });
+    for n in 1..=(SECONDS / dt_s).round() as usize {
+        let drives = if (n as f64) * dt_s <= 0.02 { pull } else { [Drive::OFF; 12] };
+        engine.set_drives(&drives).unwrap();
+        engine.set_foot_forces(&[Vec::new(), Vec::new()]).unwrap();
+        engine.step().unwrap();
+        if n % per_ms == 0 {
+            q.push(engine.joints().unwrap().q_link_rad);
+            z.push(com(&mut engine));
+        }
+    }
+    (q, z)
+}
+
+#[test]
+fn falling_freely_the_centre_of_mass_follows_the_parabola_and_the_legs_swing_the_same() {
+    let dt = 5e-4;
+    let g = biped_sim::GRAVITY_M_PER_S2;
+    let mut runs = Vec::new();
+    for name in ["rapier", "mujoco"] {
+        let (q, z) = falling(name, dt);
+        let off: Vec<(f64, f64)> = z
+            .iter()
+            .enumerate()
+            .map(|(k, zk)| {
+                let t = k as f64 * 1e-3;
+                ((zk - (z[0] - 0.5 * g * t * t)).abs(), g * dt * t + 5e-5)
+            })
+            .collect();
+        let largest = off.iter().map(|o| o.0).fold(0.0, f64::max);
+        println!(
+            "{name}: falling freely {SECONDS} s, the centre of mass at most {:.4} mm off the parabola (bar at the end \
+             {:.4} mm)",
+            largest * 1e3,
+            off.last().expect("samples").1 * 1e3
+        );
+        for (k, (e, bar)) in off.iter().enumerate() {
+            assert!(e < bar, "{name}: at {k} ms the centre of mass is {e} m off the free-fall parabola (bar {bar} m)");
+        }
+        runs.push((q, falling(name, dt / 2.0).0));
+    }
+    let (err_r, err_m) = (max_gap(&runs[0].0, &runs[0].1), max_gap(&runs[1].0, &runs[1].1));
+    let gap = max_gap(&runs[0].0, &runs[1].0);
+    let travel = max_gap(&runs[0].0, &vec![runs[0].0[0]; runs[0].0.len()]);
+    assert!(travel > 10f64.to_radians(), "the legs moved only {:.2} deg", travel.to_degrees());
+    println!(
+        "falling freely (largest joint travel {:.1} deg): the legs in rapier vs MuJoCo {:.4} deg; dt-halving errors \
+         rapier {:.4} deg, MuJoCo {:.4} deg",
+        travel.to_degrees(),
+        gap.to_degrees(),
+        err_r.to_degrees(),
+        err_m.to_degrees()
+    );
+    assert!(gap < 3.0 * (err_r + err_m) + 1e-4, "the engines' legs part by {} deg falling freely", gap.to_degrees());
 }
 
 /// The robot hung by its torso (0.3 m up, joint limits on) tracking one step
