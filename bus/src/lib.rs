@@ -1,0 +1,28 @@
+//! A virtual Dynamixel bus: the servos of a simulated robot answering the
+//! owner's host program as the real ones would (issue 28).
+//!
+//! The thesis robot's PDA drives its twelve DX-117s over RS-485 in Dynamixel
+//! protocol 1.0 (ch. 4.2); every Dynamixel robot is driven the same way. This
+//! crate is the servo side of that bus, without the simulation:
+//!
+//! * [`packet`]: protocol 1.0 framing, the checksum, and a byte-stream
+//!   [`packet::Parser`] that never loses sync (garbage and corrupt packets are
+//!   reported and skipped);
+//! * [`table`]: a servo's control table as data (EEPROM and RAM registers,
+//!   access, ranges, factory values): the DX-117's ([`table::DX117`]); writes
+//!   are all-or-nothing, as the datasheet's range error says;
+//! * [`device`]: servos on one [`device::Bus`] answering PING, READ_DATA,
+//!   WRITE_DATA, REG_WRITE / ACTION, RESET and SYNC_WRITE, with the broadcast
+//!   ID, the status return level and the error bits of the datasheet, and
+//!   telling the simulation what was written ([`device::Event`]).
+//!
+//! Units: the control table's own (position units of 0.293 deg, speed units,
+//! 0..1023 torque fractions); the simulation converts at its edge.
+
+pub mod device;
+pub mod packet;
+pub mod table;
+
+pub use device::{Bus, Event, Outcome, Servo};
+pub use packet::{BROADCAST_ID, ErrorBits, Frame, Instruction, InstructionPacket, Parser, StatusPacket};
+pub use table::{DX117, Memory, Register, WriteError};

@@ -1,0 +1,62 @@
+//! Property tests of the bus parser (issue 28: "random bytes to the bus
+//! parser: no panic, no lost sync after garbage").
+
+use biped_bus::{Frame, InstructionPacket, Parser};
+use proptest::prelude::*;
+
+fn packet() -> impl Strategy<Value = InstructionPacket> {
+    (0u8..=0xFD, any::<u8>(), proptest::collection::vec(any::<u8>(), 0..20))
+        .prop_map(|(id, instruction, params)| InstructionPacket { id, instruction, params })
+}
+
+proptest! {
+    #[test]
+    fn random_bytes_never_panic_and_every_byte_is_accounted_for(
+        bytes in proptest::collection::vec(any::<u8>(), 0..400),
+        cuts in proptest::collection::vec(0usize..400, 0..8),
+    ) {
+        let mut p = Parser::new();
+        let mut cuts: Vec<usize> = cuts.into_iter().map(|c| c.min(bytes.len())).collect();
+        cuts.sort_unstable();
+        let mut frames = Vec::new();
+        let mut last = 0;
+        for c in cuts.into_iter().chain([bytes.len()]) {
+            frames.extend(p.push(&bytes[last..c]));
+            last = c;
+        }
+        frames.extend(p.finish());
+        // Packets and garbage together are the stream (a bad-checksum frame
+        // gives back only its first byte: the rest is parsed again).
+        let mut seen = Vec::new();
+        for f in &frames {
+            match f {
+                Frame::Packet(k) => seen.extend(k.to_bytes()),
+                Frame::Garbage(g) => seen.extend(g),
+                Frame::BadChecksum { bytes, .. } => seen.push(bytes[0]),
+            }
+        }
+        prop_assert_eq!(seen, bytes);
+    }
+
+    #[test]
+    fn after_any_garbage_the_next_packets_are_found(
+        garbage in proptest::collection::vec(any::<u8>(), 0..100),
+        packets in proptest::collection::vec(packet(), 1..5),
+    ) {
+        // The garbage may end in a header's start or a half packet (a long
+        // length that swallows what follows until its checksum fails, then
+        // the parser looks again one byte on): the packets after it come out
+        // whole and in order. (Only garbage that frames a packet with a valid
+        // checksum by chance, about 1 in 10^5 of these cases, could hide one.)
+        let mut bytes = garbage;
+        for k in &packets {
+            bytes.extend(k.to_bytes());
+        }
+        let found: Vec<InstructionPacket> = Parser::new()
+            .push(&bytes)
+            .into_iter()
+            .filter_map(|f| if let Frame::Packet(k) = f { Some(k) } else { None })
+            .collect();
+        prop_assert!(found.ends_with(&packets), "sent {:?}, found {:?}", packets, found);
+    }
+}
