@@ -14,15 +14,20 @@
 //! * [`device`]: servos on one [`device::Bus`] answering PING, READ_DATA,
 //!   WRITE_DATA, REG_WRITE / ACTION, RESET and SYNC_WRITE, with the broadcast
 //!   ID, the status return level and the error bits of the datasheet, and
-//!   telling the simulation what was written ([`device::Event`]).
+//!   telling the simulation what was written ([`device::Event`]);
+//! * [`port`]: the pseudo-terminal a host program opens as its serial port
+//!   (a symlink at the path it expects, raw mode), refused where a live
+//!   device already is.
 //!
 //! Units: the control table's own (position units of 0.293 deg, speed units,
 //! 0..1023 torque fractions); the simulation converts at its edge.
 
 pub mod device;
 pub mod packet;
+pub mod port;
 pub mod table;
 
 pub use device::{Bus, Event, Outcome, Servo};
 pub use packet::{BROADCAST_ID, ErrorBits, Frame, Instruction, InstructionPacket, Parser, StatusPacket};
+pub use port::{BusError, Port};
 pub use table::{DX117, Memory, Register, WriteError};
