@@ -106,6 +106,30 @@ impl Port {
     }
 }
 
+impl Port {
+    /// One turn of a server: reads what arrived (waiting at most `timeout`),
+    /// answers each frame it completes at once, in order, and returns the
+    /// frames with what they did (for the log and the simulation).
+    pub fn pump(
+        &mut self,
+        parser: &mut crate::Parser,
+        bus: &mut crate::Bus,
+        timeout: Duration,
+    ) -> Result<Vec<(crate::Frame, crate::Outcome)>, BusError> {
+        let mut buf = [0u8; 512];
+        let n = self.read(&mut buf, timeout)?;
+        let mut out = Vec::new();
+        for frame in parser.push(&buf[..n]) {
+            let outcome = bus.handle(&frame);
+            for r in &outcome.replies {
+                self.write_all(&r.to_bytes())?;
+            }
+            out.push((frame, outcome));
+        }
+        Ok(out)
+    }
+}
+
 impl Drop for Port {
     fn drop(&mut self) {
         if std::fs::read_link(&self.link).is_ok_and(|t| t == self.device) {
@@ -133,19 +157,11 @@ mod tests {
         let mut host = std::fs::OpenOptions::new().read(true).write(true).open(&link).expect("the link opens");
         host.write_all(&[0xFF, 0xFF, 0x01, 0x02, 0x01, 0xFB]).unwrap();
         // The server: parse, answer.
-        let (mut bus, mut parser, mut buf) = (Bus::dx117([1]), Parser::new(), [0u8; 64]);
-        let mut replies = Vec::new();
+        let (mut bus, mut parser) = (Bus::dx117([1]), Parser::new());
         for _ in 0..50 {
-            let n = port.read(&mut buf, Duration::from_millis(20)).unwrap();
-            for f in parser.push(&buf[..n]) {
-                replies.extend(bus.handle(&f).replies);
-            }
-            if !replies.is_empty() {
+            if !port.pump(&mut parser, &mut bus, Duration::from_millis(20)).unwrap().is_empty() {
                 break;
             }
-        }
-        for r in &replies {
-            port.write_all(&r.to_bytes()).unwrap();
         }
         let mut answer = [0u8; 6];
         host.read_exact(&mut answer).unwrap();
