@@ -104,14 +104,17 @@ pub fn convergence_summary(spec: &SweepSpec, rows: &[Vec<String>]) -> Option<Val
         if both { vec![("rapier", ""), ("mujoco", "mujoco_")] } else { vec![("rapier", "")] };
     let agree_col = col("engines_agree");
     let mut cells = Vec::new();
-    let mut counts: BTreeMap<&str, [usize; 3]> = BTreeMap::new();
+    let mut counts: BTreeMap<&str, [usize; 4]> = BTreeMap::new();
     let (mut both_converged, mut agree, mut disagree) = (0usize, 0usize, 0usize);
+    // `fell` alone: the same at every step, no blow-up (fall times free).
+    let (mut both_fell_converged, mut fell_agree, mut fell_disagree) = (0usize, 0usize, 0usize);
     for base in (0..g.len()).filter(|v| (v / stride).is_multiple_of(len)) {
         let members: Vec<usize> = order.iter().map(|&j| base + j * stride).collect();
         let others = others_of(g, k, base);
         let mut cell = serde_json::Map::new();
         cell.insert("others".into(), json!(others));
         let mut all_converged = true;
+        let mut base_fell: Vec<Option<bool>> = Vec::new();
         for (engine, prefix) in &engines {
             let field = |r: &Vec<String>, name: &str| col(&format!("{prefix}{name}")).and_then(|c| r.get(c)).cloned();
             let runs: Option<Vec<StepRun>> = members
@@ -132,14 +135,20 @@ pub fn convergence_summary(spec: &SweepSpec, rows: &[Vec<String>]) -> Option<Val
             let slot = counts.entry(engine).or_default();
             match runs {
                 Some(runs) => {
+                    let fell_converged = runs.iter().all(|r| !r.numerical_failure && r.fell == runs[0].fell);
+                    base_fell.push(fell_converged.then_some(runs[0].fell));
+                    slot[3] += usize::from(fell_converged);
                     let c = judge(runs, None);
                     slot[if c.converged { 0 } else { 1 }] += 1;
                     all_converged &= c.converged;
-                    cell.insert((*engine).into(), json!(c));
+                    let mut v = json!(c);
+                    v["fell_converged"] = json!(fell_converged);
+                    cell.insert((*engine).into(), v);
                 }
                 None => {
                     slot[2] += 1;
                     all_converged = false;
+                    base_fell.push(None);
                     cell.insert((*engine).into(), Value::Null);
                 }
             }
@@ -154,11 +163,25 @@ pub fn convergence_summary(spec: &SweepSpec, rows: &[Vec<String>]) -> Option<Val
             }
             cell.insert("engines_agree".into(), json!(verdict == Some("1")));
         }
+        if let [Some(r), Some(m)] = base_fell[..] {
+            both_fell_converged += 1;
+            if r == m {
+                fell_agree += 1
+            } else {
+                fell_disagree += 1
+            }
+            cell.insert("engines_agree_on_fell".into(), json!(r == m));
+        }
         cells.push(Value::Object(cell));
     }
     let per_engine: serde_json::Map<String, Value> = counts
         .iter()
-        .map(|(e, c)| (e.to_string(), json!({"converged": c[0], "not_converged": c[1], "no_verdict": c[2]})))
+        .map(|(e, c)| {
+            (
+                e.to_string(),
+                json!({"converged": c[0], "not_converged": c[1], "no_verdict": c[2], "fell_converged": c[3]}),
+            )
+        })
         .collect();
     let steps: Vec<f64> = order.iter().map(|&j| axis.values[j]).collect();
     Some(json!({
@@ -169,6 +192,11 @@ pub fn convergence_summary(spec: &SweepSpec, rows: &[Vec<String>]) -> Option<Val
         "engines": per_engine,
         "both_converged": if both { json!(both_converged) } else { Value::Null },
         "agree_where_both_converged": if both { json!({"agree": agree, "disagree": disagree}) } else { Value::Null },
+        "fell_alone": {
+            "criterion": "the same fell at every step and no blow-up (fall times not judged)",
+            "both_converged": if both { json!(both_fell_converged) } else { Value::Null },
+            "agree_where_both_converged": if both { json!({"agree": fell_agree, "disagree": fell_disagree}) } else { Value::Null },
+        },
         "by_cell": cells,
     }))
 }
@@ -190,6 +218,23 @@ pub fn convergence_line(c: &Value) -> String {
             line,
             " both {}: the engines agree on {} of them, disagree on {}",
             c["both_converged"], a["agree"], a["disagree"]
+        );
+    }
+    let mut line = line.trim_end_matches(',').to_string();
+    let _ = write!(line, "\n  whether it falls alone (fall times free): converged on");
+    for engine in ["rapier", "mujoco"] {
+        let n = &c["engines"][engine];
+        if n.is_object() {
+            let _ = write!(line, " {engine} {} of {cells} cells,", n["fell_converged"]);
+        }
+    }
+    let f = &c["fell_alone"];
+    if f["both_converged"].is_number() {
+        let a = &f["agree_where_both_converged"];
+        let _ = write!(
+            line,
+            " both {}: the engines agree on {} of them, disagree on {}",
+            f["both_converged"], a["agree"], a["disagree"]
         );
     }
     line.trim_end_matches(',').to_string()
@@ -245,11 +290,11 @@ mod tests {
         // Per variant (friction slowest; steps in the order given: 0.25, 0.5,
         // 0.125): rapier (fell, t), MuJoCo (fell, t), agree.
         let table = [
-            // friction 0.5: rapier falls at 1.0 / 1.1 / 1.05 s (converged), MuJoCo
-            // walks at 0.25 ms only (not converged)
+            // friction 0.5: rapier falls at 1.0 / 1.1 / 1.6 s (`fell` converged,
+            // the fall time not), MuJoCo walks at 0.25 ms only (not converged)
             ("1", "1.1", "0", "", "0"),
             ("1", "1.0", "1", "1.0", "1"),
-            ("1", "1.05", "1", "1.02", "1"),
+            ("1", "1.6", "1", "1.02", "1"),
             // friction 0.8: both walk at every step (converged, agree)
             ("0", "", "0", "", "1"),
             ("0", "", "0", "", "1"),
@@ -281,7 +326,7 @@ mod tests {
         let s = convergence_summary(&spec, &rows).expect("a sim_dt_ms axis");
         assert_eq!(s["steps_ms"], json!([0.5, 0.25, 0.125]), "the largest step is the base");
         assert_eq!(s["cells"], 2);
-        assert_eq!(s["engines"]["rapier"]["converged"], 2);
+        assert_eq!(s["engines"]["rapier"]["converged"], 1);
         assert_eq!(s["engines"]["mujoco"]["converged"], 1);
         assert_eq!(s["engines"]["mujoco"]["not_converged"], 1);
         assert_eq!(s["both_converged"], 1);
@@ -289,7 +334,14 @@ mod tests {
         let reasons = &s["by_cell"][0]["mujoco"]["reasons"];
         assert!(reasons[0].as_str().unwrap().contains("dt 0.2500 ms x 1 iterations: fell false"), "{reasons}");
         let line = convergence_line(&s);
-        assert!(line.contains("rapier 2 of 2 cells, mujoco 1 of 2 cells, both 1"), "{line}");
+        assert!(line.contains("rapier 1 of 2 cells, mujoco 1 of 2 cells, both 1"), "{line}");
+        assert!(s["by_cell"][0]["rapier"]["reasons"][0].as_str().unwrap().contains("falls at 1.600 s"));
+        // `fell` alone: MuJoCo's walk at 0.25 ms breaks it too; rapier's
+        // fall times move, its `fell` does not.
+        assert_eq!(s["engines"]["rapier"]["fell_converged"], 2);
+        assert_eq!(s["engines"]["mujoco"]["fell_converged"], 1);
+        assert_eq!(s["fell_alone"]["both_converged"], 1);
+        assert_eq!(s["fell_alone"]["agree_where_both_converged"]["agree"], 1);
         // Without the axis, nothing.
         let flat = SweepSpec { grid: Grid::parse(&["friction=0.5,0.8".into()]).unwrap(), ..spec };
         assert!(convergence_summary(&flat, &rows[..2]).is_none());
