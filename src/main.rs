@@ -34,7 +34,7 @@ pub const EXIT_INTERRUPTED: u8 = 130;
 /// tool killed by the signal reports it); the program stops quietly.
 pub const EXIT_BROKEN_PIPE: u8 = 141;
 
-/// The text of `biped --help`'s exit-code list (and the README's table).
+/// The text of `biped --help`'s exit-code list (and docs/commands.md's table).
 const EXIT_CODES_HELP: &str = "Exit codes:\n  \
       0    done\n  \
       2    bad input: arguments, files, parameters, grids (the message names the file, field and value)\n  \

@@ -273,7 +273,7 @@ impl RowWriter {
 /// header; a torn last line is dropped by writing the complete lines to a new file
 /// and renaming it over the old one ([`write_atomic`]), so a kill during the repair
 /// loses nothing. `fsync`: fsync every row (the default; `BIPED_SWEEP_FSYNC=0`
-/// turns it off, see the README's *Reliability*).
+/// turns it off, see docs/reliability.md).
 pub fn open_rows(path: &Path, header: &[String], fsync: bool) -> Result<RowWriter, StoreError> {
     let path = path.to_path_buf();
     let bytes = match std::fs::read(&path) {

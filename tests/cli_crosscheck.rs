@@ -5,7 +5,7 @@
 //!
 //! The verdicts asserted here (which scenario the engines agree on) are
 //! **characterisations**: measured with `biped crosscheck SCENARIO` and
-//! pinned, with the README's *Cross-check (MuJoCo)* table as their record; the
+//! pinned, with docs/crosscheck.md's table as their record; the
 //! agreement criteria themselves were stated before the first run
 //! (`src/crosscheck/compare.rs`). Fall times and distances are pinned in
 //! `tests/characterisation.rs`.
@@ -82,7 +82,7 @@ fn thesis_walk_falls_in_both_engines_at_about_the_same_time() {
     let (code, v, out) = crosscheck("scenarios/thesis-walk.toml", "thesis");
     same_report_shape(&out);
     let c = &v["comparison"];
-    // Expected before the run (the README table's verdicts, stated by the
+    // Expected before the run (docs/crosscheck.md's table's verdicts, stated by the
     // agreement criteria of src/crosscheck/compare.rs): both fall sideways
     // early, within the fall-time window of each other, and agree. The fall
     // times themselves are characterisations, in tests/characterisation.rs.

@@ -220,7 +220,7 @@ fn a_stored_run_is_rejudged_without_stepping() {
 fn the_default_run_takes_out_and_ends_with_what_it_means_and_what_next() {
     // `biped` alone runs the thesis walk; `--out` belongs to it too. Expected
     // before the run: the factory-set DX-117s fall in the first step (the
-    // README's first finding), every expectation holds (exit 0), and the last
+    // README's *What the first run means*), every expectation holds (exit 0), and the last
     // lines say what that means and which command shows a walk that stands.
     let d = dir("default-out");
     let o = biped(&["--out", d.to_str().unwrap()]);

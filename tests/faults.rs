@@ -129,7 +129,7 @@ fn simulate_checks_its_out_folder_before_the_run() {
     assert!(err.contains("cannot create") && err.contains("a-file"), "{err}");
 }
 
-/// `--rrd` in a folder that does not exist yet: created, as `--out` is (the README's
+/// `--rrd` in a folder that does not exist yet: created, as `--out` is (docs/simulate.md's
 /// first Rerun example on a fresh clone).
 #[test]
 fn rrd_folder_is_created_before_the_run() {
@@ -411,7 +411,7 @@ fn numbers(v: &serde_json::Value, path: &str, out: &mut Vec<(String, serde_json:
 /// (101) and never a NaN. Each case says what it must give: `sim-dt-200` is out of
 /// the step's range (0, 10] ms, refused; every other case runs on the default
 /// DX-117 servo, where the thesis walk falls in its first step, before any of
-/// them can matter (the README's Reliability record: "every case that runs
+/// them can matter (docs/reliability.md's record: "every case that runs
 /// falls"), so each must run to a fall, exit 0 (gait and physics flags carry no
 /// `[expect]`), with no numerical failure. (It accepted any of 0, 2, 4, 5: issue 23.)
 #[test]

@@ -12,7 +12,7 @@
 //! line (newline included) lies before the cut.
 //!
 //! `cargo test` tries `BIPED_FUZZ_CASES` inputs per property (default 128: a few
-//! seconds). A long campaign (README, *Reliability*):
+//! seconds). A long campaign (docs/reliability.md):
 //!
 //! ```sh
 //! BIPED_FUZZ_CASES=20000 cargo test --release --test proptest_parsers -- --nocapture
@@ -547,7 +547,7 @@ fn damaged_rows_are_refused_with_file_and_line() {
 
 /// Hostile command lines for the quick commands (`fk`, `ik`, `plan --no-plots`,
 /// `model`): numbers of every kind in every flag. The property: the program exits
-/// with a code of the README's table (0, 2 or 3 here), never 101 (a panic), and a
+/// with a code of docs/commands.md's exit-code table (0, 2 or 3 here), never 101 (a panic), and a
 /// refusal (2) says why on stderr. Each input is a process, so this property tries
 /// a quarter of `BIPED_FUZZ_CASES`.
 #[test]

@@ -251,7 +251,7 @@
 //! changes the walk's distance by about 1 % (measured -1.03 %,
 //! `tests/thesis_walk.rs`). Speed: `cargo bench -p biped-sim --bench walk`;
 //! the measured figures (ideal and DX-117 servos, 1 and 4 substeps) are in
-//! the README's speed table, in one place. The goal of 20x real time is not
+//! docs/benchmarks.md's speed table, in one place. The goal of 20x real time is not
 //! reached with the ideal servo at 1 substep (about 15x): perf puts ~45 % of the
 //! time in rapier rebuilding the multibody's dense 18 x 18 mass matrix every
 //! substep (two `J^T M J` products per link, 26 per substep, plus two LU
@@ -303,7 +303,7 @@
 //!   (a limit cycle of the quantised dead-band controller; the same at
 //!   dt 0.25-1 ms and 4-20 PGS iterations, so not numerical).
 //! * Backlash is a second hinge per joint (24 joint DOFs instead of 12): the
-//!   run costs 2.6x more (README, *Benchmarks*; without backlash the DX-117
+//!   run costs 2.6x more (docs/benchmarks.md; without backlash the DX-117
 //!   model costs the same as the ideal servo).
 //! * The ideal PD servo: no backlash, no gear friction, no rotor inertia, no
 //!   speed limit, no dead band, no quantisation, no latency, and a velocity

@@ -30,7 +30,7 @@ fn a_robot_standing_still_has_its_cop_at_its_cog() {
     };
     let p = plan(&robot, &still).unwrap();
     // The idealised servo: the DX-117 model hunts at standstill (a limit cycle of
-    // its quantised dead-band controller; see the README's Servo section).
+    // its quantised dead-band controller; see docs/simulate.md's servo section).
     // A 3 s settle: on the stated sole contact law the robot rocks on its soles
     // after being set down (a lightly damped mode, ~26 Hz: sum k y^2 over the
     // corners against the robot's inertia about the sole), still several mm of

@@ -54,7 +54,7 @@ pub struct CrosscheckCmd {
     pub json: bool,
     /// A controlled experiment: change a MuJoCo setting (solref=0.005,1; solimp=..; cone=pyramidal;
     /// noslip_iterations=N; impratio=R; integrator=euler|implicit|implicitfast; drive=explicit;
-    /// substeps=K). Never for a verdict: the README's table uses none.
+    /// substeps=K). Never for a verdict: docs/crosscheck.md's table uses none.
     #[arg(long, value_name = "KEY=VALUE")]
     pub mujoco_set: Vec<String>,
     /// Also run each engine at dt/2 and dt/4 (rapier also at twice its solver iterations): a

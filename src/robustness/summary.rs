@@ -176,7 +176,7 @@ mod tests {
 
     #[test]
     fn the_noise_level_is_the_largest_of_k_noise_correlations() {
-        // The README's figures: 117 parameters, 100 samples ~ 0.33; 20 samples ~ 0.74.
+        // docs/robustness.md's figures: 117 parameters, 100 samples ~ 0.33; 20 samples ~ 0.74.
         assert!((noise_level(117, 100).unwrap() - 0.33).abs() < 0.005);
         assert!((noise_level(117, 20).unwrap() - 0.74).abs() < 0.005);
         assert_eq!(noise_level(0, 20), None);

@@ -384,7 +384,7 @@ fn read_rows_with(path: &Path, grid: &Grid, want: Vec<String>) -> Result<Vec<(us
 /// complete) is created whole with its header; a torn last line is dropped by writing
 /// the complete lines to a new file and renaming it over the old one,
 /// so a kill during the repair loses nothing ([`store::open_rows`]). `fsync`: fsync every row (the default;
-/// `BIPED_SWEEP_FSYNC=0` turns it off, see the README's *Reliability*).
+/// `BIPED_SWEEP_FSYNC=0` turns it off, see docs/reliability.md).
 pub fn open_rows(out: &Path, grid: &Grid, fsync: bool) -> Result<RowWriter, SweepError> {
     Ok(store::open_rows(&out.join(files::ROWS), &header(grid), fsync)?)
 }

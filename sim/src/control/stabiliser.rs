@@ -55,7 +55,7 @@ use crate::sensors::FootSensorKind;
 /// whatever the gains), so the choice rests on a step-size artefact; kept
 /// because no gain did better at the converged step. On the walk that stands
 /// (`scenarios/thesis-walk-bspline-stiff.toml`) these defaults keep the nominal
-/// robot walking but make 35-50 % of the plausible robots fall (README,
+/// robot walking but make 35-50 % of the plausible robots fall (docs/controller.md,
 /// "Sensors, a stabiliser, and your own controller"): through compliant,
 /// lagging servos at a 20 ms period, feedback is easily destabilising.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

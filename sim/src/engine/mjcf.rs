@@ -30,7 +30,7 @@
 //!   step (gain, bias, control) to realise the step's [`crate::Drive`]
 //!   (`crate::engine::mujoco`).
 //!
-//! MuJoCo settings (explicit here, documented in the README): timestep = the
+//! MuJoCo settings (explicit here, documented in docs/crosscheck.md): timestep = the
 //! rapier step, `implicitfast` integrator, elliptic friction cones, condim 3
 //! (no torsional or rolling friction: rapier has none), MuJoCo's default
 //! solver (Newton), `solref`/`solimp` defaults for contacts; stiff joint stops

@@ -50,7 +50,7 @@
 //! | supply | 14.8 V | datasheet's recommended supply (a 4-cell LiPo); the thesis gives none |
 //! | gear ratio | 192.6 | datasheet (informational: every value here is output-side) |
 //! | compliance margin CW/CCW | 1 / 1 | factory default |
-//! | compliance slope CW/CCW | 32 / 32 | factory default (see the README: the thesis walk falls with it) |
+//! | compliance slope CW/CCW | 32 / 32 | factory default (see docs/simulate.md: the thesis walk falls with it) |
 //! | punch | 32 | factory default |
 //! | torque limit | 1023 | factory default |
 //! | moving speed | from the command stream | the host sends it with every goal |
