@@ -391,6 +391,11 @@ fn report(spec: &SweepSpec, rows: &[Vec<String>], out: &Path, plots: &PlotArgs) 
                 let name = format!("map_engines_{x}_{y}.png");
                 sweep_plots::engines_map(spec, rows, x, y, &out.join(&name))?;
                 written.push(name);
+                if sweep::convergence_summary(spec, rows).is_some() {
+                    let name = format!("map_convergence_{x}_{y}.png");
+                    sweep_plots::convergence_map(spec, rows, x, y, &out.join(&name))?;
+                    written.push(name);
+                }
             }
         }
         let name = "margin_vs_outcome.png".to_string();

@@ -5,7 +5,7 @@
 use crate::report::plots::{pe, register_font};
 use crate::sweep::predictors::{PREDICTORS, verdicts};
 use crate::sweep::{Class, Grid, SweepSpec, column};
-use anyhow::{Result, bail};
+use anyhow::{Context as _, Result, bail};
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -380,26 +380,131 @@ pub fn engine_cells(
 /// a verdict from both (an infeasible plan, a failed run). Agreement is the
 /// `engines_agree` column ([`crate::sweep::engines_agree`]).
 pub fn engines_map(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &str, path: &Path) -> Result<()> {
-    register_font();
     let grid = &spec.grid;
     let (xa, ya) = map_axes(grid, x_key, y_key)?;
-    let (xs, ys) = (&grid.axes[xa].values, &grid.axes[ya].values);
     let cells = engine_cells(spec, rows, xa, ya)?;
-    let root = BitMapBackend::new(path, (1500, 850)).into_drawing_area();
-    root.fill(&WHITE).map_err(pe)?;
-    let (cells_area, legend_area) = root.split_horizontally(1090);
-    let mut chart = cell_chart(&cells_area, &format!("rapier vs MuJoCo over {x_key} x {y_key}"), xs, ys, x_key, y_key)?;
-    let label_size = (28.0 - 1.2 * xs.len().max(ys.len()) as f64).clamp(11.0, 22.0) as u32;
-    for (&(i, j), &[agree, disagree, _no_verdict]) in &cells {
+    let drawn = cells.iter().map(|(&c, &[agree, disagree, _])| {
         let colour = match (agree, disagree) {
             (_, d) if d > 0 => DISAGREE,
             (a, _) if a > 0 => AGREE,
             _ => NO_VERDICT,
         };
+        let judged = agree + disagree;
+        (c, colour, if judged == 0 { "-".to_string() } else { format!("{agree}/{judged}") })
+    });
+    agreement_map(
+        grid,
+        (xa, ya),
+        &format!("rapier vs MuJoCo over {x_key} x {y_key}"),
+        drawn.collect(),
+        &[(AGREE, "all agree"), (DISAGREE, "some disagree"), (NO_VERDICT, "no verdict from both")],
+        &[
+            "number: variants that agree /",
+            "variants with both verdicts",
+            "agree: same fell, no blow-up,",
+            "fall times within 0.25 s",
+        ],
+        path,
+    )
+}
+
+/// Per map cell (axes `xa`, `ya`): of the convergence cells in it
+/// ([`crate::sweep::convergence_summary`]: the variants that differ only in
+/// the step), how many converged in both engines and agree, converged and
+/// disagree, and did not converge in at least one engine.
+pub fn convergence_cells(
+    spec: &SweepSpec,
+    rows: &[Vec<String>],
+    xa: usize,
+    ya: usize,
+) -> Result<BTreeMap<CellIndex, [usize; 3]>> {
+    let Some(c) = crate::sweep::convergence_summary(spec, rows) else {
+        bail!("a convergence map needs a sweep with a {} axis of two or more steps", crate::sweep::DT_AXIS);
+    };
+    if spec.engine.as_deref() != Some("both") {
+        bail!("a convergence map needs a sweep run with --engine both");
+    }
+    let g = &spec.grid;
+    let index = |axis: usize, cell: &serde_json::Value| -> Result<usize> {
+        let v = cell["others"][&g.axes[axis].key].as_f64().context("a cell without the axis")?;
+        g.axes[axis].values.iter().position(|x| *x == v).context("a value not on the axis")
+    };
+    let mut cells: BTreeMap<CellIndex, [usize; 3]> = BTreeMap::new();
+    for cell in c["by_cell"].as_array().into_iter().flatten() {
+        let k = match cell.get("engines_agree").and_then(serde_json::Value::as_bool) {
+            Some(true) => 0,
+            Some(false) => 1,
+            None => 2,
+        };
+        cells.entry((index(xa, cell)?, index(ya, cell)?)).or_default()[k] += 1;
+    }
+    Ok(cells)
+}
+
+/// Where the verdicts converge in the step and whether the engines agree
+/// there (`--engine both` with a [`crate::sweep::DT_AXIS`] axis): per cell of
+/// `x_key` x `y_key`, green when every convergence cell in it converged in
+/// both engines and they agree, red when any converged one disagrees, amber
+/// when any did not converge (the verdict is then not a verdict).
+pub fn convergence_map(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &str, path: &Path) -> Result<()> {
+    let grid = &spec.grid;
+    let (xa, ya) = map_axes(grid, x_key, y_key)?;
+    let cells = convergence_cells(spec, rows, xa, ya)?;
+    let drawn = cells.iter().map(|(&c, &[agree, disagree, open])| {
+        let colour = if disagree > 0 {
+            DISAGREE
+        } else if open > 0 {
+            NOT_CONVERGED
+        } else {
+            AGREE
+        };
+        let text = if open > 0 {
+            format!("{agree}/{} ({open} nc)", agree + disagree)
+        } else {
+            format!("{agree}/{}", agree + disagree)
+        };
+        (c, colour, text)
+    });
+    agreement_map(
+        grid,
+        (xa, ya),
+        &format!("converged in the step, and rapier vs MuJoCo, over {x_key} x {y_key}"),
+        drawn.collect(),
+        &[(AGREE, "converged, agree"), (DISAGREE, "converged, disagree"), (NOT_CONVERGED, "not converged (nc)")],
+        &[
+            "number: converged cells that agree /",
+            "converged in both engines; nc: not",
+            "converged in one at least (the verdict",
+            "moves with the step: no verdict)",
+        ],
+        path,
+    )
+}
+
+/// Amber: a verdict that moves with the step.
+const NOT_CONVERGED: RGBColor = RGBColor(230, 150, 20);
+
+/// Draws a map of cells, each with its colour and label, and a legend.
+fn agreement_map(
+    grid: &Grid,
+    (xa, ya): (usize, usize),
+    title: &str,
+    cells: Vec<(CellIndex, RGBColor, String)>,
+    legend: &[(RGBColor, &str)],
+    notes: &[&str],
+    path: &Path,
+) -> Result<()> {
+    register_font();
+    let (xs, ys) = (&grid.axes[xa].values, &grid.axes[ya].values);
+    let root = BitMapBackend::new(path, (1500, 850)).into_drawing_area();
+    root.fill(&WHITE).map_err(pe)?;
+    let (cells_area, legend_area) = root.split_horizontally(1090);
+    let (x_key, y_key) = (&grid.axes[xa].key, &grid.axes[ya].key);
+    let mut chart = cell_chart(&cells_area, title, xs, ys, x_key, y_key)?;
+    let label_size = (28.0 - 1.2 * xs.len().max(ys.len()) as f64).clamp(11.0, 22.0) as u32;
+    for ((i, j), colour, text) in cells {
         let (x, y) = (i as f64, j as f64);
         draw_cell(&mut chart, x, y, blend(colour))?;
-        let judged = agree + disagree;
-        let text = if judged == 0 { "-".to_string() } else { format!("{agree}/{judged}") };
         let style =
             TextStyle::from((FONT, label_size).into_font()).color(&WHITE).pos(plotters::style::text_anchor::Pos::new(
                 plotters::style::text_anchor::HPos::Center,
@@ -410,19 +515,14 @@ pub fn engines_map(spec: &SweepSpec, rows: &[Vec<String>], x_key: &str, y_key: &
     let text = |s: &str, y: i32, size: u32| Text::new(s.to_string(), (44, y - 8), (FONT, size).into_font());
     let mut y = 70;
     legend_area.draw(&Text::new("cell: the engines' verdicts", (10, y - 30), (FONT, 17).into_font())).map_err(pe)?;
-    for (c, label) in [(AGREE, "all agree"), (DISAGREE, "some disagree"), (NO_VERDICT, "no verdict from both")] {
+    for (c, label) in legend {
         legend_area.draw(&Rectangle::new([(10, y - 9), (34, y + 9)], c.mix(0.85).filled())).map_err(pe)?;
         legend_area.draw(&text(label, y, 16)).map_err(pe)?;
         y += 30;
     }
     y += 20;
-    for line in [
-        "number: variants that agree /",
-        "variants with both verdicts",
-        "agree: same fell, no blow-up,",
-        "fall times within 0.25 s",
-    ] {
-        legend_area.draw(&Text::new(line, (10, y), (FONT, 16).into_font())).map_err(pe)?;
+    for line in notes {
+        legend_area.draw(&Text::new(line.to_string(), (10, y), (FONT, 16).into_font())).map_err(pe)?;
         y += 22;
     }
     root.present().map_err(pe)?;
@@ -569,5 +669,64 @@ mod tests {
         // Without --engine both there is nothing to map.
         let rapier = SweepSpec { engine: None, ..spec };
         assert!(engine_cells(&rapier, &rows, 0, 1).is_err());
+    }
+
+    #[test]
+    fn convergence_cells_count_per_map_cell() {
+        // friction x torso map, a dt axis of two steps; per variant (friction,
+        // torso, dt slowest to fastest) rapier's and MuJoCo's fall times.
+        let grid =
+            Grid::parse(&["friction=0.5,0.8".into(), "torso_mass_scale=1.0,1.2".into(), "sim_dt_ms=0.5,0.25".into()])
+                .unwrap();
+        let spec = SweepSpec {
+            base_source: "test".into(),
+            base_toml: String::new(),
+            grid: grid.clone(),
+            samples: None,
+            engine: Some("both".into()),
+        };
+        let h = crate::sweep::header_for(&spec);
+        let c = |name: &str| h.iter().position(|x| x == name).unwrap();
+        // (rapier fall time, MuJoCo fall time) per variant; "" = walks.
+        let runs = [
+            ("1.0", "1.1"),
+            ("1.05", "1.1"), // 0.5 / 1.0: converged, agree
+            ("1.0", "2.0"),
+            ("1.0", "2.0"), // 0.5 / 1.2: converged, disagree (1 s apart)
+            ("1.0", "1.0"),
+            ("2.0", "1.0"), // 0.8 / 1.0: rapier not converged
+            ("", ""),
+            ("", ""), // 0.8 / 1.2: both walk: converged, agree
+        ];
+        let rows: Vec<Vec<String>> = runs
+            .iter()
+            .enumerate()
+            .map(|(v, (rt, mt))| {
+                let mut r = vec![String::new(); h.len()];
+                r[0] = v.to_string();
+                for (k, x) in grid.variant(v).iter().enumerate() {
+                    r[1 + k] = x.to_string();
+                }
+                let fell = |t: &str| if t.is_empty() { "0" } else { "1" };
+                r[c("fell")] = fell(rt).into();
+                r[c("fall_time_s")] = rt.to_string();
+                r[c("numerical_failure")] = "0".into();
+                r[c("mujoco_fell")] = fell(mt).into();
+                r[c("mujoco_fall_time_s")] = mt.to_string();
+                r[c("mujoco_numerical_failure")] = "0".into();
+                let agree = rt.is_empty() == mt.is_empty()
+                    && (rt.is_empty() || (rt.parse::<f64>().unwrap() - mt.parse::<f64>().unwrap()).abs() <= 0.25);
+                r[c("engines_agree")] = if agree { "1" } else { "0" }.into();
+                r
+            })
+            .collect();
+        let cells = convergence_cells(&spec, &rows, 0, 1).unwrap();
+        assert_eq!(cells[&(0, 0)], [1, 0, 0]);
+        assert_eq!(cells[&(0, 1)], [0, 1, 0]);
+        assert_eq!(cells[&(1, 0)], [0, 0, 1]);
+        assert_eq!(cells[&(1, 1)], [1, 0, 0]);
+        // Without the dt axis or without both engines: refused.
+        let flat = SweepSpec { grid: Grid::parse(&["friction=0.5,0.8".into()]).unwrap(), ..spec.clone() };
+        assert!(convergence_cells(&flat, &rows[..2], 0, 0).is_err());
     }
 }
