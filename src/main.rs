@@ -156,6 +156,11 @@ enum Command {
         #[command(flatten)]
         record: cli::record::RecordArgs,
     },
+    /// The scenario's twelve DX-117s on a virtual Dynamixel bus (protocol 1.0) at --port: your robot's
+    /// own host program drives the simulated robot, one SYNC_WRITE per command period (lock-step);
+    /// report.json, sim.csv and bus.log (every frame in and out) in --out.
+    #[command(after_help = cli::bus::AFTER_HELP)]
+    Bus(cli::bus::BusCmd),
     /// Plan and simulate every combination of a parameter grid; sweep.csv, sweep.json and maps in --out.
     #[command(after_help = cli::sweep::AFTER_HELP)]
     Sweep(cli::sweep::SweepCmd),
@@ -288,11 +293,15 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 judge: Default::default(),
                 json: false,
                 record: Default::default(),
+                controller: None,
             },
         ),
-        Some(Command::Simulate { gait, physics, out, json, judge, record }) => {
-            cli::simulate::simulate(&gait, &physics, &cli::simulate::SimOptions { out, judge, json, record })
-        }
+        Some(Command::Simulate { gait, physics, out, json, judge, record }) => cli::simulate::simulate(
+            &gait,
+            &physics,
+            &cli::simulate::SimOptions { out, judge, json, record, controller: None },
+        ),
+        Some(Command::Bus(cmd)) => cli::bus::bus(&cmd),
         Some(Command::Sweep(cmd)) => cli::sweep::sweep(&cmd),
         Some(Command::Crosscheck(cmd)) => cli::crosscheck::crosscheck(&cmd),
         Some(Command::Robustness(cmd)) => cli::robustness::robustness(&cmd),

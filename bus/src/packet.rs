@@ -217,6 +217,25 @@ impl Parser {
         out
     }
 
+    /// The line has gone quiet (a host sends a packet in one go): a partial
+    /// packet still buffered was no packet (garbage with a header and a long
+    /// length, say). Drops bytes from the front until what is left parses
+    /// whole, so packets that arrived behind it are found; returns them.
+    pub fn idle(&mut self) -> Vec<Frame> {
+        let mut out = Vec::new();
+        while !self.buf.is_empty() {
+            self.drop_one();
+            out.extend(self.push(&[]));
+        }
+        self.flush_garbage(&mut out);
+        out
+    }
+
+    /// Whether a partial packet is buffered.
+    pub fn has_partial(&self) -> bool {
+        !self.buf.is_empty()
+    }
+
     /// Ends the stream: what is buffered is garbage.
     pub fn finish(&mut self) -> Vec<Frame> {
         self.garbage.append(&mut self.buf);
@@ -266,6 +285,20 @@ mod tests {
         );
         assert_eq!(StatusPacket { id: 1, error: ErrorBits(0), params: vec![] }.to_bytes(), PING_1_STATUS);
         assert_eq!(StatusPacket { id: 1, error: ErrorBits(0), params: vec![0x20] }.to_bytes(), TEMPERATURE_32_STATUS);
+    }
+
+    #[test]
+    fn a_header_with_a_long_length_is_dropped_when_the_line_goes_quiet() {
+        // Garbage `FF FF 00` claims a 255-byte packet and swallows the ping
+        // after it (property test's minimal case); the idle line frees it.
+        let mut p = Parser::new();
+        let mut bytes = vec![0xFF, 0xFF, 0x00];
+        bytes.extend(InstructionPacket { id: 0, instruction: 0, params: vec![] }.to_bytes());
+        assert!(p.push(&bytes).is_empty());
+        assert!(p.has_partial());
+        let frames = p.idle();
+        assert_eq!(frames.last(), Some(&Frame::Packet(InstructionPacket { id: 0, instruction: 0, params: vec![] })));
+        assert!(!p.has_partial());
     }
 
     #[test]

@@ -109,7 +109,9 @@ impl Port {
 impl Port {
     /// One turn of a server: reads what arrived (waiting at most `timeout`),
     /// answers each frame it completes at once, in order, and returns the
-    /// frames with what they did (for the log and the simulation).
+    /// frames with what they did (for the log and the simulation). When
+    /// nothing arrives for `timeout`, a partial packet buffered is dropped
+    /// ([`crate::Parser::idle`]), as a servo's receive timeout does.
     pub fn pump(
         &mut self,
         parser: &mut crate::Parser,
@@ -119,7 +121,9 @@ impl Port {
         let mut buf = [0u8; 512];
         let n = self.read(&mut buf, timeout)?;
         let mut out = Vec::new();
-        for frame in parser.push(&buf[..n]) {
+        // Nothing for a whole `timeout`: a partial packet is no packet.
+        let frames = if n == 0 && parser.has_partial() { parser.idle() } else { parser.push(&buf[..n]) };
+        for frame in frames {
             let outcome = bus.handle(&frame);
             for r in &outcome.replies {
                 self.write_all(&r.to_bytes())?;

@@ -44,16 +44,20 @@ proptest! {
         packets in proptest::collection::vec(packet(), 1..5),
     ) {
         // The garbage may end in a header's start or a half packet (a long
-        // length that swallows what follows until its checksum fails, then
-        // the parser looks again one byte on): the packets after it come out
+        // length that swallows what follows until its checksum fails, or
+        // until the line goes quiet: `idle`); the packets after it come out
         // whole and in order. (Only garbage that frames a packet with a valid
         // checksum by chance, about 1 in 10^5 of these cases, could hide one.)
+        // First written without `idle`: proptest found `FF FF 00` swallowing
+        // the packet after it (the parser waiting for 255 bytes).
         let mut bytes = garbage;
         for k in &packets {
             bytes.extend(k.to_bytes());
         }
-        let found: Vec<InstructionPacket> = Parser::new()
-            .push(&bytes)
+        let mut parser = Parser::new();
+        let mut frames = parser.push(&bytes);
+        frames.extend(parser.idle());
+        let found: Vec<InstructionPacket> = frames
             .into_iter()
             .filter_map(|f| if let Frame::Packet(k) = f { Some(k) } else { None })
             .collect();

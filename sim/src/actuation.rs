@@ -370,6 +370,16 @@ impl Actuators {
         }
     }
 
+    /// New control tables for the DX-117s (compliance, punch, torque limit),
+    /// acting from the next step; nothing for the ideal servo.
+    pub(crate) fn set_control_tables(&mut self, tables: &[crate::servo::ControlTable; 12]) {
+        if let Kind::Dx117(run) = &mut self.kind {
+            for (servo, t) in run.servos.iter_mut().zip(tables) {
+                servo.control = *t;
+            }
+        }
+    }
+
     /// The servos' stall torques (N m; the load's full scale): the DX-117's
     /// `tau_stall(V)`, the ideal servo's clamp.
     pub(crate) fn stall_torques_nm(&self) -> [f64; 12] {

@@ -2,6 +2,7 @@
 //! with the library. One file per command; `main.rs` holds the command list and
 //! the exit codes.
 
+pub mod bus;
 pub mod crosscheck;
 pub mod model;
 pub mod plan;

@@ -75,7 +75,7 @@ impl GaitArgs {
     }
 }
 
-fn parse_ids(text: &str) -> Result<[u8; 12]> {
+pub fn parse_ids(text: &str) -> Result<[u8; 12]> {
     let ids: Vec<u8> = text
         .split(',')
         .map(|s| s.trim().parse::<u8>().with_context(|| format!("--servo-ids: `{s}` is not a servo ID (0..253)")))

@@ -301,6 +301,8 @@ pub struct SimOptions {
     pub json: bool,
     /// The Rerun recording to write, if any.
     pub record: crate::cli::record::RecordArgs,
+    /// A controller in place of the scenario's and the flags' (`biped bus`'s bus).
+    pub controller: Option<biped_sim::control::ControllerSpec>,
 }
 
 /// The longest walk `simulate` runs, s of simulated time: an hour, about four
@@ -331,6 +333,18 @@ pub fn check_walk_duration(scenario: &Scenario) -> Result<()> {
 /// `biped simulate`.
 pub fn simulate(gait: &GaitArgs, physics: &PhysicsArgs, opts: &SimOptions) -> Result<ExitCode> {
     let mut scenario = scenario(gait, physics)?;
+    if let Some(c) = &opts.controller {
+        if matches!(c, biped_sim::control::ControllerSpec::Bus { .. })
+            && matches!(scenario.physics.servo.model, biped_sim::servo::ServoModel::Ideal(_))
+        {
+            anyhow::bail!(
+                "{}: [servo] model = \"ideal\": the idealised PD servo has no bus; the virtual bus serves DX-117s \
+                 (model = \"dx117\")",
+                scenario.source
+            );
+        }
+        scenario.physics.controller = c.clone();
+    }
     check_walk_duration(&scenario)?;
     if opts.judge.rejudge.is_none() {
         // A fresh run is stepped until the fall criterion it is judged by.

@@ -122,7 +122,7 @@ pub fn parse_reply(line: &str, period: u64, t_s: f64) -> Result<ControlOutput, S
             return Err(err(name, "not a finite number".into()));
         }
     }
-    Ok(ControlOutput { period, goal_position, moving_speed, estimate })
+    Ok(ControlOutput { period, goal_position, moving_speed, estimate, control_table: None })
 }
 
 impl Controller for External {

@@ -17,6 +17,7 @@
 //! Controllers exist for the DX-117 model only: the ideal servo has no
 //! command stream.
 
+pub mod bus;
 pub mod external;
 pub mod stabiliser;
 
@@ -38,6 +39,17 @@ pub enum ControllerSpec {
         /// How long a reply may take (s, wall clock) before the run ends.
         timeout_s: f64,
     },
+    /// The owner's host program on a virtual Dynamixel bus ([`bus`]), in lock-step.
+    Bus {
+        /// Where the port's symlink goes (what the host opens).
+        port: std::path::PathBuf,
+        /// Each joint's servo ID (left leg then right, thesis order).
+        ids: [u8; 12],
+        /// How long the host may take to send a period's SYNC_WRITE (s, wall clock).
+        timeout_s: f64,
+        /// Where every frame in and out is logged (`None`: not logged).
+        log: Option<std::path::PathBuf>,
+    },
 }
 
 impl ControllerSpec {
@@ -47,6 +59,7 @@ impl ControllerSpec {
             ControllerSpec::OpenLoop => "open-loop",
             ControllerSpec::Stabiliser(_) => "stabiliser",
             ControllerSpec::External { .. } => "external",
+            ControllerSpec::Bus { .. } => "bus",
         }
     }
 
@@ -68,6 +81,30 @@ impl ControllerSpec {
                         field: "controller.timeout_ms",
                         value: timeout_s * 1e3,
                         expected: "0 < timeout <= 600000 ms",
+                    });
+                }
+                Ok(())
+            }
+            ControllerSpec::Bus { ids, timeout_s, .. } => {
+                if let Some(bad) = ids.iter().find(|&&id| id > 253) {
+                    return Err(crate::SimError::InvalidConfig {
+                        field: "controller.servo_ids",
+                        value: f64::from(*bad),
+                        expected: "Dynamixel IDs 0..=253 (254 is broadcast)",
+                    });
+                }
+                if (1..12).any(|k| ids[..k].contains(&ids[k])) {
+                    return Err(crate::SimError::InvalidConfig {
+                        field: "controller.servo_ids",
+                        value: f64::NAN,
+                        expected: "twelve different IDs",
+                    });
+                }
+                if !(timeout_s.is_finite() && *timeout_s > 0.0 && *timeout_s <= 3600.0) {
+                    return Err(crate::SimError::InvalidConfig {
+                        field: "controller.timeout_ms",
+                        value: timeout_s * 1e3,
+                        expected: "0 < timeout <= 3600000 ms",
                     });
                 }
                 Ok(())
@@ -149,6 +186,11 @@ pub struct ControlOutput {
     /// What the controller estimated.
     #[serde(default)]
     pub estimate: Estimate,
+    /// New control tables for the servos (compliance, punch, torque limit),
+    /// acting at once; `None` keeps them (the virtual bus sets them: what its
+    /// host wrote).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub control_table: Option<[crate::servo::ControlTable; 12]>,
 }
 
 /// A controller the loop asks once per command period.
@@ -175,14 +217,29 @@ impl Controller for OpenLoop {
             goal_position: input.plan.goal_position,
             moving_speed: input.plan.moving_speed,
             estimate: Estimate::default(),
+            control_table: None,
         })
     }
 }
 
-/// The controller a spec describes.
-pub fn build(spec: &ControllerSpec) -> Result<Box<dyn Controller>, crate::SimError> {
+/// The controller a spec describes, for servos of `servo` (the bus starts
+/// from their control tables).
+pub fn build(spec: &ControllerSpec, servo: &crate::servo::ServoModel) -> Result<Box<dyn Controller>, crate::SimError> {
     spec.validate()?;
     Ok(match spec {
+        ControllerSpec::Bus { port, ids, timeout_s, log } => {
+            let tables = match servo {
+                crate::servo::ServoModel::Dx117 { servos, .. } => std::array::from_fn(|j| servos[j].control),
+                crate::servo::ServoModel::Ideal(_) => [crate::servo::ControlTable::FACTORY; 12],
+            };
+            Box::new(bus::BusController::open(
+                port,
+                *ids,
+                tables,
+                std::time::Duration::from_secs_f64(*timeout_s),
+                log.clone(),
+            )?)
+        }
         ControllerSpec::OpenLoop => Box::new(OpenLoop),
         ControllerSpec::Stabiliser(g) => Box::new(stabiliser::Stabiliser::new(*g)),
         ControllerSpec::External { command, timeout_s } => {

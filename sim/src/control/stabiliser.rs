@@ -316,6 +316,7 @@ impl Controller for Stabiliser {
             goal_position,
             moving_speed,
             estimate: Estimate { tilt_roll_rad: Some(tilt[0]), tilt_pitch_rad: Some(tilt[1]) },
+            control_table: None,
         })
     }
 }

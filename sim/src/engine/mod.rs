@@ -226,7 +226,7 @@ pub fn run<E: Engine>(
         }
         ServoModel::Ideal(_) => None,
     };
-    let mut controller = control::build(&cfg.controller)?;
+    let mut controller = control::build(&cfg.controller, &cfg.physical.servo)?;
     let mut controller_error = None;
     if sensors.is_some()
         && let Err(e) = controller.start(&robot_info(robot, plan, cfg))
@@ -263,6 +263,9 @@ pub fn run<E: Engine>(
                             correction_rad,
                         }));
                         actuators.answer(index, out.goal_position, out.moving_speed);
+                        if let Some(tables) = out.control_table {
+                            actuators.set_control_tables(&tables);
+                        }
                     }
                     Err(e) => {
                         controller_error = Some((input.t_s, e.to_string()));

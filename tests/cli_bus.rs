@@ -1,0 +1,158 @@
+//! `biped bus` against a host program nobody here wrote the library of
+//! (issue 28): `tests/bus_host.py`, on ROBOTIS's `dynamixel-sdk`, pings the
+//! twelve servos and streams the thesis walk from `biped plan
+//! --export-servo` with SYNC_WRITE, one per command period (lock-step).
+//!
+//! Expected before the run: the same physics as `biped simulate
+//! --servo-stream` of the same file (lock-step feeds the same goals at the
+//! same command periods): the same `fell`, fall time and distance, to the
+//! last digit; and the same again on a second bus run (determinism).
+//! bus.log holds the frames.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+fn biped() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_biped"))
+}
+
+fn python() -> String {
+    std::env::var("PYTHON").unwrap_or_else(|_| "python3".into())
+}
+
+fn ensure_sdk() {
+    let has = || Command::new(python()).args(["-c", "import dynamixel_sdk"]).status().is_ok_and(|s| s.success());
+    if !has() {
+        let ok = Command::new("bash")
+            .arg(format!("{ROOT}/.ci/install-dynamixel-sdk.sh"))
+            .status()
+            .is_ok_and(|s| s.success());
+        assert!(ok && has(), "dynamixel-sdk is not importable and .ci/install-dynamixel-sdk.sh could not install it");
+    }
+}
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("biped-cli-bus-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn report(out: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).expect("report.json")).expect("JSON")
+}
+
+/// One bus run with the host streaming `stream`: the report, the host's line.
+fn bus_run(work: &Path, stream: &Path, name: &str) -> (serde_json::Value, String) {
+    let (port, out) = (work.join(format!("tty-{name}")), work.join(format!("bus-{name}")));
+    let mut server = biped()
+        .args(["bus", "--port"])
+        .arg(&port)
+        .arg("--out")
+        .arg(&out)
+        .stdout(Stdio::null())
+        .spawn()
+        .expect("biped bus starts");
+    let t0 = Instant::now();
+    while std::fs::symlink_metadata(&port).is_err() {
+        assert!(t0.elapsed() < Duration::from_secs(120), "the port did not appear");
+        assert!(server.try_wait().unwrap().is_none(), "biped bus ended before opening its port");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let host = Command::new(python())
+        .arg(format!("{ROOT}/tests/bus_host.py"))
+        .arg(&port)
+        .arg(stream)
+        .output()
+        .expect("the host runs");
+    let status = server.wait().expect("biped bus ends");
+    let line = String::from_utf8_lossy(&host.stdout).to_string();
+    assert!(host.status.success(), "the host failed: {line}{}", String::from_utf8_lossy(&host.stderr));
+    assert_eq!(status.code(), Some(0), "biped bus: the thesis walk's [expect] holds (it falls, as expected)");
+    let log = std::fs::read_to_string(out.join("bus.log")).expect("bus.log");
+    assert!(log.lines().any(|l| l.contains(" in  FF FF FE") && l.contains(" 83 1E 04")), "a SYNC_WRITE in bus.log");
+    assert!(log.lines().any(|l| l.contains(" out FF FF 01 04 00")), "a status with two bytes (servo 1's position)");
+    (report(&out), line)
+}
+
+#[test]
+fn the_host_program_streams_the_thesis_walk_over_the_bus_as_the_servo_stream_replays_it() {
+    ensure_sdk();
+    let work = dir("walk");
+    let stream = work.join("servo.csv");
+    let plan =
+        biped().args(["plan", "--export-servo"]).arg(&stream).arg("--out").arg(work.join("plan")).output().unwrap();
+    assert!(plan.status.success(), "{}", String::from_utf8_lossy(&plan.stderr));
+    let sim_out = work.join("sim");
+    let sim = biped().args(["simulate", "--servo-stream"]).arg(&stream).arg("--out").arg(&sim_out).output().unwrap();
+    assert_eq!(sim.status.code(), Some(0), "{}", String::from_utf8_lossy(&sim.stderr));
+    let replay = report(&sim_out);
+
+    let (first, line) = bus_run(&work, &stream, "a");
+    println!("{line}");
+    assert!(line.contains("12 servos, slopes [32]"), "the scenario's factory slope read over the bus: {line}");
+    for key in ["fell", "fall_time_s", "distance_mm", "numerical_failure"] {
+        assert_eq!(first[key], replay[key], "{key}: bus {} vs --servo-stream {}", first[key], replay[key]);
+    }
+    assert_eq!(first["fell"], serde_json::json!(true), "the thesis walk on factory DX-117s falls");
+    let (second, _) = bus_run(&work, &stream, "b");
+    for key in ["fell", "fall_time_s", "distance_mm", "max_tilt_deg"] {
+        assert_eq!(first[key], second[key], "{key}: two lock-step runs differ");
+    }
+}
+
+#[test]
+fn bad_bus_input_is_refused_with_what_was_expected() {
+    let work = dir("bad");
+    let port = work.join("tty");
+    let run = |args: &[&str]| {
+        biped().arg("bus").args(args).arg("--port").arg(&port).arg("--out").arg(work.join("o")).output().unwrap()
+    };
+    let out = run(&["--servo-ids", "1,2,3"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--servo-ids"));
+    let out = run(&["--servo-ids", "1", "2", "3", "4", "5", "6", "7", "8", "9", "10", "11", "11"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("its own ID"), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = run(&["--servo", "ideal"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("has no bus"));
+    let out = run(&["scenarios/ice.toml"]);
+    assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("model = \"ideal\""));
+    // A plain file where the port should go: refused, not overwritten.
+    std::fs::write(&port, b"precious").unwrap();
+    let out = biped()
+        .args(["bus", "--timeout-ms", "200", "--port"])
+        .arg(&port)
+        .arg("--out")
+        .arg(work.join("o"))
+        .output()
+        .unwrap();
+    assert_ne!(out.status.code(), Some(0));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("not a symlink to a pty"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(std::fs::read(&port).unwrap(), b"precious");
+}
+
+#[test]
+fn a_host_that_sends_nothing_ends_the_run_with_the_controller_exit_code() {
+    let work = dir("silent");
+    let out = biped()
+        .args(["bus", "--timeout-ms", "300", "--port"])
+        .arg(work.join("tty"))
+        .arg("--out")
+        .arg(work.join("o"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(8), "{stderr}");
+    assert!(stderr.contains("no SYNC_WRITE"), "{stderr}");
+    assert!(std::fs::symlink_metadata(work.join("tty")).is_err(), "the port's link is gone with the run");
+}
