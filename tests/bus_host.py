@@ -3,7 +3,9 @@
 compliance slopes, then streams a `biped plan --export-servo` file with
 SYNC_WRITE (goal position and moving speed, 4 bytes from address 30), one
 write per command period, reading servo 1's present position back after
-each. Usage: bus_host.py PORT SERVO_CSV. Prints a summary line; exits 0 when
+each. Usage: bus_host.py PORT SERVO_CSV [TORQUE_LIMIT] (with TORQUE_LIMIT,
+it writes that torque limit, 0..1023, to every servo before streaming).
+Prints a summary line; exits 0 when
 it sent its stream or the bus went away after at least one period (the
 simulation ended: a fall stops it), 1 on any other failure."""
 
@@ -39,6 +41,14 @@ for dxl in ids:
         print(f"FAIL reading the slope of {dxl}: comm {comm}")
         sys.exit(1)
     slopes.append(slope)
+
+if len(sys.argv) > 3:
+    limit = int(sys.argv[3])
+    for dxl in ids:
+        comm, err = ph.write2ByteTxRx(port, dxl, 34, limit)
+        if comm != sdk.COMM_SUCCESS or err != 0:
+            print(f"FAIL torque limit {limit} to {dxl}: comm {comm}, error {err}")
+            sys.exit(1)
 
 sent, reads = 0, []
 try:

@@ -6,7 +6,9 @@
 //! Expected before the run: the same physics as `biped simulate
 //! --servo-stream` of the same file (lock-step feeds the same goals at the
 //! same command periods): the same `fell`, fall time and distance, to the
-//! last digit; and the same again on a second bus run (determinism).
+//! last digit; and the same again on a second bus run (determinism). And
+//! what the host writes acts: a torque limit of 0 written over the bus
+//! changes the walk.
 //! bus.log holds the frames.
 
 use std::path::{Path, PathBuf};
@@ -47,6 +49,11 @@ fn report(out: &Path) -> serde_json::Value {
 
 /// One bus run with the host streaming `stream`: the report, the host's line.
 fn bus_run(work: &Path, stream: &Path, name: &str) -> (serde_json::Value, String) {
+    bus_run_with(work, stream, name, None)
+}
+
+/// [`bus_run`], the host first writing `torque_limit` to every servo, if given.
+fn bus_run_with(work: &Path, stream: &Path, name: &str, torque_limit: Option<u16>) -> (serde_json::Value, String) {
     let (port, out) = (work.join(format!("tty-{name}")), work.join(format!("bus-{name}")));
     let mut server = biped()
         .args(["bus", "--port"])
@@ -62,12 +69,12 @@ fn bus_run(work: &Path, stream: &Path, name: &str) -> (serde_json::Value, String
         assert!(server.try_wait().unwrap().is_none(), "biped bus ended before opening its port");
         std::thread::sleep(Duration::from_millis(20));
     }
-    let host = Command::new(python())
-        .arg(format!("{ROOT}/tests/bus_host.py"))
-        .arg(&port)
-        .arg(stream)
-        .output()
-        .expect("the host runs");
+    let mut host = Command::new(python());
+    host.arg(format!("{ROOT}/tests/bus_host.py")).arg(&port).arg(stream);
+    if let Some(limit) = torque_limit {
+        host.arg(limit.to_string());
+    }
+    let host = host.output().expect("the host runs");
     let status = server.wait().expect("biped bus ends");
     let line = String::from_utf8_lossy(&host.stdout).to_string();
     assert!(host.status.success(), "the host failed: {line}{}", String::from_utf8_lossy(&host.stderr));
@@ -102,6 +109,18 @@ fn the_host_program_streams_the_thesis_walk_over_the_bus_as_the_servo_stream_rep
     for key in ["fell", "fall_time_s", "distance_mm", "max_tilt_deg"] {
         assert_eq!(first[key], second[key], "{key}: two lock-step runs differ");
     }
+    // What the host writes acts: torque limit 0 on every servo leaves only
+    // the motors' back-EMF damping. A write that did not act would give the
+    // replay's run to the last digit (the bus is otherwise exact, above).
+    let (limp, _) = bus_run_with(&work, &stream, "limp", Some(0));
+    println!(
+        "torque limit 0 over the bus: fell {} at {} s, {} mm (replay: {} s, {} mm)",
+        limp["fell"], limp["fall_time_s"], limp["distance_mm"], replay["fall_time_s"], replay["distance_mm"]
+    );
+    assert!(
+        limp["distance_mm"] != replay["distance_mm"] && limp["fall_time_s"] != replay["fall_time_s"],
+        "a torque limit written over the bus did not change the walk"
+    );
 }
 
 #[test]
