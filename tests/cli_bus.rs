@@ -132,8 +132,13 @@ fn bad_bus_input_is_refused_with_what_was_expected() {
     };
     let out = run(&["--servo-ids", "1,2,3"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--servo-ids"));
-    let out = run(&["--servo-ids", "1", "2", "3", "4", "5", "6", "7", "8", "9", "10", "11", "11"]);
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("expected 12 IDs"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // Comma-separated, as the help says (it was refused before: `num_args = 12`).
+    let out = run(&["--servo-ids", "1,2,3,4,5,6,7,8,9,10,11,11"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("its own ID"), "{}", String::from_utf8_lossy(&out.stderr));
     let out = run(&["--servo", "ideal"]);

@@ -123,8 +123,9 @@ pub struct ServoArgs {
     /// from the robot) instead of the plan's own; the plan still gives the start pose and the prediction.
     #[arg(long, value_name = "FILE")]
     pub servo_stream: Option<PathBuf>,
-    /// Servo IDs of the stream's rows, l_hip_roll..l_ankle_roll then r_hip_roll..r_ankle_roll [default: 1..12].
-    #[arg(long, value_name = "IDS", value_delimiter = ',', num_args = 12)]
+    /// Servo IDs of the stream's rows, l_hip_roll..l_ankle_roll then r_hip_roll..r_ankle_roll, comma-separated
+    /// [default: 1,2,...,12].
+    #[arg(long, value_name = "ID,..", value_delimiter = ',')]
     pub servo_ids: Option<Vec<u8>>,
 }
 
