@@ -204,40 +204,31 @@ pub fn convergence_summary(spec: &SweepSpec, rows: &[Vec<String>]) -> Option<Val
 /// The terminal's line for [`convergence_summary`].
 pub fn convergence_line(c: &Value) -> String {
     let steps: Vec<String> = c["steps_ms"].as_array().into_iter().flatten().map(|v| v.to_string()).collect();
-    let cells = &c["cells"];
-    let mut line = format!("  verdicts converged in the step ({DT_AXIS} {}) on", steps.join(", "));
-    for engine in ["rapier", "mujoco"] {
-        let n = &c["engines"][engine];
-        if n.is_object() {
-            let _ = write!(line, " {engine} {} of {cells} cells,", n["converged"]);
+    // One sentence per criterion: each engine's converged cells (`key`), then
+    // the cells both converged on and the engines' agreement there (`both`).
+    let sentence = |head: String, key: &str, both: &Value| {
+        let mut line = head;
+        for engine in ["rapier", "mujoco"] {
+            let n = &c["engines"][engine];
+            if n.is_object() {
+                let _ = write!(line, " {engine} {} of {} cells,", n[key], c["cells"]);
+            }
         }
-    }
-    if c["both_converged"].is_number() {
-        let a = &c["agree_where_both_converged"];
-        let _ = write!(
-            line,
-            " both {}: the engines agree on {} of them, disagree on {}",
-            c["both_converged"], a["agree"], a["disagree"]
-        );
-    }
-    let mut line = line.trim_end_matches(',').to_string();
-    let _ = write!(line, "\n  whether it falls alone (fall times free): converged on");
-    for engine in ["rapier", "mujoco"] {
-        let n = &c["engines"][engine];
-        if n.is_object() {
-            let _ = write!(line, " {engine} {} of {cells} cells,", n["fell_converged"]);
+        if both["both_converged"].is_number() {
+            let a = &both["agree_where_both_converged"];
+            let _ = write!(
+                line,
+                " both {}: the engines agree on {} of them, disagree on {}",
+                both["both_converged"], a["agree"], a["disagree"]
+            );
         }
-    }
-    let f = &c["fell_alone"];
-    if f["both_converged"].is_number() {
-        let a = &f["agree_where_both_converged"];
-        let _ = write!(
-            line,
-            " both {}: the engines agree on {} of them, disagree on {}",
-            f["both_converged"], a["agree"], a["disagree"]
-        );
-    }
-    line.trim_end_matches(',').to_string()
+        line.trim_end_matches(',').to_string()
+    };
+    let full =
+        sentence(format!("  verdicts converged in the step ({DT_AXIS} {}) on", steps.join(", ")), "converged", c);
+    let fell =
+        sentence("  whether it falls alone (fall times free): converged on".into(), "fell_converged", &c["fell_alone"]);
+    format!("{full}\n{fell}")
 }
 
 /// With `--engine both`: how many variants the engines agree on, and rapier's
