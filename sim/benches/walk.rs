@@ -1,16 +1,17 @@
 //! The thesis walk in physics on one core: `cargo bench -p biped-sim --bench walk`.
 //!
-//! One iteration = one full run of `simulate` (1 s settle + 8 s walk + 0.5 s
-//! hold = 9500 physics steps at 1 ms, measurements included); the plan is made
-//! once, outside the timing. Criterion's throughput is physics steps per second;
-//! simulated seconds per wall second is that divided by 1000.
+//! One iteration = one full run of `simulate` at the default settings (the
+//! stated sole contact law, dt 0.5 ms), measurements included; the plan is
+//! made once, outside the timing. Criterion's throughput is physics steps per
+//! second; simulated seconds per wall second is that times the step.
 //!
 //! `thesis_walk/ideal_*`: the thesis set (t = 2 s per step) with the idealised
-//! PD servo, the figure of earlier versions. `servo_cost/*`: what the DX-117
-//! model costs, on a gait every variant walks to the end (t = 3 s per step,
-//! compliance slope 2: 1 + 12 + 0.5 s = 13 500 steps): the ideal servo, the
-//! DX-117 without backlash, and with its default 0.33 deg (a second hinge per
-//! joint: 24 instead of 12 joint DOFs).
+//! PD servo, the figure of earlier versions (under the law this walk falls,
+//! so a run is short). `servo_cost/*`: what the DX-117 model costs, on a gait
+//! every variant walks to the end (t = 3 s per step, compliance slope 2: 1 +
+//! 12 + 0.5 s = 27 000 steps): the ideal servo, the DX-117 without backlash,
+//! and with its default 0.33 deg (a second hinge per joint: 24 instead of 12
+//! joint DOFs). The figures are in docs/benchmarks.md.
 #![allow(missing_docs)] // reason: a bench binary, documented by the comment above
 
 use std::hint::black_box;
@@ -75,7 +76,7 @@ fn run_group(
         group.bench_function(*name, |b| b.iter(|| black_box(simulate(robot, p, black_box(cfg)).expect("valid"))));
         let run = simulate(robot, p, cfg).expect("valid");
         println!(
-            "{name}: fell {}; {} steps in {:.3} s of stepping: {:.0} steps/s, {:.1} simulated s per wall s, {:.1} us per 1 ms step",
+            "{name}: fell {}; {} steps in {:.3} s of stepping: {:.0} steps/s, {:.1} simulated s per wall s, {:.1} us per step",
             run.report.fell,
             run.report.steps,
             run.report.wall_time_s,

@@ -245,20 +245,18 @@
 //!
 //! # Solver settings and speed
 //!
-//! Defaults: `dt` 1 ms, 1 substep (`solver_iterations`) with 4 PGS iterations
-//! (`pgs_iterations`; converged: 20 change the walk by < 0.5 mm), contact
-//! recycling and CCD off, Coulomb friction, `length_unit` 0.1 m. Halving `dt`
-//! changes the walk's distance by about 1 % (measured -1.03 %,
-//! `tests/thesis_walk.rs`). Speed: `cargo bench -p biped-sim --bench walk`;
-//! the measured figures (ideal and DX-117 servos, 1 and 4 substeps) are in
-//! docs/benchmarks.md's speed table, in one place. The goal of 20x real time is not
-//! reached with the ideal servo at 1 substep (about 15x): perf puts ~45 % of the
-//! time in rapier rebuilding the multibody's dense 18 x 18 mass matrix every
-//! substep (two `J^T M J` products per link, 26 per substep, plus two LU
-//! factorisations) and ~16 % in its `M^-1 J` solves, one per constraint row
-//! (24 contact rows, 12 motors); collision detection and this crate's
-//! measurements are a few per cent. Nothing in `IntegrationParameters` makes
-//! those cheaper; fewer substeps is the one lever, and it is used.
+//! Defaults: the table on [`SimConfig`] (dt 0.5 ms for the stated sole
+//! contact law, 1 substep, 4 PGS iterations, CCD off, `length_unit` 0.1 m);
+//! whether a verdict is converged in the step is `biped crosscheck
+//! --convergence`'s question (docs/crosscheck.md). Speed: `cargo bench -p
+//! biped-sim --bench walk`; the measured figures are in docs/benchmarks.md
+//! (*The physics step*), in one place. Where the time goes: rapier rebuilding the multibody's mass matrix
+//! every substep (a `J^T M J` sum per link) and its `M^-1 J` solves, one per
+//! constraint row; collision detection and this crate's measurements are a
+//! few per cent. The workspace carries a patch of rapier 0.36.1
+//! (`vendor/rapier3d/PATCH.md`) that does the same sums over each link's
+//! non-zero Jacobian columns and one solve per constrained DOF: bit-identical
+//! results, the backlash walk in 0.56x the time.
 //!
 //! # rapier 0.36.1 notes
 //!
