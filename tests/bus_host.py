@@ -3,19 +3,24 @@
 compliance slopes, then streams a `biped plan --export-servo` file with
 SYNC_WRITE (goal position and moving speed, 4 bytes from address 30), one
 write per command period, reading servo 1's present position back after
-each. Usage: bus_host.py PORT SERVO_CSV [TORQUE_LIMIT] (with TORQUE_LIMIT,
-it writes that torque limit, 0..1023, to every servo before streaming).
+each. Usage: bus_host.py PORT SERVO_CSV [TORQUE_LIMIT] [--pace] (with
+TORQUE_LIMIT, it writes that torque limit, 0..1023, to every servo before
+streaming; with --pace it sends each period at its time on the wall clock,
+counted from the first SYNC_WRITE, as a host does against `--clock real`).
 Prints a summary line; exits 0 when
 it sent its stream or the bus went away after at least one period (the
 simulation ended: a fall stops it), 1 on any other failure."""
 
 import csv
 import sys
+import time
 from collections import OrderedDict
 
 import dynamixel_sdk as sdk
 
-port_path, stream_path = sys.argv[1], sys.argv[2]
+pace = "--pace" in sys.argv[1:]
+argv = [a for a in sys.argv if a != "--pace"]
+port_path, stream_path = argv[1], argv[2]
 periods = OrderedDict()
 with open(stream_path, newline="") as f:
     for row in csv.DictReader(f):
@@ -42,17 +47,24 @@ for dxl in ids:
         sys.exit(1)
     slopes.append(slope)
 
-if len(sys.argv) > 3:
-    limit = int(sys.argv[3])
+if len(argv) > 3:
+    limit = int(argv[3])
     for dxl in ids:
         comm, err = ph.write2ByteTxRx(port, dxl, 34, limit)
         if comm != sdk.COMM_SUCCESS or err != 0:
             print(f"FAIL torque limit {limit} to {dxl}: comm {comm}, error {err}")
             sys.exit(1)
 
-sent, reads = 0, []
+sent, reads, start, first_ms = 0, [], None, None
 try:
     for t_ms, servos in periods.items():
+        if pace:
+            if start is None:
+                start, first_ms = time.monotonic(), t_ms
+            else:
+                wait = start + (t_ms - first_ms) * 1e-3 - time.monotonic()
+                if wait > 0:
+                    time.sleep(wait)
         sync = sdk.GroupSyncWrite(port, ph, 30, 4)
         for dxl, goal, speed in servos:
             sync.addParam(dxl, [sdk.DXL_LOBYTE(goal), sdk.DXL_HIBYTE(goal), sdk.DXL_LOBYTE(speed), sdk.DXL_HIBYTE(speed)])

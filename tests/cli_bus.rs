@@ -54,13 +54,28 @@ fn bus_run(work: &Path, stream: &Path, name: &str) -> (serde_json::Value, String
 
 /// [`bus_run`], the host first writing `torque_limit` to every servo, if given.
 fn bus_run_with(work: &Path, stream: &Path, name: &str, torque_limit: Option<u16>) -> (serde_json::Value, String) {
+    let (report, line, _) = bus_run_clock(work, stream, name, torque_limit, false);
+    assert!(!work.join(format!("bus-{name}")).join("bus_clock.json").exists(), "a lock-step run has no clock account");
+    (report, line)
+}
+
+/// [`bus_run_with`] under `--clock real` when `real` (the host then paces
+/// itself with `--pace`): the report, the host's line, `biped bus`'s stderr.
+fn bus_run_clock(
+    work: &Path,
+    stream: &Path,
+    name: &str,
+    torque_limit: Option<u16>,
+    real: bool,
+) -> (serde_json::Value, String, String) {
     let (port, out) = (work.join(format!("tty-{name}")), work.join(format!("bus-{name}")));
     let mut server = biped()
-        .args(["bus", "--port"])
+        .args(["bus", "--clock", if real { "real" } else { "lockstep" }, "--port"])
         .arg(&port)
         .arg("--out")
         .arg(&out)
         .stdout(Stdio::null())
+        .stderr(Stdio::piped())
         .spawn()
         .expect("biped bus starts");
     let t0 = Instant::now();
@@ -74,15 +89,23 @@ fn bus_run_with(work: &Path, stream: &Path, name: &str, torque_limit: Option<u16
     if let Some(limit) = torque_limit {
         host.arg(limit.to_string());
     }
+    if real {
+        host.arg("--pace");
+    }
     let host = host.output().expect("the host runs");
-    let status = server.wait().expect("biped bus ends");
+    let server = server.wait_with_output().expect("biped bus ends");
+    let stderr = String::from_utf8_lossy(&server.stderr).to_string();
     let line = String::from_utf8_lossy(&host.stdout).to_string();
     assert!(host.status.success(), "the host failed: {line}{}", String::from_utf8_lossy(&host.stderr));
-    assert_eq!(status.code(), Some(0), "biped bus: the thesis walk's [expect] holds (it falls, as expected)");
+    assert_eq!(
+        server.status.code(),
+        Some(0),
+        "biped bus: the thesis walk's [expect] holds (it falls, as expected): {stderr}"
+    );
     let log = std::fs::read_to_string(out.join("bus.log")).expect("bus.log");
     assert!(log.lines().any(|l| l.contains(" in  FF FF FE") && l.contains(" 83 1E 04")), "a SYNC_WRITE in bus.log");
     assert!(log.lines().any(|l| l.contains(" out FF FF 01 04 00")), "a status with two bytes (servo 1's position)");
-    (report(&out), line)
+    (report(&out), line, stderr)
 }
 
 #[test]
@@ -120,6 +143,47 @@ fn the_host_program_streams_the_thesis_walk_over_the_bus_as_the_servo_stream_rep
     assert!(
         limp["distance_mm"] != replay["distance_mm"] && limp["fall_time_s"] != replay["fall_time_s"],
         "a torque limit written over the bus did not change the walk"
+    );
+}
+
+/// `--clock real`: the same host, pacing itself on the wall clock, walks the
+/// robot as the replay does, up to the clocks' slack. Expected before the
+/// first run: the simulation takes period k's registers when the wall clock
+/// reaches it and the host sends period k at about the same moment, so the
+/// servos see the replay's goals up to one period (20 ms) late, or up to the
+/// simulation's reported lag early when it runs behind; the fall (0.92 s into
+/// the walk in the replay) then moves by less than 0.1 s plus that lag.
+#[test]
+fn under_the_real_clock_the_paced_host_walks_the_robot_as_the_replay_within_the_clocks_slack() {
+    ensure_sdk();
+    let work = dir("real");
+    let stream = work.join("servo.csv");
+    let plan =
+        biped().args(["plan", "--export-servo"]).arg(&stream).arg("--out").arg(work.join("plan")).output().unwrap();
+    assert!(plan.status.success(), "{}", String::from_utf8_lossy(&plan.stderr));
+    let sim_out = work.join("sim");
+    let sim = biped().args(["simulate", "--servo-stream"]).arg(&stream).arg("--out").arg(&sim_out).output().unwrap();
+    assert_eq!(sim.status.code(), Some(0), "{}", String::from_utf8_lossy(&sim.stderr));
+    let replay = report(&sim_out);
+
+    let (real, line, stderr) = bus_run_clock(&work, &stream, "real", None, true);
+    println!("{line}");
+    let clock: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(work.join("bus-real").join("bus_clock.json")).expect("bus_clock.json"),
+    )
+    .expect("JSON");
+    println!("{clock}");
+    assert!(stderr.contains("real clock: "), "the summary says how late the run was: {stderr}");
+    let f = |k: &str| clock[k].as_f64().unwrap_or_else(|| panic!("bus_clock.json {k}: {clock}"));
+    assert!(f("periods") >= 40.0, "the walk ran past 0.8 s of periods: {clock}");
+    assert!(f("late_periods") <= f("periods") && f("max_lag_ms") >= f("mean_lag_ms") && f("mean_lag_ms") >= 0.0);
+    assert_eq!(real["fell"], serde_json::json!(true), "the thesis walk on factory DX-117s falls under any clock");
+    let (t_real, t_replay) = (real["fall_time_s"].as_f64().unwrap(), replay["fall_time_s"].as_f64().unwrap());
+    let slack = 0.1 + f("max_lag_ms") * 1e-3;
+    println!("fall at {t_real:.3} s under the real clock, {t_replay:.3} s replayed (slack {slack:.3} s)");
+    assert!(
+        (t_real - t_replay).abs() <= slack,
+        "real clock fall {t_real} s vs replay {t_replay} s: more than the clocks' slack {slack} s"
     );
 }
 

@@ -112,17 +112,39 @@ impl Port {
     /// frames with what they did (for the log and the simulation). When
     /// nothing arrives for `timeout`, a partial packet buffered is dropped
     /// ([`crate::Parser::idle`]), as a servo's receive timeout does.
+    /// [`Port::read_frames`] then [`Port::answer`].
     pub fn pump(
         &mut self,
         parser: &mut crate::Parser,
         bus: &mut crate::Bus,
         timeout: Duration,
     ) -> Result<Vec<(crate::Frame, crate::Outcome)>, BusError> {
+        let frames = self.read_frames(parser, timeout)?;
+        self.answer(bus, frames)
+    }
+
+    /// The first half of [`Port::pump`]: the frames completed by what arrived
+    /// within `timeout` (none is no error). A server that shares its bus
+    /// with another thread waits here without holding the bus.
+    pub fn read_frames(
+        &mut self,
+        parser: &mut crate::Parser,
+        timeout: Duration,
+    ) -> Result<Vec<crate::Frame>, BusError> {
         let mut buf = [0u8; 512];
         let n = self.read(&mut buf, timeout)?;
-        let mut out = Vec::new();
         // Nothing for a whole `timeout`: a partial packet is no packet.
-        let frames = if n == 0 && parser.has_partial() { parser.idle() } else { parser.push(&buf[..n]) };
+        Ok(if n == 0 && parser.has_partial() { parser.idle() } else { parser.push(&buf[..n]) })
+    }
+
+    /// The second half of [`Port::pump`]: `bus` handles each frame in order
+    /// and its replies go out at once.
+    pub fn answer(
+        &mut self,
+        bus: &mut crate::Bus,
+        frames: Vec<crate::Frame>,
+    ) -> Result<Vec<(crate::Frame, crate::Outcome)>, BusError> {
+        let mut out = Vec::with_capacity(frames.len());
         for frame in frames {
             let outcome = bus.handle(&frame);
             for r in &outcome.replies {

@@ -10,19 +10,36 @@ use crate::cli::plan::{GaitArgs, parse_ids};
 use crate::cli::simulate::{JudgeArgs, PhysicsArgs, SimOptions, simulate};
 
 pub const AFTER_HELP: &str = "\
-Lock-step: the simulation stops at every command period (the plan's sample spacing, or
-[servo] command_period_ms) and serves the bus until your program's next SYNC_WRITE, which is
-that period's command; the same program gives the same run twice. Between two SYNC_WRITEs it
+Lock-step (--clock lockstep, the default): the simulation stops at every command period (the
+plan's sample spacing, or [servo] command_period_ms) and serves the bus until your program's
+next SYNC_WRITE, which is that period's command; the same program gives the same run twice. Between two SYNC_WRITEs it
 may PING, READ_DATA (present position, speed, load, moving), WRITE_DATA, REG_WRITE/ACTION and
 RESET, answered as a DX-117 does (status return level, broadcast, error bits). Goal position
 and moving speed act as a command stream does; compliance margins and slopes, punch and torque
 limit act at once; everything else is stored and read back, not simulated (torque enable: the
-simulated servos stay powered). Example, two terminals:
+simulated servos stay powered).
+
+Real clock (--clock real): the port appears once the robot has settled (start your program
+after it exists); the walk starts at your program's first SYNC_WRITE; from then on each
+command period is simulated when the wall clock reaches it, with the goals your program has
+written by then (SYNC_WRITE, WRITE_DATA or ACTION; the last write wins). Not deterministic. If
+the simulation is slower than the wall clock it runs late: the summary and bus_clock.json say by
+how much. Example, two terminals:
 
   biped bus --port /tmp/ttyBIPED --out out/bus
   python3 my_host.py /tmp/ttyBIPED        # dynamixel_sdk.PortHandler('/tmp/ttyBIPED'), protocol 1.0
 
-Exit codes as `biped simulate`'s; 8 when the host sends no SYNC_WRITE within --timeout-ms.";
+Exit codes as `biped simulate`'s; 8 when the host sends no SYNC_WRITE within --timeout-ms (real
+clock: no packet at all).";
+
+/// `--clock`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ClockArg {
+    /// One command period per SYNC_WRITE: deterministic.
+    Lockstep,
+    /// The simulation paced to the wall clock from the first SYNC_WRITE.
+    Real,
+}
 
 /// `biped bus`.
 #[derive(clap::Args, Debug)]
@@ -34,9 +51,13 @@ pub struct BusCmd {
     /// Where the bus appears: a symlink to a new pseudo-terminal, as /dev/ttyUSB0 would be.
     #[arg(long, value_name = "PATH")]
     pub port: PathBuf,
-    /// How long your program may take to send one period's SYNC_WRITE, ms of wall clock.
+    /// How long your program may take to send one period's SYNC_WRITE, ms of wall clock (real
+    /// clock: how long it may stay silent).
     #[arg(long, default_value_t = 10_000.0, value_name = "MS")]
     pub timeout_ms: f64,
+    /// Who keeps time: lockstep (one period per SYNC_WRITE) or real (the wall clock).
+    #[arg(long, value_enum, default_value_t = ClockArg::Lockstep)]
+    pub clock: ClockArg,
     /// Output folder.
     #[arg(long, default_value = "out/bus")]
     pub out: PathBuf,
@@ -65,14 +86,30 @@ pub fn bus(cmd: &BusCmd) -> Result<ExitCode> {
         bail!("--timeout-ms {}: expected a time > 0 ms", cmd.timeout_ms);
     }
     std::fs::create_dir_all(&cmd.out)?;
+    let clock_path = cmd.out.join("bus_clock.json");
+    // A lock-step run leaves no clock account; an earlier run's would mislead.
+    let _ = std::fs::remove_file(&clock_path);
+    let clock = match cmd.clock {
+        ClockArg::Lockstep => biped_sim::control::BusClock::Lockstep,
+        ClockArg::Real => biped_sim::control::BusClock::Real,
+    };
     let controller = biped_sim::control::ControllerSpec::Bus {
         port: cmd.port.clone(),
         ids,
         timeout_s: cmd.timeout_ms * 1e-3,
         log: Some(cmd.out.join("bus.log")),
+        clock,
+        clock_report: Some(clock_path.clone()),
     };
-    eprintln!("bus: DX-117 ids {ids:?} on {} (lock-step; one SYNC_WRITE per command period)", cmd.port.display());
-    simulate(
+    eprintln!(
+        "bus: DX-117 ids {ids:?} on {} ({})",
+        cmd.port.display(),
+        match cmd.clock {
+            ClockArg::Lockstep => "lock-step; one SYNC_WRITE per command period",
+            ClockArg::Real => "real clock from the first SYNC_WRITE",
+        }
+    );
+    let code = simulate(
         &cmd.gait,
         &cmd.physics,
         &SimOptions {
@@ -82,5 +119,21 @@ pub fn bus(cmd: &BusCmd) -> Result<ExitCode> {
             record: cmd.record.clone(),
             controller: Some(controller),
         },
-    )
+    )?;
+    if let Ok(text) = std::fs::read_to_string(&clock_path)
+        && let Ok(r) = serde_json::from_str::<serde_json::Value>(&text)
+    {
+        let f = |k: &str| r[k].as_f64().unwrap_or(f64::NAN);
+        eprintln!(
+            "real clock: {} of {} periods late (more than one period behind the wall clock); behind by at most {:.1} ms \
+             (at {:.3} s), {:.1} ms on average; {}",
+            f("late_periods"),
+            f("periods"),
+            f("max_lag_ms"),
+            f("max_lag_at_s"),
+            f("mean_lag_ms"),
+            clock_path.display()
+        );
+    }
+    Ok(code)
 }

@@ -2,18 +2,28 @@
 //! simulated servos answer on a pseudo-terminal (`biped-bus`) as the real
 //! DX-117s would, and what the host writes is what the servos do.
 //!
-//! **Lock-step** (the only clock so far): the host's k-th SYNC_WRITE is the
-//! command of the k-th command period, however fast or slow the host and the
-//! simulation are, so the same host script gives the same run twice. A
-//! server thread answers the bus at all times (during the settle too, as
-//! powered servos do); each SYNC_WRITE's goals, speeds and control tables are
-//! queued, and the simulation takes one per period, waiting for it when the
-//! host is behind. Reads between two SYNC_WRITEs answer from the tables as of
-//! the last period the simulation reached (present position, speed and load
-//! from the sensors then, [`crate::sensors::ServoReading`]), which may be
-//! behind a fast host: an open-loop host is exact, a host that reacts to what
-//! it reads is deterministic only if it waits for the simulation (the
-//! real-time clock, `--clock real`, is not built yet).
+//! Two clocks ([`BusClock`]). A server thread answers the bus at all times
+//! (under lock-step during the settle too, as powered servos do).
+//!
+//! * **Lock-step** (the default): the host's k-th SYNC_WRITE is the command
+//!   of the k-th command period, however fast or slow the host and the
+//!   simulation are, so the same host script gives the same run twice. Each
+//!   SYNC_WRITE's goals, speeds and control tables are queued, and the
+//!   simulation takes one per period, waiting for it when the host is behind.
+//!   Reads between two SYNC_WRITEs answer from the tables as of the last
+//!   period the simulation reached (present position, speed and load from the
+//!   sensors then, [`crate::sensors::ServoReading`]), which may be behind a
+//!   fast host: an open-loop host is exact, a host that reacts to what it
+//!   reads is deterministic only if it waits for the simulation.
+//! * **Real** (`--clock real`): the port appears when the robot has settled
+//!   (a powered robot's bus is there when its host starts); the walk starts
+//!   at the host's first SYNC_WRITE (period 0's command); from then on period k is simulated when
+//!   the wall clock reaches k periods after it, with the registers as the host
+//!   has written them by then (by SYNC_WRITE, WRITE_DATA or ACTION: the last
+//!   write wins, a period without one keeps the previous goals, as a servo
+//!   does). When the simulation is slower than the wall clock it cannot wait:
+//!   it runs late, and [`RealClockReport`] says by how much (`bus_clock.json`,
+//!   printed by `biped bus`). Not deterministic.
 //!
 //! What acts on the simulated servo, at the period's SYNC_WRITE:
 //! * goal position and moving speed (whatever instruction wrote them), as the
@@ -27,9 +37,9 @@
 //! powered: a host that never enables torque still drives them; said in the
 //! run's `bus.log` at the first period).
 //!
-//! A host that sends no SYNC_WRITE for `timeout` (wall clock) ends the run
-//! with [`SimError::Controller`] naming the period, as a late external
-//! controller does. Every frame in and out is logged with its wall and
+//! A host that sends no SYNC_WRITE for `timeout` (wall clock; under the real
+//! clock: no packet at all) ends the run with [`SimError::Controller`] naming
+//! the period, as a late external controller does. Every frame in and out is logged with its wall and
 //! simulation time (`bus.log`, flushed per period).
 
 use std::io::Write as _;
@@ -41,7 +51,7 @@ use std::time::{Duration, Instant};
 
 use biped_bus::{Bus, Event, Frame, Parser, Port};
 
-use super::{ControlInput, ControlOutput, Controller, Estimate, RobotInfo};
+use super::{BusClock, ControlInput, ControlOutput, Controller, Estimate, RobotInfo};
 use crate::SimError;
 use crate::servo::ControlTable;
 
@@ -53,13 +63,48 @@ pub struct BusController {
     bus: Arc<Mutex<Bus>>,
     /// The simulation time of the last period, for the log (f64 bits).
     t_s: Arc<AtomicU64>,
-    commands: Receiver<Result<Command, String>>,
+    /// Each SYNC_WRITE as it arrived (or the server's error), with when.
+    commands: Receiver<(Instant, Result<Command, String>)>,
     stop: Arc<AtomicBool>,
     server: Option<std::thread::JoinHandle<()>>,
     /// Servo ID of each joint (left leg then right, thesis order).
     ids: [u8; 12],
     timeout: Duration,
-    device: PathBuf,
+    /// The pty's device, once the port is open.
+    device: Arc<Mutex<Option<PathBuf>>>,
+    /// Opens the port under the real clock (sent at period 0).
+    go: Option<std::sync::mpsc::Sender<()>>,
+    clock: BusClock,
+    /// When the server started: the origin of `last_rx_ms`.
+    started: Instant,
+    /// Wall milliseconds after `started` of the last frame the host sent.
+    last_rx_ms: Arc<AtomicU64>,
+    /// The real clock's origin: the wall instant and simulation time of
+    /// period 0.
+    origin: Option<(Instant, f64)>,
+    /// The previous period's simulation time (s).
+    last_t_s: f64,
+    report: RealClockReport,
+    report_path: Option<PathBuf>,
+}
+
+/// How far a real-clock run fell behind the wall clock (`bus_clock.json`).
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct RealClockReport {
+    /// `"real"`.
+    pub clock: &'static str,
+    /// Command periods simulated after period 0.
+    pub periods: u64,
+    /// Of those, the ones the simulation reached more than one command
+    /// period after the wall clock did.
+    pub late_periods: u64,
+    /// The largest delay of a period behind the wall clock (ms; 0 when the
+    /// simulation kept up: it then waits for the clock).
+    pub max_lag_ms: f64,
+    /// The mean delay over the periods (ms).
+    pub mean_lag_ms: f64,
+    /// The simulation time of the worst period (s of the run).
+    pub max_lag_at_s: f64,
 }
 
 fn err(period: u64, t_s: f64, field: &str, reason: impl Into<String>) -> SimError {
@@ -102,8 +147,29 @@ impl BusController {
         tables: [ControlTable; 12],
         timeout: Duration,
         log: Option<PathBuf>,
+        clock: BusClock,
+        report_path: Option<PathBuf>,
     ) -> Result<Self, SimError> {
-        let mut port = Port::open(port).map_err(|e| err(0, f64::NAN, "port", e.to_string()))?;
+        // Lock-step: the port appears at once and answers during the settle.
+        // Real clock: it appears when the robot has settled (period 0), as a
+        // powered robot's bus is there when its host starts; a host that
+        // streamed into the settle would find the simulation late from its
+        // first period (measured: 150-240 ms, and a different walk).
+        let link = port.to_path_buf();
+        let early = match clock {
+            BusClock::Lockstep => Some(Port::open(port).map_err(|e| err(0, f64::NAN, "port", e.to_string()))?),
+            BusClock::Real => {
+                if std::fs::symlink_metadata(port).is_ok_and(|m| !m.file_type().is_symlink()) {
+                    return Err(err(
+                        0,
+                        f64::NAN,
+                        "port",
+                        format!("{}: exists and is not a symlink to a pty: not replaced", port.display()),
+                    ));
+                }
+                None
+            }
+        };
         let mut bus = Bus::dx117(ids);
         for (servo, t) in bus.servos.iter_mut().zip(tables) {
             let m = &mut servo.memory;
@@ -120,30 +186,67 @@ impl BusController {
             )),
             None => None,
         };
-        let device = port.device().to_path_buf();
-        if let Some(l) = log.as_mut() {
-            let _ = writeln!(
-                l,
-                "# wall_s sim_t_s dir bytes; bus on {} ({}), ids {ids:?}",
-                port.link().display(),
-                device.display()
-            );
-            let _ = l.flush();
-        }
         let bus = Arc::new(Mutex::new(bus));
         let t_s = Arc::new(AtomicU64::new(f64::NAN.to_bits()));
         let stop = Arc::new(AtomicBool::new(false));
         let (tx, commands) = channel();
+        let started = Instant::now();
+        let last_rx_ms = Arc::new(AtomicU64::new(0));
+        let (go_tx, go_rx) = channel::<()>();
+        let device = Arc::new(Mutex::new(None));
         let server = {
-            let (bus, t_s, stop) = (bus.clone(), t_s.clone(), stop.clone());
+            let (bus, t_s, stop, last_rx) = (bus.clone(), t_s.clone(), stop.clone(), last_rx_ms.clone());
+            let device = device.clone();
             std::thread::spawn(move || {
-                let started = Instant::now();
+                let mut port = match early {
+                    Some(p) => p,
+                    None => {
+                        // The real clock's period 0 (or the end of the run).
+                        if go_rx.recv().is_err() {
+                            return;
+                        }
+                        match Port::open(&link) {
+                            Ok(p) => {
+                                last_rx.store(started.elapsed().as_millis() as u64, Ordering::Relaxed);
+                                p
+                            }
+                            Err(e) => {
+                                let _ = tx.send((Instant::now(), Err(format!("port: {e}"))));
+                                return;
+                            }
+                        }
+                    }
+                };
+                *device.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = Some(port.device().to_path_buf());
+                if let Some(l) = log.as_mut() {
+                    let _ = writeln!(
+                        l,
+                        "# wall_s sim_t_s dir bytes; bus on {} ({}), ids {ids:?}",
+                        port.link().display(),
+                        port.device().display()
+                    );
+                    let _ = l.flush();
+                }
                 let mut parser = Parser::new();
                 let mut warned_torque = false;
                 while !stop.load(Ordering::Relaxed) {
+                    // Wait for bytes without the bus locked: the simulation
+                    // takes the lock at every period (an unfair mutex held
+                    // through the wait starved it, 3x slower than real time).
+                    let frames = match port.read_frames(&mut parser, Duration::from_millis(2)) {
+                        Ok(f) => f,
+                        Err(e) => {
+                            let _ = tx.send((Instant::now(), Err(e.to_string())));
+                            break;
+                        }
+                    };
+                    if frames.is_empty() {
+                        continue;
+                    }
+                    last_rx.store(started.elapsed().as_millis() as u64, Ordering::Relaxed);
                     let turn = {
                         let mut b = bus.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-                        match port.pump(&mut parser, &mut b, Duration::from_millis(2)) {
+                        match port.answer(&mut b, frames) {
                             Ok(turn) => {
                                 for (_, outcome) in &turn {
                                     if outcome.events.contains(&Event::SyncWrite) {
@@ -158,13 +261,13 @@ impl BusController {
                                                 );
                                             }
                                         }
-                                        let _ = tx.send(snapshot(&b, &ids));
+                                        let _ = tx.send((Instant::now(), snapshot(&b, &ids)));
                                     }
                                 }
                                 turn
                             }
                             Err(e) => {
-                                let _ = tx.send(Err(e.to_string()));
+                                let _ = tx.send((Instant::now(), Err(e.to_string())));
                                 break;
                             }
                         }
@@ -197,16 +300,131 @@ impl BusController {
                 // The port (and its symlink) goes with the thread.
             })
         };
-        Ok(Self { bus, t_s, commands, stop, server: Some(server), ids, timeout, device })
+        Ok(Self {
+            bus,
+            t_s,
+            commands,
+            stop,
+            server: Some(server),
+            ids,
+            timeout,
+            device,
+            go: Some(go_tx),
+            clock,
+            started,
+            last_rx_ms,
+            origin: None,
+            last_t_s: f64::NAN,
+            report: RealClockReport { clock: "real", ..RealClockReport::default() },
+            report_path,
+        })
     }
 
-    /// The pty's device path (what the port's symlink points to).
-    pub fn device(&self) -> &Path {
-        &self.device
+    /// The real clock's account so far.
+    pub fn clock_report(&self) -> Option<&RealClockReport> {
+        (self.clock == BusClock::Real).then_some(&self.report)
+    }
+
+    /// The next queued SYNC_WRITE and when it arrived, waiting up to the
+    /// timeout (lock-step, and the real clock's period 0).
+    fn next_sync_write(&self, period: u64, t_s: f64) -> Result<(Instant, Command), SimError> {
+        match self.commands.recv_timeout(self.timeout) {
+            Ok((at, Ok(c))) => Ok((at, c)),
+            Ok((_, Err(reason))) => Err(err(period, t_s, "bus", reason)),
+            Err(RecvTimeoutError::Timeout) => Err(err(
+                period,
+                t_s,
+                "bus",
+                format!(
+                    "the host sent no SYNC_WRITE for {:.1} s ({})",
+                    self.timeout.as_secs_f64(),
+                    match self.clock {
+                        BusClock::Lockstep => "lock-step: one per command period",
+                        BusClock::Real => "real clock: the walk starts at the first",
+                    }
+                ),
+            )),
+            Err(RecvTimeoutError::Disconnected) => Err(err(period, t_s, "bus", "the bus server stopped")),
+        }
+    }
+
+    /// Period `period` under the real clock: waits for the wall clock (or
+    /// counts how late the simulation is), then takes the registers as they
+    /// are.
+    fn real_clock_command(&mut self, period: u64, t_s: f64) -> Result<Command, SimError> {
+        let Some((wall0, t0)) = self.origin else {
+            // The walk's time starts when the host's first SYNC_WRITE arrived,
+            // as the host's own clock does; a simulation still settling then
+            // starts late and runs as fast as it can until it is on time.
+            if let Some(go) = self.go.take() {
+                let _ = go.send(());
+            }
+            let (at, first) = self.next_sync_write(period, t_s)?;
+            self.origin = Some((at, t_s));
+            self.last_t_s = t_s;
+            return Ok(first);
+        };
+        let due = wall0 + Duration::from_secs_f64((t_s - t0).max(0.0));
+        let now = Instant::now();
+        let lag_s = if now < due {
+            std::thread::sleep(due - now);
+            0.0
+        } else {
+            (now - due).as_secs_f64()
+        };
+        let r = &mut self.report;
+        r.mean_lag_ms = (r.mean_lag_ms * r.periods as f64 + lag_s * 1e3) / (r.periods + 1) as f64;
+        r.periods += 1;
+        if lag_s > t_s - self.last_t_s {
+            r.late_periods += 1;
+        }
+        if lag_s * 1e3 > r.max_lag_ms {
+            r.max_lag_ms = lag_s * 1e3;
+            r.max_lag_at_s = t_s;
+        }
+        self.last_t_s = t_s;
+        // The queue only matters for lock-step; a bad frame still ends the run.
+        while let Ok((_, queued)) = self.commands.try_recv() {
+            if let Err(reason) = queued {
+                return Err(err(period, t_s, "bus", reason));
+            }
+        }
+        let quiet_s = self.started.elapsed().as_secs_f64() - self.last_rx_ms.load(Ordering::Relaxed) as f64 * 1e-3;
+        if quiet_s > self.timeout.as_secs_f64() {
+            return Err(err(
+                period,
+                t_s,
+                "bus",
+                format!(
+                    "the host sent nothing for {quiet_s:.1} s (real clock; --timeout-ms {:.0})",
+                    self.timeout.as_secs_f64() * 1e3
+                ),
+            ));
+        }
+        let bus = self.bus.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        snapshot(&bus, &self.ids).map_err(|reason| err(period, t_s, "bus", reason))
+    }
+
+    /// Writes the real clock's account (new file, then rename).
+    fn write_report(&self) {
+        let (Some(path), Some(report)) = (&self.report_path, self.clock_report()) else { return };
+        let tmp = path.with_extension("json.tmp");
+        let body = serde_json::to_string_pretty(report).unwrap_or_default();
+        if std::fs::write(&tmp, body + "\n").is_ok() {
+            let _ = std::fs::rename(&tmp, path);
+        }
+    }
+
+    /// The pty's device path (what the port's symlink points to), once the
+    /// port is open (under the real clock: from period 0).
+    pub fn device(&self) -> Option<PathBuf> {
+        self.device.lock().unwrap_or_else(std::sync::PoisonError::into_inner).clone()
     }
 
     fn shutdown(&mut self) {
         self.stop.store(true, Ordering::Relaxed);
+        // A real-clock server still waiting to open its port ends too.
+        self.go = None;
         if let Some(h) = self.server.take() {
             let _ = h.join();
         }
@@ -238,21 +456,9 @@ impl Controller for BusController {
             }
         }
         self.t_s.store(t_s.to_bits(), Ordering::Relaxed);
-        let (goal_position, moving_speed, tables) = match self.commands.recv_timeout(self.timeout) {
-            Ok(Ok(c)) => c,
-            Ok(Err(reason)) => return Err(err(period, t_s, "bus", reason)),
-            Err(RecvTimeoutError::Timeout) => {
-                return Err(err(
-                    period,
-                    t_s,
-                    "bus",
-                    format!(
-                        "the host sent no SYNC_WRITE for {:.1} s (lock-step: one per command period)",
-                        self.timeout.as_secs_f64()
-                    ),
-                ));
-            }
-            Err(RecvTimeoutError::Disconnected) => return Err(err(period, t_s, "bus", "the bus server stopped")),
+        let (goal_position, moving_speed, tables) = match self.clock {
+            BusClock::Lockstep => self.next_sync_write(period, t_s)?.1,
+            BusClock::Real => self.real_clock_command(period, t_s)?,
         };
         Ok(ControlOutput {
             period,
@@ -265,11 +471,14 @@ impl Controller for BusController {
 
     fn finish(&mut self) {
         self.shutdown();
+        self.write_report();
     }
 }
 
 impl Drop for BusController {
     fn drop(&mut self) {
         self.shutdown();
+        // A run that ended in an error still says how late it ran.
+        self.write_report();
     }
 }

@@ -39,7 +39,8 @@ pub enum ControllerSpec {
         /// How long a reply may take (s, wall clock) before the run ends.
         timeout_s: f64,
     },
-    /// The owner's host program on a virtual Dynamixel bus ([`bus`]), in lock-step.
+    /// The owner's host program on a virtual Dynamixel bus ([`bus`]), in
+    /// lock-step or paced to the wall clock.
     Bus {
         /// Where the port's symlink goes (what the host opens).
         port: std::path::PathBuf,
@@ -49,7 +50,29 @@ pub enum ControllerSpec {
         timeout_s: f64,
         /// Where every frame in and out is logged (`None`: not logged).
         log: Option<std::path::PathBuf>,
+        /// Who sets the pace: one period per SYNC_WRITE, or the wall clock.
+        #[serde(default)]
+        clock: BusClock,
+        /// Where the real clock's account goes (`bus_clock.json`: how far the
+        /// simulation fell behind); `None`: not written.
+        #[serde(default)]
+        clock_report: Option<std::path::PathBuf>,
     },
+}
+
+/// How the simulation and the host's program keep time on the bus.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BusClock {
+    /// The k-th SYNC_WRITE is the k-th period's command; the simulation waits
+    /// for it. Deterministic: the same host script gives the same run.
+    #[default]
+    Lockstep,
+    /// The walk starts at the host's first SYNC_WRITE; from then on each
+    /// period is simulated when the wall clock reaches it, with the registers
+    /// as the host has written them by then. Not deterministic: the host's
+    /// timing is what it is.
+    Real,
 }
 
 impl ControllerSpec {
@@ -227,7 +250,7 @@ impl Controller for OpenLoop {
 pub fn build(spec: &ControllerSpec, servo: &crate::servo::ServoModel) -> Result<Box<dyn Controller>, crate::SimError> {
     spec.validate()?;
     Ok(match spec {
-        ControllerSpec::Bus { port, ids, timeout_s, log } => {
+        ControllerSpec::Bus { port, ids, timeout_s, log, clock, clock_report } => {
             let tables = match servo {
                 crate::servo::ServoModel::Dx117 { servos, .. } => std::array::from_fn(|j| servos[j].control),
                 crate::servo::ServoModel::Ideal(_) => [crate::servo::ControlTable::FACTORY; 12],
@@ -238,6 +261,8 @@ pub fn build(spec: &ControllerSpec, servo: &crate::servo::ServoModel) -> Result<
                 tables,
                 std::time::Duration::from_secs_f64(*timeout_s),
                 log.clone(),
+                *clock,
+                clock_report.clone(),
             )?)
         }
         ControllerSpec::OpenLoop => Box::new(OpenLoop),
