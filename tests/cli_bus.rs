@@ -108,10 +108,9 @@ fn bus_run_clock(
     (report(&out), line, stderr)
 }
 
-#[test]
-fn the_host_program_streams_the_thesis_walk_over_the_bus_as_the_servo_stream_replays_it() {
-    ensure_sdk();
-    let work = dir("walk");
+/// The thesis walk exported (`biped plan --export-servo`, in `work`) and its
+/// replay's report (`biped simulate --servo-stream`).
+fn plan_and_replay(work: &Path) -> (PathBuf, serde_json::Value) {
     let stream = work.join("servo.csv");
     let plan =
         biped().args(["plan", "--export-servo"]).arg(&stream).arg("--out").arg(work.join("plan")).output().unwrap();
@@ -120,6 +119,14 @@ fn the_host_program_streams_the_thesis_walk_over_the_bus_as_the_servo_stream_rep
     let sim = biped().args(["simulate", "--servo-stream"]).arg(&stream).arg("--out").arg(&sim_out).output().unwrap();
     assert_eq!(sim.status.code(), Some(0), "{}", String::from_utf8_lossy(&sim.stderr));
     let replay = report(&sim_out);
+    (stream, replay)
+}
+
+#[test]
+fn the_host_program_streams_the_thesis_walk_over_the_bus_as_the_servo_stream_replays_it() {
+    ensure_sdk();
+    let work = dir("walk");
+    let (stream, replay) = plan_and_replay(&work);
 
     let (first, line) = bus_run(&work, &stream, "a");
     println!("{line}");
@@ -157,14 +164,7 @@ fn the_host_program_streams_the_thesis_walk_over_the_bus_as_the_servo_stream_rep
 fn under_the_real_clock_the_paced_host_walks_the_robot_as_the_replay_within_the_clocks_slack() {
     ensure_sdk();
     let work = dir("real");
-    let stream = work.join("servo.csv");
-    let plan =
-        biped().args(["plan", "--export-servo"]).arg(&stream).arg("--out").arg(work.join("plan")).output().unwrap();
-    assert!(plan.status.success(), "{}", String::from_utf8_lossy(&plan.stderr));
-    let sim_out = work.join("sim");
-    let sim = biped().args(["simulate", "--servo-stream"]).arg(&stream).arg("--out").arg(&sim_out).output().unwrap();
-    assert_eq!(sim.status.code(), Some(0), "{}", String::from_utf8_lossy(&sim.stderr));
-    let replay = report(&sim_out);
+    let (stream, replay) = plan_and_replay(&work);
 
     let (real, line, stderr) = bus_run_clock(&work, &stream, "real", None, true);
     println!("{line}");
