@@ -190,6 +190,46 @@ fn convergence_runs_each_engine_at_smaller_steps_and_says_whether_the_verdict_ho
 
 #[cfg(feature = "mujoco")]
 #[test]
+fn the_probe_tells_a_firm_verdict_from_a_marginal_one() {
+    // Expected before the runs. The factory-set walk falls in its first weight
+    // shift: a start pose off by 0.01 deg cannot save it, so 3 of 3 fall in
+    // each engine, both firm, and the engines agree (exit 0).
+    let out = temp("probe-firm");
+    let o =
+        biped(&["crosscheck", "scenarios/thesis-walk.toml", "--probe", "3", "--json", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let p = serde_json::from_slice::<Value>(&o.stdout).unwrap()["probe"].clone();
+    assert_eq!(p["firm"], true, "{p}");
+    for engine in ["rapier", "mujoco"] {
+        assert_eq!((p[engine]["fell"].as_u64(), p[engine]["runs"].as_u64()), (Some(3), Some(3)), "{engine}: {p}");
+    }
+    std::fs::remove_dir_all(&out).ok();
+    // The sweep's converged disagreement: MuJoCo fell in 25 of 40 robustness
+    // samples with this error and rapier in none (docs/crosscheck.md), so with
+    // 8 robots MuJoCo's verdict is expected marginal (a firm one would take
+    // 8 equal coin flips at p = 0.62: 2 %), rapier's firm, and the agreement
+    // not decided (exit 4). The 8 seeds give MuJoCo 5 falls (a recorded
+    // count, not asserted).
+    let out = temp("probe-marginal");
+    let o = biped(&[
+        "crosscheck",
+        "tests/crosscheck/marginal-slope8-4s.toml",
+        "--probe",
+        "8",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(4), "{}", String::from_utf8_lossy(&o.stderr));
+    let p = serde_json::from_slice::<Value>(&o.stdout).unwrap()["probe"].clone();
+    assert_eq!(p["firm"], false, "{p}");
+    assert_eq!((p["rapier"]["firm"].as_bool(), p["rapier"]["fell"].as_u64()), (Some(true), Some(0)), "{p}");
+    assert_eq!(p["mujoco"]["firm"], false, "{p}");
+    std::fs::remove_dir_all(&out).ok();
+}
+
+#[cfg(feature = "mujoco")]
+#[test]
 fn drake_missing_is_exit_7_with_its_install_line() {
     let out = temp("no-drake");
     let o = Command::new(env!("CARGO_BIN_EXE_biped"))

@@ -32,6 +32,11 @@ MuJoCo 3.17.0 is the cargo feature `mujoco` (off by default), linked against lib
 crosscheck.json (`convergence`); a verdict that changes with the step is not converged, and the
 agreement is then not decided (exit 4).
 
+--probe N runs the scenario N more times in each engine with every joint's start pose off by at
+most --probe-deg (0.01 deg): an engine whose N runs do not all give one verdict is marginal
+there (crosscheck.json `probe`), and the agreement is then not decided (exit 4): ask for P(fall)
+over perturbed robots instead (`biped robustness --engine both`).
+
 --drake continuous|discrete adds Drake 1.51 (pydrake) as a third engine behind the same loop
 (drake/report.json, crosscheck.json `drake`): the ideal servo and the stated sole law only. Install
 it with `bash .ci/install-drake.sh` (a venv of its own; BIPED_DRAKE_PYTHON names its interpreter).
@@ -66,6 +71,13 @@ pub struct CrosscheckCmd {
     /// (a time step of dt). The ideal servo and the stated sole law only.
     #[arg(long, value_name = "PLANT")]
     pub drake: Option<DrakePlantArg>,
+    /// Also run N copies in each engine with a start pose off by at most --probe-deg per joint:
+    /// is each engine's verdict firm (all N agree) or marginal?
+    #[arg(long, value_name = "N")]
+    pub probe: Option<usize>,
+    /// The probe's start-pose error, deg per joint (uniform in +-DEG).
+    #[arg(long, value_name = "DEG", default_value_t = crosscheck::probe::PROBE_AMPLITUDE_DEG)]
+    pub probe_deg: f64,
 }
 
 /// `--drake`'s plant.
@@ -157,6 +169,33 @@ pub fn crosscheck(cmd: &CrosscheckCmd) -> Result<ExitCode> {
         None
     };
     let converged = conv.as_ref().is_none_or(|v| v["converged"] == true);
+    let probe = match cmd.probe {
+        None | Some(0) => None,
+        Some(n) => {
+            // The scenario file's own [perturbation] stays under the probe's error.
+            let text = std::fs::read_to_string(&cmd.scenario)
+                .with_context(|| format!("cannot read {}", cmd.scenario.display()))?;
+            let toml = biped::scenario::ScenarioToml::parse(&text, &scenario.source)?;
+            let own = toml.perturbation.as_ref();
+            let mut engines = Vec::new();
+            for (name, engine) in [("rapier", biped::sweep::Engine::Rapier), ("mujoco", biped::sweep::Engine::Mujoco)] {
+                let p = crosscheck::probe::run(engine, &scenario, own, &robot, &plan, n, cmd.probe_deg)
+                    .map_err(|e| anyhow::anyhow!("--probe: {e}"))?;
+                engines.push((name, p));
+            }
+            Some(engines)
+        }
+    };
+    let probe_firm = probe.as_ref().is_none_or(|p| p.iter().all(|(_, e)| e.firm));
+    let probe_json = probe.as_ref().map(|p| {
+        let mut m = serde_json::Map::new();
+        m.insert("amplitude_deg".into(), json!(cmd.probe_deg));
+        m.insert("firm".into(), json!(probe_firm));
+        for (name, e) in p {
+            m.insert((*name).into(), json!(e));
+        }
+        serde_json::Value::Object(m)
+    });
     let drake = match cmd.drake {
         None => None,
         Some(p) => {
@@ -204,6 +243,7 @@ pub fn crosscheck(cmd: &CrosscheckCmd) -> Result<ExitCode> {
         "mujoco_timing": timing,
         "mujoco_set": experiment,
         "convergence": conv,
+        "probe": probe_json,
         "drake": drake,
         "mujoco_settings": "timestep = rapier dt, integrator implicitfast, elliptic cones, condim 3, Newton solver, the soles on the stated contact law (forces from the loop; [contact] law = \"native\" for MuJoCo's own), other geoms solref/solimp defaults, stiff joint stops",
     });
@@ -251,6 +291,19 @@ pub fn crosscheck(cmd: &CrosscheckCmd) -> Result<ExitCode> {
                 println!("  a verdict changes with the step: the engines' agreement is not decided");
             }
         }
+        if let Some(p) = &probe {
+            println!("\n  the verdict under a start pose off by up to {} deg per joint:", cmd.probe_deg);
+            for (engine, e) in p {
+                let word = if e.firm { "firm" } else { "MARGINAL" };
+                println!("    {engine:7} {word:14} {}", e.line());
+            }
+            if !probe_firm {
+                println!(
+                    "  a marginal verdict is not a verdict: the agreement is not decided (ask for P(fall): \
+                     biped robustness --engine both)"
+                );
+            }
+        }
         if let Some(d) = &drake {
             let verdict = match d["fall_time_s"].as_f64() {
                 Some(t) => format!("fell at {t:.3} s ({})", d["fall_cause"].as_str().unwrap_or("")),
@@ -271,7 +324,7 @@ pub fn crosscheck(cmd: &CrosscheckCmd) -> Result<ExitCode> {
     }
     Ok(if c.numerical_failure.rapier || c.numerical_failure.mujoco {
         ExitCode::from(EXIT_NUMERICAL)
-    } else if !c.agree || !converged || !drake_agrees {
+    } else if !c.agree || !converged || !drake_agrees || !probe_firm {
         ExitCode::from(EXIT_EXPECTATION)
     } else {
         ExitCode::SUCCESS

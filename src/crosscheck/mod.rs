@@ -29,6 +29,7 @@
 
 pub mod compare;
 pub mod convergence;
+pub mod probe;
 
 use std::path::Path;
 
