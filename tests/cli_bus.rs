@@ -47,6 +47,16 @@ fn report(out: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).expect("report.json")).expect("JSON")
 }
 
+/// Waits until `biped bus` (`server`) has made its port at `port`.
+fn wait_for_port(port: &Path, server: &mut std::process::Child) {
+    let t0 = Instant::now();
+    while std::fs::symlink_metadata(port).is_err() {
+        assert!(t0.elapsed() < Duration::from_secs(120), "the port did not appear");
+        assert!(server.try_wait().unwrap().is_none(), "biped bus ended before opening its port");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
 /// One bus run with the host streaming `stream`: the report, the host's line.
 fn bus_run(work: &Path, stream: &Path, name: &str) -> (serde_json::Value, String) {
     bus_run_with(work, stream, name, None)
@@ -78,12 +88,7 @@ fn bus_run_clock(
         .stderr(Stdio::piped())
         .spawn()
         .expect("biped bus starts");
-    let t0 = Instant::now();
-    while std::fs::symlink_metadata(&port).is_err() {
-        assert!(t0.elapsed() < Duration::from_secs(120), "the port did not appear");
-        assert!(server.try_wait().unwrap().is_none(), "biped bus ended before opening its port");
-        std::thread::sleep(Duration::from_millis(20));
-    }
+    wait_for_port(&port, &mut server);
     let mut host = Command::new(python());
     host.arg(format!("{ROOT}/tests/bus_host.py")).arg(&port).arg(stream);
     if let Some(limit) = torque_limit {
@@ -248,4 +253,46 @@ fn a_host_that_sends_nothing_ends_the_run_with_the_controller_exit_code() {
     assert_eq!(out.status.code(), Some(8), "{stderr}");
     assert!(stderr.contains("no SYNC_WRITE"), "{stderr}");
     assert!(std::fs::symlink_metadata(work.join("tty")).is_err(), "the port's link is gone with the run");
+}
+
+/// Nothing lost, nothing doubled: a second `biped bus` on the same output is
+/// refused while the first runs (exit 6, naming it); the first, killed with
+/// SIGKILL, leaves a bus.log of whole lines, and the next run on the same
+/// output and port starts (the lock goes with the process, the stale link to
+/// the dead pty is replaced) and ends as a silent-host run does (exit 8).
+#[test]
+fn a_second_run_on_the_output_is_refused_and_a_killed_run_leaves_its_log_and_its_port_reusable() {
+    let work = dir("kill");
+    let (port, out) = (work.join("tty"), work.join("o"));
+    let mut first = biped()
+        .args(["bus", "--timeout-ms", "60000", "--port"])
+        .arg(&port)
+        .arg("--out")
+        .arg(&out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("biped bus starts");
+    wait_for_port(&port, &mut first);
+    let second = biped()
+        .args(["bus", "--timeout-ms", "300", "--port"])
+        .arg(work.join("tty2"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&second.stderr);
+    assert_eq!(second.status.code(), Some(6), "{stderr}");
+    assert!(stderr.contains("in use by another run") && stderr.contains(&format!("pid {}", first.id())), "{stderr}");
+    first.kill().expect("SIGKILL");
+    first.wait().unwrap();
+    let log = std::fs::read_to_string(out.join("bus.log")).expect("bus.log survives the kill");
+    assert!(log.starts_with("# wall_s sim_t_s dir bytes; bus on "), "{log}");
+    assert!(log.ends_with('\n'), "whole lines only: {log:?}");
+    assert!(std::fs::symlink_metadata(&port).is_ok(), "SIGKILL leaves the link (no destructor ran)");
+    let next =
+        biped().args(["bus", "--timeout-ms", "300", "--port"]).arg(&port).arg("--out").arg(&out).output().unwrap();
+    let stderr = String::from_utf8_lossy(&next.stderr);
+    assert_eq!(next.status.code(), Some(8), "the next run starts and waits for a host: {stderr}");
+    assert!(stderr.contains("no SYNC_WRITE"), "{stderr}");
 }

@@ -86,6 +86,9 @@ pub fn bus(cmd: &BusCmd) -> Result<ExitCode> {
         bail!("--timeout-ms {}: expected a time > 0 ms", cmd.timeout_ms);
     }
     std::fs::create_dir_all(&cmd.out)?;
+    // One run per output folder: a second `biped bus` on it would interleave
+    // bus.log and overwrite the report (exit 6, naming the holder's pid).
+    let _lock = biped::store::lock_folder(&cmd.out)?;
     let clock_path = cmd.out.join("bus_clock.json");
     // A lock-step run leaves no clock account; an earlier run's would mislead.
     let _ = std::fs::remove_file(&clock_path);
