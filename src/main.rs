@@ -69,8 +69,11 @@ struct Cli {
 #[derive(clap::Args, Debug, Clone)]
 struct RobotArgs {
     /// URDF file of the robot [default: the built-in assets/fellmann_biped.urdf].
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", conflicts_with = "robot")]
     urdf: Option<PathBuf>,
+    /// The robot: a built-in one (thesis, darwin-op), a robot.toml or a URDF file [default: thesis].
+    #[arg(long, value_name = "NAME|FILE")]
+    robot: Option<String>,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,

@@ -8,10 +8,11 @@ use biped_model::Robot;
 use biped_sim::{Disturbance, GroundRegion, ServoStream, SimConfig, SimReport, SimRun};
 use nalgebra::Vector3;
 
-/// Loads the scenario's robot: its URDF, or the built-in one.
+/// Loads the scenario's robot: a built-in one by name, a robot.toml or URDF
+/// file, or the thesis robot.
 pub fn robot_for(scenario: &Scenario) -> Result<Robot> {
-    match &scenario.urdf {
-        Some(p) => Ok(Robot::from_urdf_file(p)?),
+    match &scenario.robot {
+        Some(r) => Ok(Robot::from_name_or_path(r)?),
         None => Ok(Robot::thesis()),
     }
 }

@@ -113,5 +113,8 @@ pub use polygon::{
     BOUNDARY_TOLERANCE_M, COLLINEAR_TOLERANCE, Stability, convex_hull, static_stability, static_stability_of_feet,
     support_polygon,
 };
-pub use support::{LEG_LENGTH, SupportPoints, ZERO_POSE_FOOT_LEFT, ZERO_POSE_FOOT_RIGHT, support_at, support_points};
+pub use support::{
+    LEG_LENGTH, Stance, SupportPoints, ZERO_POSE_FOOT_LEFT, ZERO_POSE_FOOT_RIGHT, support_at, support_points,
+    support_points_from,
+};
 pub use zmp::{ZmpSample, planned_zmp, zmp_stable};

@@ -275,7 +275,8 @@ fn sole_corners_in_plane(robot: &Robot, side: Side, frames: &LegFrames) -> [Poin
 /// input is a [`Violation`] in the returned plan.
 pub fn plan(robot: &Robot, cfg: &PlanConfig) -> Result<Plan, GaitError> {
     cfg.validate()?;
-    let support_points = crate::support_points(&cfg.params, cfg.phase_times_s.as_deref())?;
+    let stance = crate::Stance::of(robot);
+    let support_points = crate::support_points_from(&cfg.params, cfg.phase_times_s.as_deref(), &stance)?;
     let feet: FootSamples = crate::sample(&support_points, cfg.interp, cfg.dt_s)?;
     let ik = IkConfig { check_limits: false, ..cfg.ik };
     let mut samples = Vec::with_capacity(feet.len());

@@ -26,6 +26,34 @@ pub const ZERO_POSE_FOOT_RIGHT: Point3<f64> = Point3::new(-0.0077, 0.0095, -0.26
 /// s / (`LEG_LENGTH` - d) * h.
 pub const LEG_LENGTH: f64 = 0.2665;
 
+/// Where a robot's feet stand before the gait: each foot point in its leg's
+/// BBKS at the standing pose (the thesis robot's zero pose, eqs. 5.3-5.5), and
+/// the leg length, the hip-to-foot-point height there (the lean factor's).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stance {
+    /// Left foot point in the left BBKS, m.
+    pub left: Point3<f64>,
+    /// Right foot point in the right BBKS, m.
+    pub right: Point3<f64>,
+    /// Leg length, m (> 0).
+    pub leg_length_m: f64,
+}
+
+impl Stance {
+    /// The thesis robot's, from the thesis's figures (eqs. 5.3-5.5).
+    pub const THESIS: Stance =
+        Stance { left: ZERO_POSE_FOOT_LEFT, right: ZERO_POSE_FOOT_RIGHT, leg_length_m: LEG_LENGTH };
+
+    /// A robot's, by forward kinematics of its standing pose (the zero pose):
+    /// the leg length is the mean of the two legs' hip-to-foot heights.
+    pub fn of(robot: &biped_model::Robot) -> Stance {
+        let z = biped_model::LegJoints::zeros();
+        let foot = |side| robot.leg(side).bbks_from_foot(&z) * Point3::origin();
+        let (left, right) = (foot(biped_model::Side::Left), foot(biped_model::Side::Right));
+        Stance { left, right, leg_length_m: -(left.z + right.z) / 2.0 }
+    }
+}
+
 /// The support points of both feet with their times.
 ///
 /// Index i = 0 is the lowered zero pose; i = 4j - 3, 4j - 2, 4j - 1, 4j are
@@ -77,7 +105,25 @@ pub struct SupportPoints {
 /// # Ok::<(), biped_gait::GaitError>(())
 /// ```
 pub fn support_points(params: &GaitParams, phase_times_s: Option<&[f64]>) -> Result<SupportPoints, GaitError> {
+    support_points_from(params, phase_times_s, &Stance::THESIS)
+}
+
+/// [`support_points`] for any robot: from its [`Stance`] (its standing foot
+/// points, lowered by d, and its leg length in the lean factor
+/// s / (leg length - d) * h) instead of the thesis robot's.
+pub fn support_points_from(
+    params: &GaitParams,
+    phase_times_s: Option<&[f64]>,
+    stance: &Stance,
+) -> Result<SupportPoints, GaitError> {
     params.validate()?;
+    if params.lowering_m >= stance.leg_length_m || stance.leg_length_m.is_nan() {
+        return Err(GaitError::InvalidParameter {
+            name: "lowering_m",
+            value: params.lowering_m,
+            expected: "below the robot's leg length (its hip-to-foot height standing)",
+        });
+    }
     let steps = params.steps as usize;
     let count = params.support_point_count();
 
@@ -99,11 +145,11 @@ pub fn support_points(params: &GaitParams, phase_times_s: Option<&[f64]>) -> Res
     let l = params.step_length_m;
     let s = params.lateral_shift_m;
     let d = params.lowering_m;
-    let lean = s / (LEG_LENGTH - d) * h;
+    let lean = s / (stance.leg_length_m - d) * h;
 
     // Eqs. 5.3-5.5: the zero pose, lowered by d.
-    let mut left = ZERO_POSE_FOOT_LEFT;
-    let mut right = ZERO_POSE_FOOT_RIGHT;
+    let mut left = stance.left;
+    let mut right = stance.right;
     left.z += d;
     right.z += d;
 

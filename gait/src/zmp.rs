@@ -187,6 +187,8 @@ struct LegBias {
     p: [Vector3<f64>; 6],
     /// The foot frame origin's linear and the foot's angular acceleration at qdd = 0 (Jdot qd).
     foot_acc: Vector6<f64>,
+    /// The leg's chain order ([`Leg::chain`]): the arrays are by role.
+    chain: [usize; 6],
 }
 
 /// m v, written out (the sums in nalgebra's order; measured with callgrind,
@@ -219,12 +221,15 @@ impl LegBias {
         let mut b = LegBias::default();
         let mut omega = Vector3::zeros();
         let mut alpha = Vector3::zeros();
-        let mut p_prev = f.bbks_from_joint[0].translation.vector;
+        let mut p_prev = f.bbks_from_joint[leg.chain[0]].translation.vector;
         let mut a_prev = Vector3::zeros();
-        for k in 0..6 {
+        b.chain = leg.chain;
+        // Along the chain, torso to foot; the arrays are by role (thesis order).
+        for &k in &leg.chain {
             let rot = *f.bbks_from_joint[k].rotation.to_rotation_matrix().matrix();
             let p = f.bbks_from_joint[k].translation.vector;
-            // p_k is fixed on link k-1 (the torso for k = 0, at rest relative to UKKS).
+            // p_k is fixed on the link before it on the chain (the torso for the
+            // first joint, at rest relative to UKKS).
             let a_p = point_acc(a_prev, &alpha, &omega, p - p_prev);
             let axis = &leg.joints[k].axis;
             // The x axis (every joint of the thesis robot): the first column, exactly the product.
@@ -269,9 +274,9 @@ impl LegBias {
     fn for_each_link(&self, qdd: &LegJoints, mut f: impl FnMut(usize, Vector3<f64>, Vector3<f64>)) {
         let mut alpha_q = Vector3::zeros();
         let mut a_q = Vector3::zeros();
-        for k in 0..6 {
-            if k > 0 {
-                a_q += alpha_q.cross(&(self.p[k] - self.p[k - 1]));
+        for (i, &k) in self.chain.iter().enumerate() {
+            if i > 0 {
+                a_q += alpha_q.cross(&(self.p[k] - self.p[self.chain[i - 1]]));
             }
             alpha_q += self.z[k] * qdd[k];
             let alpha = self.alpha[k] + alpha_q;
@@ -605,23 +610,26 @@ mod tests {
         ) -> (Vec<LinkKinematics>, Vector6<f64>) {
             let mut omega = Vector3::zeros();
             let mut alpha = Vector3::zeros();
-            let mut p_prev = f.bbks_from_joint[0].translation.vector;
+            let mut p_prev = f.bbks_from_joint[leg.chain[0]].translation.vector;
             let mut a_prev = Vector3::zeros();
-            let mut links = Vec::new();
             let point_acc = |a_origin: Vector3<f64>, alpha: &Vector3<f64>, omega: &Vector3<f64>, r: Vector3<f64>| {
                 a_origin + alpha.cross(&r) + omega.cross(&omega.cross(&r))
             };
-            for k in 0..6 {
+            let mut links: Vec<Option<LinkKinematics>> = (0..6).map(|_| None).collect();
+            for &k in &leg.chain {
                 let p = f.bbks_from_joint[k].translation.vector;
                 let a_p = point_acc(a_prev, &alpha, &omega, p - p_prev);
                 let z = f.axis_in_bbks(leg, k);
                 alpha += z * qdd[k] + omega.cross(&(z * qd[k]));
                 omega += z * qd[k];
                 let c = f.bbks_from_joint[k] * leg.links[k].com;
-                links.push(LinkKinematics { com: c, acc: point_acc(a_p, &alpha, &omega, c.coords - p), omega, alpha });
+                links[k] =
+                    Some(LinkKinematics { com: c, acc: point_acc(a_p, &alpha, &omega, c.coords - p), omega, alpha });
                 p_prev = p;
                 a_prev = a_p;
             }
+            let mut links: Vec<LinkKinematics> =
+                links.into_iter().map(|l| l.expect("every role is on the chain")).collect();
             let c = f.bbks_from_foot * leg.sole.com;
             links.push(LinkKinematics {
                 com: c,

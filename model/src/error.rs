@@ -26,6 +26,29 @@ pub enum ModelError {
         /// What went wrong in it.
         error: Box<ModelError>,
     },
+    /// A robot name that is neither built in nor a file.
+    #[error("unknown robot `{name}`: expected one of {known}, a robot.toml or a URDF file")]
+    UnknownRobot {
+        /// The name given.
+        name: String,
+        /// The built-in robots.
+        known: String,
+    },
+    /// A robot description (`robot.toml`) that cannot be used.
+    #[error("robot description `{file}`: {message}")]
+    Description {
+        /// The description file.
+        file: String,
+        /// What is wrong, naming the key.
+        message: String,
+    },
+    /// The URDF is not a 12-DOF biped the model can read: what was found and
+    /// what was expected.
+    #[error("not a 12-DOF biped: {message}")]
+    NotABiped {
+        /// What was found, and what was expected.
+        message: String,
+    },
     /// The text is not a URDF urdf-rs can parse.
     #[error("not a valid URDF: {message}")]
     Parse {

@@ -80,9 +80,9 @@ impl Leg {
     pub fn frames(&self, q: &LegJoints) -> LegFrames {
         let mut bbks_from_joint = [Isometry3::identity(); 6];
         let mut acc = self.bbks_from_joint1_origin;
-        for k in 0..6 {
+        for (i, &k) in self.chain.iter().enumerate() {
             let j = &self.joints[k];
-            if k > 0 {
+            if i > 0 {
                 acc *= j.parent_from_joint;
             }
             acc *= UnitQuaternion::from_axis_angle(&j.axis, q[k]);

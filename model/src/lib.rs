@@ -41,14 +41,17 @@
 //! assert!((bbks_from_foot.translation.z + 0.2665).abs() < 1e-12);
 //! ```
 
+mod describe;
 mod error;
 mod ik;
 mod kinematics;
+mod load;
 pub mod perturb;
 mod robot;
 pub mod thesis;
 pub mod urdf_gen;
 
+pub use describe::{Feet, RobotDescription};
 pub use error::ModelError;
 pub use ik::{IkConfig, IkFailure, IkSolution, Knee};
 pub use kinematics::{FootPose, LegFrames, angular_velocity_from_rpy_rates, rpy_from_rotation};
@@ -144,3 +147,37 @@ pub fn joint_name(side: Side, index: usize) -> String {
 
 /// The assets URDF, compiled in, so the default robot needs no file lookup.
 pub const THESIS_URDF: &str = include_str!("../../assets/fellmann_biped.urdf");
+
+/// A robot shipped with the testbed, compiled in (`assets/robots/NAME/`).
+#[derive(Debug, Clone, Copy)]
+pub struct BuiltinRobot {
+    /// Its name on the command line (`--robot NAME`) and in scenarios (`robot = "NAME"`).
+    pub name: &'static str,
+    /// Its URDF.
+    pub urdf: &'static str,
+    /// Its description (`robot.toml`), when it needs one.
+    pub description: Option<&'static str>,
+}
+
+impl BuiltinRobot {
+    /// Loads it.
+    pub fn load(&self) -> Result<Robot, ModelError> {
+        match self.description {
+            None => Robot::from_urdf_str(self.urdf),
+            Some(d) => {
+                let desc = RobotDescription::from_toml_str(d, &format!("assets/robots/{}/robot.toml", self.name))?;
+                Robot::from_urdf_described(self.urdf, &desc)
+            }
+        }
+    }
+}
+
+/// The robots shipped: the thesis robot (the default) and others.
+pub const BUILTIN_ROBOTS: &[BuiltinRobot] = &[
+    BuiltinRobot { name: "thesis", urdf: THESIS_URDF, description: None },
+    BuiltinRobot {
+        name: "darwin-op",
+        urdf: include_str!("../../assets/robots/darwin-op/robot.urdf"),
+        description: Some(include_str!("../../assets/robots/darwin-op/robot.toml")),
+    },
+];

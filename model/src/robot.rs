@@ -82,15 +82,24 @@ pub struct JointInfo {
 pub struct Leg {
     /// Which leg.
     pub side: Side,
-    /// The six revolute joints, hip roll first.
+    /// The six revolute joints by role, in thesis order (hip roll, hip yaw, hip
+    /// pitch, knee, ankle pitch, ankle roll) whatever order the chain has them in.
     pub joints: [JointInfo; 6],
-    /// The links moved by joints 1..6 (`links[k]` is joint k's child).
+    /// The links moved by the joints (`links[k]` is joint k's child, with the
+    /// links fixed to it merged in), by role as `joints`.
     pub links: [LinkInertial; 6],
+    /// The joints' order along the chain from the torso to the foot: `chain[i]`
+    /// is the role (index into `joints`) of the i-th joint from the torso. The
+    /// thesis robot's is `[0, 1, 2, 3, 4, 5]`; a hip-yaw-first robot's (Darwin-OP,
+    /// Wolfgang-OP) `[1, 0, 2, 3, 4, 5]`. `joints[k].parent_from_joint` is relative
+    /// to the frame of the joint before it on the chain (the torso for the first).
+    pub chain: [usize; 6],
     /// The sole link (the foot frame), fixed to `links[5]`; may be massless.
     pub sole: LinkInertial,
-    /// UKKS from BBKS: a pure translation to the hip roll joint's origin.
+    /// UKKS from BBKS: a pure translation to the origin of the chain's first
+    /// joint (the thesis robot's hip roll).
     pub ukks_from_bbks: Isometry3<f64>,
-    /// BBKS from the hip roll joint's frame at q = 0 (its origin rotation).
+    /// BBKS from the chain's first joint's frame at q = 0 (its origin rotation).
     pub(crate) bbks_from_joint1_origin: Isometry3<f64>,
     /// Ankle-roll link frame from the foot frame (the fixed sole joint).
     pub ankle_from_foot: Isometry3<f64>,
@@ -117,6 +126,12 @@ impl Leg {
         })
     }
 
+    /// The role index of the foot link: the last joint on the chain (ankle roll
+    /// for every robot shipped); `links[foot_index()]` carries the sole.
+    pub fn foot_index(&self) -> usize {
+        self.chain[5]
+    }
+
     /// Total mass of the leg's links, kg.
     pub fn mass(&self) -> f64 {
         self.links.iter().map(|l| l.mass).sum::<f64>() + self.sole.mass
@@ -130,7 +145,7 @@ pub struct Robot {
     pub name: String,
     /// The torso link (frame = UKKS): the upper body as one rigid mass.
     pub torso: LinkInertial,
-    legs: [Leg; 2],
+    pub(crate) legs: [Leg; 2],
 }
 
 fn finite3(element: &str, field: &str, v: &[f64; 3]) -> Result<(), ModelError> {
@@ -147,7 +162,7 @@ fn finite3(element: &str, field: &str, v: &[f64; 3]) -> Result<(), ModelError> {
     Ok(())
 }
 
-fn pose_of(element: &str, field: &str, p: &urdf_rs::Pose) -> Result<Isometry3<f64>, ModelError> {
+pub(crate) fn pose_of(element: &str, field: &str, p: &urdf_rs::Pose) -> Result<Isometry3<f64>, ModelError> {
     finite3(element, &format!("{field} xyz"), &p.xyz)?;
     finite3(element, &format!("{field} rpy"), &p.rpy)?;
     Ok(Isometry3::from_parts(
@@ -247,7 +262,11 @@ fn physical_inertia(link: &str, inertia: &Matrix3<f64>) -> Result<(), ModelError
     }
 }
 
-fn link_inertial(link: &urdf_rs::Link, materials: &HashMap<String, [f64; 4]>) -> Result<LinkInertial, ModelError> {
+pub(crate) fn link_inertial(
+    link: &urdf_rs::Link,
+    materials: &HashMap<String, [f64; 4]>,
+    inertia_scale: f64,
+) -> Result<LinkInertial, ModelError> {
     let element = format!("link `{}`", link.name);
     let inertial = &link.inertial;
     let mass = non_negative(&element, "mass", inertial.mass.value)?;
@@ -269,7 +288,7 @@ fn link_inertial(link: &urdf_rs::Link, materials: &HashMap<String, [f64; 4]>) ->
     let local = Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
     physical_inertia(&link.name, &local)?;
     let r = com_pose.rotation.to_rotation_matrix();
-    let inertia = r.matrix() * local * r.matrix().transpose();
+    let inertia = r.matrix() * local * r.matrix().transpose() * inertia_scale;
     let mut visuals = Vec::new();
     for v in &link.visual {
         if let Some(mut g) = geom(&element, &v.name, &v.origin, &v.geometry, false)? {
@@ -296,29 +315,68 @@ fn link_inertial(link: &urdf_rs::Link, materials: &HashMap<String, [f64; 4]>) ->
     })
 }
 
-impl Robot {
-    /// The thesis robot from the URDF compiled into the crate (`assets/fellmann_biped.urdf`).
-    pub fn thesis() -> Robot {
-        // The compiled-in file is checked by the tests; failing here is a bug.
-        Robot::from_urdf_str(THESIS_URDF).expect("the built-in URDF is valid (checked by the tests)")
+/// A revolute joint's [`JointInfo`], its origin given (the URDF's, or composed
+/// with fixed joints before it): axis, limits, effort and velocity checked.
+pub(crate) fn joint_info(j: &urdf_rs::Joint, origin: Isometry3<f64>) -> Result<JointInfo, ModelError> {
+    let name = &j.name;
+    let element = format!("joint `{name}`");
+    finite3(&element, "axis xyz", &j.axis.xyz)?;
+    let axis = Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]);
+    let axis = Unit::try_new(axis, 1e-9).ok_or_else(|| ModelError::InvalidValue {
+        element: element.clone(),
+        field: "axis xyz norm".into(),
+        value: axis.norm(),
+        expected: "a non-zero axis",
+    })?;
+    let lim = &j.limit;
+    for (f, v) in [("limit lower", lim.lower), ("limit upper", lim.upper)] {
+        if !v.is_finite() {
+            return Err(ModelError::InvalidValue {
+                element,
+                field: f.into(),
+                value: v,
+                expected: "a finite angle in rad",
+            });
+        }
     }
-
-    /// Loads and validates a URDF file.
-    pub fn from_urdf_file(path: impl AsRef<Path>) -> Result<Robot, ModelError> {
-        let path = path.as_ref();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ModelError::Io { path: path.display().to_string(), message: e.to_string() })?;
-        Robot::from_urdf_str(&text)
-            .map_err(|e| ModelError::InFile { path: path.display().to_string(), error: Box::new(e) })
+    if lim.lower >= lim.upper {
+        return Err(ModelError::InvalidValue {
+            element,
+            field: "limit upper".into(),
+            value: lim.upper,
+            expected: "an upper limit above the lower limit",
+        });
     }
+    let effort = non_negative(&element, "limit effort", lim.effort)?;
+    let velocity = non_negative(&element, "limit velocity", lim.velocity)?;
+    Ok(JointInfo {
+        name: name.clone(),
+        parent_from_joint: origin,
+        axis,
+        lower: lim.lower,
+        upper: lim.upper,
+        effort,
+        velocity,
+    })
+}
 
-    /// Parses and validates URDF text.
-    pub fn from_urdf_str(text: &str) -> Result<Robot, ModelError> {
-        let urdf = urdf_rs::read_from_string(text).map_err(|e| ModelError::Parse { message: e.to_string() })?;
-        Robot::from_urdf(&urdf)
-    }
+/// A URDF checked to be a tree: unique names, links that exist, one parent per
+/// link, no cycles, exactly one root.
+pub(crate) struct Tree<'a> {
+    /// Material colours by name.
+    pub materials: HashMap<String, [f64; 4]>,
+    /// Links by name.
+    pub links: HashMap<&'a str, &'a urdf_rs::Link>,
+    /// Joints by name.
+    pub joints: HashMap<&'a str, &'a urdf_rs::Joint>,
+    /// The joint whose child a link is.
+    pub parent_of: HashMap<&'a str, &'a urdf_rs::Joint>,
+    /// The root link.
+    pub root: &'a urdf_rs::Link,
+}
 
-    fn from_urdf(urdf: &urdf_rs::Robot) -> Result<Robot, ModelError> {
+impl<'a> Tree<'a> {
+    pub(crate) fn new(urdf: &'a urdf_rs::Robot) -> Result<Tree<'a>, ModelError> {
         let materials: HashMap<String, [f64; 4]> =
             urdf.materials.iter().filter_map(|m| m.color.as_ref().map(|c| (m.name.clone(), *c.rgba))).collect();
 
@@ -360,12 +418,83 @@ impl Robot {
                 cur = j.parent.link.as_str();
             }
         }
-        // Exactly one root, the torso.
+        // Exactly one root.
         let mut roots = urdf.links.iter().filter(|l| !parent_of.contains_key(l.name.as_str()));
         let root = roots.next().ok_or(ModelError::NoRoot)?;
         if let Some(second) = roots.next() {
             return Err(ModelError::SecondRoot { first: root.name.clone(), second: second.name.clone() });
         }
+        Ok(Tree { materials, links, joints, parent_of, root })
+    }
+}
+
+impl Robot {
+    /// The thesis robot from the URDF compiled into the crate (`assets/fellmann_biped.urdf`).
+    pub fn thesis() -> Robot {
+        // The compiled-in file is checked by the tests; failing here is a bug.
+        Robot::from_urdf_str(THESIS_URDF).expect("the built-in URDF is valid (checked by the tests)")
+    }
+
+    /// Loads and validates a URDF file.
+    pub fn from_urdf_file(path: impl AsRef<Path>) -> Result<Robot, ModelError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ModelError::Io { path: path.display().to_string(), message: e.to_string() })?;
+        Robot::from_urdf_str(&text)
+            .map_err(|e| ModelError::InFile { path: path.display().to_string(), error: Box::new(e) })
+    }
+
+    /// Loads any 12-DOF biped: URDF text with its description (`robot.toml`),
+    /// the legs found by structure ([`crate::RobotDescription`], module `load`).
+    pub fn from_urdf_described(text: &str, desc: &crate::RobotDescription) -> Result<Robot, ModelError> {
+        let urdf = urdf_rs::read_from_string(text).map_err(|e| ModelError::Parse { message: e.to_string() })?;
+        crate::load::from_urdf_generic(&urdf, desc)
+    }
+
+    /// The robot a user names: a built-in one by name ([`crate::BUILTIN_ROBOTS`]),
+    /// a description file (`*.toml`, its `urdf` relative to it) or a URDF file.
+    pub fn from_name_or_path(robot: &str) -> Result<Robot, ModelError> {
+        if let Some(b) = crate::BUILTIN_ROBOTS.iter().find(|b| b.name == robot) {
+            return b.load();
+        }
+        let path = Path::new(robot);
+        if path.extension().is_some_and(|e| e == "toml") {
+            let desc = crate::RobotDescription::from_file(path)?;
+            let urdf = desc.urdf.clone().ok_or_else(|| ModelError::Description {
+                file: path.display().to_string(),
+                message: "`urdf` is missing: expected the URDF's path, relative to this file".into(),
+            })?;
+            let urdf = path.parent().map_or(urdf.clone(), |d| d.join(&urdf));
+            let text = std::fs::read_to_string(&urdf)
+                .map_err(|e| ModelError::Io { path: urdf.display().to_string(), message: e.to_string() })?;
+            return Robot::from_urdf_described(&text, &desc)
+                .map_err(|e| ModelError::InFile { path: urdf.display().to_string(), error: Box::new(e) });
+        }
+        if path.extension().is_none() && !path.exists() {
+            let names: Vec<&str> = crate::BUILTIN_ROBOTS.iter().map(|b| b.name).collect();
+            return Err(ModelError::UnknownRobot { name: robot.to_string(), known: names.join(", ") });
+        }
+        Robot::from_urdf_file(path)
+    }
+
+    /// Parses and validates URDF text.
+    pub fn from_urdf_str(text: &str) -> Result<Robot, ModelError> {
+        let urdf = urdf_rs::read_from_string(text).map_err(|e| ModelError::Parse { message: e.to_string() })?;
+        Robot::from_urdf(&urdf)
+    }
+
+    fn from_urdf(urdf: &urdf_rs::Robot) -> Result<Robot, ModelError> {
+        // The thesis's own joint names: the strict loader (names, order and
+        // root fixed). Any other URDF: found by its structure (crate::load).
+        let thesis_name = |n: &str| {
+            Side::BOTH
+                .iter()
+                .any(|&s| (0..6).any(|k| joint_name(s, k) == n) || n == format!("{}_{SOLE_JOINT}", s.prefix()))
+        };
+        if !urdf.joints.iter().any(|j| thesis_name(&j.name)) {
+            return crate::load::from_urdf_generic(urdf, &crate::RobotDescription::default());
+        }
+        let Tree { materials, links, joints, root, .. } = Tree::new(urdf)?;
         if root.name != TORSO_LINK {
             return Err(ModelError::WrongRoot { found: root.name.clone(), expected: TORSO_LINK });
         }
@@ -381,7 +510,7 @@ impl Robot {
                 return Err(ModelError::UnexpectedJoint { name: j.name.clone() });
             }
         }
-        let torso = link_inertial(root, &materials)?;
+        let torso = link_inertial(root, &materials, 1.0)?;
         positive(&format!("link `{}`", torso.name), "mass", torso.mass)
             .map_err(|_| ModelError::NoMass { link: torso.name.clone(), mass: torso.mass })?;
         let legs = [Side::Left, Side::Right].map(|s| Self::build_leg(s, &joints, &links, &materials));
@@ -425,49 +554,13 @@ impl Robot {
             }
             let origin = pose_of(&element, "origin", &j.origin)?;
             let link = links[j.child.link.as_str()];
-            let inertial = link_inertial(link, materials)?;
+            let inertial = link_inertial(link, materials, 1.0)?;
             if k < 6 {
-                finite3(&element, "axis xyz", &j.axis.xyz)?;
-                let axis = Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]);
-                let axis = Unit::try_new(axis, 1e-9).ok_or_else(|| ModelError::InvalidValue {
-                    element: element.clone(),
-                    field: "axis xyz norm".into(),
-                    value: axis.norm(),
-                    expected: "a non-zero axis",
-                })?;
-                let lim = &j.limit;
-                for (f, v) in [("limit lower", lim.lower), ("limit upper", lim.upper)] {
-                    if !v.is_finite() {
-                        return Err(ModelError::InvalidValue {
-                            element,
-                            field: f.into(),
-                            value: v,
-                            expected: "a finite angle in rad",
-                        });
-                    }
-                }
-                if lim.lower >= lim.upper {
-                    return Err(ModelError::InvalidValue {
-                        element,
-                        field: "limit upper".into(),
-                        value: lim.upper,
-                        expected: "an upper limit above the lower limit",
-                    });
-                }
-                let effort = non_negative(&element, "limit effort", lim.effort)?;
-                let velocity = non_negative(&element, "limit velocity", lim.velocity)?;
+                let info = joint_info(j, origin)?;
                 if inertial.mass <= 0.0 {
                     return Err(ModelError::NoMass { link: inertial.name.clone(), mass: inertial.mass });
                 }
-                infos.push(JointInfo {
-                    name: name.clone(),
-                    parent_from_joint: origin,
-                    axis,
-                    lower: lim.lower,
-                    upper: lim.upper,
-                    effort,
-                    velocity,
-                });
+                infos.push(info);
             } else {
                 infos.push(JointInfo {
                     name: name.clone(),
@@ -496,6 +589,7 @@ impl Robot {
             side,
             joints,
             links,
+            chain: [0, 1, 2, 3, 4, 5],
             sole,
             ukks_from_bbks,
             bbks_from_joint1_origin,
@@ -508,7 +602,7 @@ impl Robot {
 
     /// The sole rectangle: the bottom face of the sole link's first collision box,
     /// which must be axis-aligned with the foot frame.
-    fn sole_rectangle(sole: &LinkInertial) -> Result<([Point2<f64>; 4], f64), ModelError> {
+    pub(crate) fn sole_rectangle(sole: &LinkInertial) -> Result<([Point2<f64>; 4], f64), ModelError> {
         let no_box = || ModelError::NoSoleBox { link: sole.name.clone() };
         let g = sole.collisions.first().ok_or_else(no_box)?;
         let Shape::Box { size } = g.shape else { return Err(no_box()) };

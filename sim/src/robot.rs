@@ -80,8 +80,11 @@ pub struct SimRobot {
     /// The torso body's frame from UKKS: a pure translation by minus the
     /// torso's centre of mass.
     pub torso_body_from_ukks: Isometry3<f64>,
-    /// Link bodies per leg (left, right), hip roll link first; `links[s][5]` is the foot.
+    /// Link bodies per leg (left, right), by role as the model's `Leg::links`
+    /// (hip roll link first); the foot is [`Self::foot`].
     pub links: [[RigidBodyHandle; 6]; 2],
+    /// Per leg, the role of the foot link ([`biped_model::Leg::foot_index`]).
+    pub foot_index: [usize; 2],
     /// The revolute joints per leg, thesis order: the motor side of each
     /// servo (the hinge its motor drives).
     pub joints: [[MultibodyJointHandle; 6]; 2],
@@ -129,7 +132,7 @@ impl SimRobot {
 
     /// The foot body of a leg.
     pub fn foot(&self, side: Side) -> RigidBodyHandle {
-        self.links[side.index()][5]
+        self.links[side.index()][self.foot_index[side.index()]]
     }
 }
 
@@ -201,18 +204,19 @@ pub fn build_robot(world: &mut PhysicsWorld, robot: &Robot, options: &BuildOptio
     }
 
     let mut links = [[torso; 6]; 2];
-    let mut joints = Vec::with_capacity(12);
+    let mut joints = [[None; 6]; 2];
     let mut play = [[None; 6]; 2];
     let mut soles = Vec::with_capacity(2);
     for side in Side::BOTH {
         let s = side.index();
         let leg = robot.leg(side);
         let mut parent = torso;
-        for k in 0..6 {
+        // Along the chain, torso to foot (the arrays are by role, thesis order).
+        for (i, &k) in leg.chain.iter().enumerate() {
             let link = &leg.links[k];
             let mut props = link_mass_properties(link, 1.0);
             let mut mass = link.mass;
-            if k == 5 && leg.sole.mass > 0.0 {
+            if i == 5 && leg.sole.mass > 0.0 {
                 props += link_mass_properties(&leg.sole, 1.0).transform_by(&pose_from_isometry(&leg.ankle_from_foot));
                 mass += leg.sole.mass;
             }
@@ -225,7 +229,7 @@ pub fn build_robot(world: &mut PhysicsWorld, robot: &Robot, options: &BuildOptio
             for c in attach_collisions(world, link, body, &Isometry3::identity())? {
                 fall_colliders.push((link.name.clone(), c));
             }
-            if k == 5 {
+            if i == 5 {
                 let sole = attach_collisions(world, &leg.sole, body, &leg.ankle_from_foot)?;
                 let &[sole] = sole.as_slice() else {
                     // biped-model guarantees a first collision box on the sole link.
@@ -244,7 +248,7 @@ pub fn build_robot(world: &mut PhysicsWorld, robot: &Robot, options: &BuildOptio
             }
             let j = &leg.joints[k];
             let parent_from_joint =
-                if k == 0 { torso_body_from_ukks * j.parent_from_joint } else { j.parent_from_joint };
+                if i == 0 { torso_body_from_ukks * j.parent_from_joint } else { j.parent_from_joint };
             let spec = RevoluteSpec {
                 motor: Some(options.motors[s][k]),
                 limits_rad: options.joint_limits.then_some([j.lower, j.upper]),
@@ -253,13 +257,12 @@ pub fn build_robot(world: &mut PhysicsWorld, robot: &Robot, options: &BuildOptio
             let (motor_joint, play_joint) =
                 world.insert_servo_hinge(parent, body, &spec, &options.dynamics[s][k], &link.name)?;
             play[s][k] = play_joint;
-            joints.push(motor_joint);
+            joints[s][k] = Some(motor_joint);
             links[s][k] = body;
             parent = body;
         }
     }
-    let joints: [[MultibodyJointHandle; 6]; 2] =
-        [std::array::from_fn(|k| joints[k]), std::array::from_fn(|k| joints[6 + k])];
+    let joints: [[MultibodyJointHandle; 6]; 2] = joints.map(|j| j.map(|h| h.expect("every role is on the chain")));
     let angles: Vec<(MultibodyJointHandle, f64)> =
         (0..2).flat_map(|s| (0..6).map(move |k| (joints[s][k], options.q[s][k]))).collect();
     world.set_joint_angles(&angles)?;
@@ -282,6 +285,7 @@ pub fn build_robot(world: &mut PhysicsWorld, robot: &Robot, options: &BuildOptio
         torso,
         torso_body_from_ukks,
         links,
+        foot_index: [robot.leg(Side::Left).foot_index(), robot.leg(Side::Right).foot_index()],
         joints,
         play,
         motors: options.motors,

@@ -172,10 +172,11 @@ pub fn least_corner_mass_kg(robot: &Robot, side: Side) -> f64 {
     let leg = robot.leg(side);
     // Both bodies in the foot (sole) frame.
     let foot_from_ankle = leg.ankle_from_foot.inverse();
+    let foot = &leg.links[leg.foot_index()];
     let parts = [
-        (leg.links[5].mass, foot_from_ankle * leg.links[5].com, {
+        (foot.mass, foot_from_ankle * foot.com, {
             let r = foot_from_ankle.rotation.to_rotation_matrix();
-            r.matrix() * leg.links[5].inertia * r.matrix().transpose()
+            r.matrix() * foot.inertia * r.matrix().transpose()
         }),
         (leg.sole.mass, leg.sole.com, leg.sole.inertia),
     ];

@@ -11,9 +11,10 @@ use std::process::ExitCode;
 const MM_PER_M: f64 = 1e3;
 
 pub fn load_robot(args: &RobotArgs) -> Result<Robot> {
-    match &args.urdf {
-        None => Ok(Robot::thesis()),
-        Some(path) => Ok(Robot::from_urdf_file(path)?),
+    match (&args.urdf, &args.robot) {
+        (Some(path), _) => Ok(Robot::from_urdf_file(path)?),
+        (None, Some(r)) => Ok(Robot::from_name_or_path(r)?),
+        (None, None) => Ok(Robot::thesis()),
     }
 }
 

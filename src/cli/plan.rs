@@ -42,6 +42,9 @@ pub struct GaitArgs {
     /// Knee branch: backward (the thesis's original pattern) or forward (its modified pattern) [default: backward].
     #[arg(long)]
     pub knee: Option<biped_model::Knee>,
+    /// The robot: a built-in one (thesis, darwin-op), a robot.toml or a URDF file [default: the scenario's, or thesis].
+    #[arg(long, value_name = "NAME|FILE")]
+    pub robot: Option<String>,
 }
 
 impl GaitArgs {
@@ -64,14 +67,29 @@ impl GaitArgs {
     /// The scenario: the file (or the built-in thesis walk) with the flags applied.
     pub fn scenario(&self) -> Result<Scenario> {
         let overrides = self.overrides();
+        let mut file = match &self.scenario {
+            Some(path) => biped::scenario::ScenarioToml::read(path)?,
+            None => biped::scenario::ScenarioToml::default(),
+        };
+        file.gait.overlay(&overrides);
+        self.overlay_robot(&mut file);
         Ok(match &self.scenario {
-            Some(path) => Scenario::load(path, &overrides)?,
-            None => Scenario::resolve(
-                biped::scenario::ScenarioToml { gait: overrides, ..Default::default() },
-                "built-in thesis walk",
-                None,
-            )?,
+            Some(path) => Scenario::resolve(file, &path.display().to_string(), path.parent())?,
+            None => Scenario::resolve(file, "built-in thesis walk", None)?,
         })
+    }
+
+    /// `--robot` over the file's `robot` / `urdf`: a built-in name as it is, a
+    /// file relative to the working folder (made absolute, since the file's
+    /// own paths are relative to its folder).
+    pub fn overlay_robot(&self, file: &mut biped::scenario::ScenarioToml) {
+        if let Some(r) = &self.robot {
+            let builtin = biped_model::BUILTIN_ROBOTS.iter().any(|b| b.name == r.as_str());
+            let p = std::path::PathBuf::from(r);
+            file.robot =
+                Some(if builtin { r.clone() } else { std::path::absolute(&p).unwrap_or(p).display().to_string() });
+            file.urdf = None;
+        }
     }
 }
 

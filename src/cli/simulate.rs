@@ -193,7 +193,8 @@ pub fn scenario(gait: &GaitArgs, physics: &PhysicsArgs) -> Result<Scenario> {
         || servo_over != biped::scenario::servo::ServoToml::default()
         || physics.servo.servo_stream.is_some()
         || physics.controller.is_some()
-        || physics.stabiliser;
+        || physics.stabiliser
+        || gait.robot.is_some();
     let mut scenario = scenario_with(gait, physics, &gait_over, &phys_over, &servo_over)?;
     if changed && scenario.expect != biped::scenario::ExpectToml::default() {
         eprintln!("note: flags change `{}`, so its [expect] block is not checked", scenario.name);
@@ -213,6 +214,7 @@ fn scenario_with(
         Some(path) => {
             let mut file = biped::scenario::ScenarioToml::read(path)?;
             file.gait.overlay(gait_over);
+            gait.overlay_robot(&mut file);
             file.physics.overlay(phys_over);
             file.servo.overlay(servo_over);
             physics.overlay_controller(&mut file.controller);
@@ -221,6 +223,7 @@ fn scenario_with(
         None => {
             let mut file = biped::scenario::ScenarioToml::parse(THESIS_WALK_TOML, "scenarios/thesis-walk.toml")?;
             file.gait.overlay(gait_over);
+            gait.overlay_robot(&mut file);
             file.physics.overlay(phys_over);
             file.servo.overlay(servo_over);
             physics.overlay_controller(&mut file.controller);

@@ -370,10 +370,7 @@ fn write_best(setup: &TuneSetup, winner: &TrialRecord, score: &tune::Score, rech
     if let Some(u) = &setup.uncertainty {
         t.uncertainty = Some(u.1.clone());
     }
-    if let Some(urdf) = &t.urdf {
-        let p = setup.spec.scenario_dir.as_deref().map_or(urdf.clone(), |d| d.join(urdf));
-        t.urdf = Some(std::path::absolute(&p).unwrap_or(p));
-    }
+    t.absolute_robot_paths(setup.spec.scenario_dir.as_deref());
     let values: Vec<String> =
         setup.space.params.iter().zip(&winner.point).map(|(p, v)| format!("{} = {v}", p.key)).collect();
     let mut head = format!(

@@ -37,10 +37,7 @@ pub fn worst_scenario(setup: &Setup, i: usize, row: &[String]) -> anyhow::Result
         setup.spec.scenario_source, setup.spec.seed, setup.spec.samples
     ));
     // A relative URDF path was relative to the scenario's folder, not to this file's.
-    if let Some(urdf) = &t.urdf {
-        let p = setup.spec.scenario_dir.as_deref().map_or(urdf.clone(), |d| d.join(urdf));
-        t.urdf = Some(std::path::absolute(&p).unwrap_or(p));
-    }
+    t.absolute_robot_paths(setup.spec.scenario_dir.as_deref());
     let d = o.distance_mm.unwrap_or(0.0);
     t.expect = ExpectToml {
         fell: Some(o.fell),

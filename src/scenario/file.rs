@@ -191,6 +191,9 @@ pub struct ScenarioToml {
     pub description: Option<String>,
     /// URDF of the robot, relative to the scenario file [default: the built-in robot].
     pub urdf: Option<PathBuf>,
+    /// The robot: a built-in one by name (`thesis`, `darwin-op`), or a
+    /// `robot.toml` or URDF file relative to the scenario file [default: thesis].
+    pub robot: Option<String>,
     /// The gait.
     #[serde(default)]
     pub gait: GaitToml,
@@ -251,6 +254,22 @@ impl PhysicsToml {
 }
 
 impl ScenarioToml {
+    /// Makes the robot's file paths absolute (they were relative to
+    /// `scenario_dir`), for a copy of this scenario written elsewhere.
+    pub fn absolute_robot_paths(&mut self, scenario_dir: Option<&Path>) {
+        let absolute = |p: PathBuf| {
+            let p = scenario_dir.map_or(p.clone(), |d| d.join(&p));
+            std::path::absolute(&p).unwrap_or(p)
+        };
+        if let Some(urdf) = self.urdf.take() {
+            self.urdf = Some(absolute(urdf));
+        }
+        if let Some(r) = self.robot.take() {
+            let builtin = biped_model::BUILTIN_ROBOTS.iter().any(|b| b.name == r);
+            self.robot = Some(if builtin { r } else { absolute(PathBuf::from(r)).display().to_string() });
+        }
+    }
+
     /// Reads and parses a scenario file (no validation yet).
     pub fn read(path: &Path) -> Result<ScenarioToml, ScenarioError> {
         let text = std::fs::read_to_string(path)

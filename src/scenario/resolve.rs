@@ -6,7 +6,7 @@
 use super::{ExpectToml, GaitToml, PhysicsSpec, PhysicsToml, ScenarioError, ScenarioToml, check};
 use biped_gait::{GaitParams, Interpolation, PlanConfig};
 use biped_model::{IkConfig, Knee};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// A validated scenario, SI units.
 #[derive(Debug, Clone)]
@@ -17,8 +17,9 @@ pub struct Scenario {
     pub description: String,
     /// Where it came from (`built-in` for the defaults).
     pub source: String,
-    /// URDF to load, if not the built-in robot.
-    pub urdf: Option<PathBuf>,
+    /// The robot, if not the thesis's: a built-in name, or a robot.toml or URDF
+    /// path (resolved against the scenario's folder).
+    pub robot: Option<String>,
     /// The plan to compute.
     pub plan: PlanConfig,
     /// Physics settings and disturbances.
@@ -203,12 +204,26 @@ impl Scenario {
                 }
             }
         }
-        let urdf = file.urdf.as_ref().map(|u| base_dir.map(|b| b.join(u)).unwrap_or_else(|| u.clone()));
+        let in_dir = |u: &Path| base_dir.map(|b| b.join(u)).unwrap_or_else(|| u.to_path_buf()).display().to_string();
+        let robot = match (&file.urdf, &file.robot) {
+            (Some(_), Some(_)) => {
+                return Err(ScenarioError::Invalid {
+                    path: origin.to_string(),
+                    field: "robot".into(),
+                    value: file.robot.clone().unwrap_or_default(),
+                    expected: "either `robot` or `urdf`, not both".into(),
+                });
+            }
+            (Some(u), None) => Some(in_dir(u)),
+            (None, Some(r)) if biped_model::BUILTIN_ROBOTS.iter().any(|b| b.name == r.as_str()) => Some(r.clone()),
+            (None, Some(r)) => Some(in_dir(Path::new(r))),
+            (None, None) => None,
+        };
         Ok(Scenario {
             name,
             description: file.description.clone().unwrap_or_default(),
             source: origin.to_string(),
-            urdf,
+            robot,
             plan,
             physics,
             expect: file.expect.clone(),

@@ -97,12 +97,14 @@ class Robot:
         plant.mutable_gravity_field().set_gravity_vector(np.array(spec["gravity_m_per_s2"]))
         t = spec["torso"]
         self.torso = plant.AddRigidBody(t["name"], spatial_inertia(t["mass_kg"], t["com"], t["inertia"]))
-        self.joints = []
+        # By role (thesis order, 6 per leg), whatever the chain's order.
+        self.joints = [None] * (6 * len(spec["legs"]))
         self.feet = []
         law = spec["law"]
-        for leg in spec["legs"]:
+        for s_index, leg in enumerate(spec["legs"]):
             parent = self.torso
-            for k, link in enumerate(leg["links"]):
+            # leg["links"] is in chain order (torso to foot), each with its role.
+            for link in leg["links"]:
                 body = plant.AddRigidBody(link["name"], spatial_inertia(link["mass_kg"], link["com"], link["inertia"]))
                 j = link["joint"]
                 frame = plant.AddFrame(
@@ -111,7 +113,7 @@ class Robot:
                 joint = RevoluteJoint(j["name"], frame, body.body_frame(), np.array(j["axis"]), damping=0.0)
                 if spec["joint_limits"] and not continuous:
                     joint.set_position_limits(np.array([j["lower"]]), np.array([j["upper"]]))
-                self.joints.append(plant.AddJoint(joint))
+                self.joints[6 * s_index + link["role"]] = plant.AddJoint(joint)
                 parent = body
             # The sole: a body welded to the foot (the foot frame of the trace),
             # with spheres whose bottoms are its corners.

@@ -188,8 +188,11 @@ impl DrakeEngine {
             .iter()
             .map(|&side| {
                 let leg = robot.leg(side);
-                let links: Vec<Value> = (0..6)
-                    .map(|k| {
+                // In chain order (torso to foot), each with its role.
+                let links: Vec<Value> = leg
+                    .chain
+                    .iter()
+                    .map(|&k| {
                         let (l, j) = (&leg.links[k], &leg.joints[k]);
                         let mut joint = pose_json(&j.parent_from_joint);
                         let o = joint.as_object_mut().expect("an object");
@@ -197,7 +200,7 @@ impl DrakeEngine {
                         o.insert("axis".into(), json!([j.axis.x, j.axis.y, j.axis.z]));
                         o.insert("lower".into(), json!(j.lower));
                         o.insert("upper".into(), json!(j.upper));
-                        json!({"name": l.name, "mass_kg": l.mass, "com": [l.com.x, l.com.y, l.com.z],
+                        json!({"name": l.name, "role": k, "mass_kg": l.mass, "com": [l.com.x, l.com.y, l.com.z],
                                "inertia": matrix_json(&l.inertia), "joint": joint})
                     })
                     .collect();

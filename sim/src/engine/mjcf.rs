@@ -362,7 +362,9 @@ pub fn mjcf(robot: &Robot, o: &MjcfOptions) -> (String, MjcfNames) {
         let s = side.index();
         let leg = robot.leg(side);
         let mut close = 0;
-        for k in 0..6 {
+        // Bodies nest along the chain (torso to foot); names.joints is by role.
+        let mut leg_joints: [Option<(String, Option<String>, String)>; 6] = Default::default();
+        for (c, &k) in leg.chain.iter().enumerate() {
             let i = 6 * s + k;
             let (j, link) = (&leg.joints[k], &leg.links[k]);
             let [armature, damping, friction, backlash] = o.dynamics[i];
@@ -407,8 +409,8 @@ pub fn mjcf(robot: &Robot, o: &MjcfOptions) -> (String, MjcfNames) {
                 r#"    <general name="{act}" joint="{}" gaintype="fixed" biastype="affine" gainprm="0" biasprm="0 0 0"/>"#,
                 j.name
             );
-            names.joints.push((j.name.clone(), play, act));
-            if k == 5 {
+            leg_joints[k] = Some((j.name.clone(), play, act));
+            if c == 5 {
                 let sole = &leg.sole;
                 let _ = writeln!(x, r#"<body name="{}" {}>"#, sole.name, pose_attrs(&leg.ankle_from_foot));
                 if sole.mass > 0.0 {
@@ -435,6 +437,7 @@ pub fn mjcf(robot: &Robot, o: &MjcfOptions) -> (String, MjcfNames) {
         for _ in 0..close {
             x.push_str("</body>\n");
         }
+        names.joints.extend(leg_joints.into_iter().map(|j| j.expect("every role is on the chain")));
     }
     x.push_str("    </body>\n  </worldbody>\n");
     let _ = write!(x, "  <contact>\n{pairs}  </contact>\n  <actuator>\n{actuators}  </actuator>\n</mujoco>\n");
