@@ -137,6 +137,27 @@ fn ideal_servo_walk_falls_in_both_engines_under_the_stated_contact_law() {
     std::fs::remove_dir_all(&out).ok();
 }
 
+#[cfg(feature = "mujoco")]
+#[test]
+fn a_second_robot_walks_in_both_engines_and_falls_in_both_on_factory_servos() {
+    // Darwin-OP from its own URDF (issue 26), the MJCF built from the same
+    // model. Characterisations (docs/robots.md, each converged in dt in both
+    // engines when recorded): the B-spline at slope 2 walks 85.2 / 83.5 mm,
+    // factory servos fall at 2.94 / 2.92 s.
+    let (code, v, out) = crosscheck("scenarios/darwin-op-walk.toml", "darwin-walk");
+    same_report_shape(&out);
+    let c = &v["comparison"];
+    assert_eq!((c["fell"]["rapier"].as_bool(), c["fell"]["mujoco"].as_bool()), (Some(false), Some(false)));
+    assert_eq!(c["agree"], true, "{}", c["criteria"]);
+    assert_eq!(code, 0);
+    std::fs::remove_dir_all(&out).ok();
+    let (_, v, out) = crosscheck("scenarios/darwin-op-factory-servos.toml", "darwin-factory");
+    let c = &v["comparison"];
+    assert_eq!((c["fell"]["rapier"].as_bool(), c["fell"]["mujoco"].as_bool()), (Some(true), Some(true)));
+    assert_eq!(c["agree"], true, "{}", c["criteria"]);
+    std::fs::remove_dir_all(&out).ok();
+}
+
 #[cfg(not(feature = "mujoco"))]
 #[test]
 fn without_mujoco_it_says_how_to_build_with_it_and_exits_7() {

@@ -107,3 +107,21 @@ fn urdf_command_prints_the_committed_file() {
     let file = std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/fellmann_biped.urdf")).unwrap();
     assert!(out.stdout == file, "`biped urdf` differs from assets/fellmann_biped.urdf");
 }
+
+#[test]
+fn model_reads_a_built_in_robot_other_than_the_thesis_one_by_name() {
+    // Darwin-OP's URDF sums to 3.219 kg (assets/robots/darwin-op/robot.urdf);
+    // its leg joints in thesis order whatever the chain's (hip yaw first).
+    let out = biped(&["model", "--robot", "darwin-op"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("robot `darwin-op`: total mass 3219.0577 g"), "{text}");
+    let roll = text.find("LHipRoll").expect("LHipRoll listed");
+    let yaw = text.find("LHipYaw").expect("LHipYaw listed");
+    assert!(roll < yaw, "thesis order: hip roll before hip yaw\n{text}");
+    // An unknown name: exit 2, the built-in robots listed.
+    let out = biped(&["model", "--robot", "darwin"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("unknown robot `darwin`") && err.contains("thesis, darwin-op"), "{err}");
+}
