@@ -158,6 +158,20 @@ fn a_second_robot_walks_in_both_engines_and_falls_in_both_on_factory_servos() {
     std::fs::remove_dir_all(&out).ok();
 }
 
+#[cfg(feature = "mujoco")]
+#[test]
+fn a_6_kg_robot_walks_in_both_engines_on_the_ideal_servo_and_falls_in_both_on_dx117s() {
+    // Wolfgang-OP (issue 26). Characterisations (docs/robots.md): walks 144.2 /
+    // 144.3 mm, converged in dt; on DX-117s falls at 1.694 / 1.695 s.
+    for (file, fell) in [("wolfgang-op-walk.toml", false), ("wolfgang-op-dx117.toml", true)] {
+        let (_, v, out) = crosscheck(&format!("scenarios/{file}"), file);
+        let c = &v["comparison"];
+        assert_eq!((c["fell"]["rapier"].as_bool(), c["fell"]["mujoco"].as_bool()), (Some(fell), Some(fell)), "{file}");
+        assert_eq!(c["agree"], true, "{file}: {}", c["criteria"]);
+        std::fs::remove_dir_all(&out).ok();
+    }
+}
+
 #[cfg(not(feature = "mujoco"))]
 #[test]
 fn without_mujoco_it_says_how_to_build_with_it_and_exits_7() {

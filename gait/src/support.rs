@@ -37,20 +37,48 @@ pub struct Stance {
     pub right: Point3<f64>,
     /// Leg length, m (> 0).
     pub leg_length_m: f64,
+    /// How far the standing feet are from the hips' middle sideways (mean of
+    /// the two |y| in UKKS), m: the weight shift's scale. The thesis robot's
+    /// 40.5 mm (hips at +-50 mm, foot points 9.5 mm inward, eqs. 5.3-5.5).
+    pub lateral_m: f64,
 }
 
 impl Stance {
     /// The thesis robot's, from the thesis's figures (eqs. 5.3-5.5).
-    pub const THESIS: Stance =
-        Stance { left: ZERO_POSE_FOOT_LEFT, right: ZERO_POSE_FOOT_RIGHT, leg_length_m: LEG_LENGTH };
+    pub const THESIS: Stance = Stance {
+        left: ZERO_POSE_FOOT_LEFT,
+        right: ZERO_POSE_FOOT_RIGHT,
+        leg_length_m: LEG_LENGTH,
+        // 50 mm hips minus the foot points' 9.5 mm inward (eqs. 5.3-5.5).
+        lateral_m: 0.0405,
+    };
 
-    /// A robot's, by forward kinematics of its standing pose (the zero pose):
+    /// A robot's, by forward kinematics of its standing pose ([`biped_model::Robot::standing`]):
     /// the leg length is the mean of the two legs' hip-to-foot heights.
     pub fn of(robot: &biped_model::Robot) -> Stance {
-        let z = biped_model::LegJoints::zeros();
-        let foot = |side| robot.leg(side).bbks_from_foot(&z) * Point3::origin();
+        let foot = |side| robot.leg(side).bbks_from_foot(&robot.standing(side)) * Point3::origin();
         let (left, right) = (foot(biped_model::Side::Left), foot(biped_model::Side::Right));
-        Stance { left, right, leg_length_m: -(left.z + right.z) / 2.0 }
+        let y = |side, p: Point3<f64>| (robot.leg(side).ukks_from_bbks * p).y.abs();
+        let lateral_m = (y(biped_model::Side::Left, left) + y(biped_model::Side::Right, right)) / 2.0;
+        Stance { left, right, leg_length_m: -(left.z + right.z) / 2.0, lateral_m }
+    }
+}
+
+impl GaitParams {
+    /// The gait scaled from one robot's stance to another's (how the thesis's
+    /// millimetres carry over): the step height h, length l and lowering d by
+    /// the ratio of leg lengths, the weight shift s by the ratio of the feet's
+    /// lateral offsets (so it moves the hips over the stance foot as far as on
+    /// the thesis robot); the duration and the number of steps unchanged.
+    pub fn scaled(&self, from: &Stance, to: &Stance) -> GaitParams {
+        let k = to.leg_length_m / from.leg_length_m;
+        GaitParams {
+            step_height_m: self.step_height_m * k,
+            step_length_m: self.step_length_m * k,
+            lateral_shift_m: self.lateral_shift_m * (to.lateral_m / from.lateral_m),
+            lowering_m: self.lowering_m * k,
+            ..*self
+        }
     }
 }
 
@@ -558,5 +586,31 @@ mod tests {
     fn support_at_tolerates_short_or_empty_vectors() {
         assert_eq!(support_at(&[], 1.0), Support::Both);
         assert_eq!(support_at(&[0.0, 1.0, 2.0], 1.5), Support::Both);
+    }
+}
+
+#[cfg(test)]
+mod stance_tests {
+    use super::*;
+
+    #[test]
+    fn the_thesis_robots_stance_by_forward_kinematics_is_the_thesis_figures() {
+        // Eqs. 5.3-5.5 against FK of the URDF's zero pose (the tables' robot).
+        let s = Stance::of(&biped_model::Robot::thesis());
+        let t = Stance::THESIS;
+        assert!((s.left - t.left).norm() < 1e-12 && (s.right - t.right).norm() < 1e-12, "{s:?}");
+        assert!((s.leg_length_m - t.leg_length_m).abs() < 1e-12);
+        assert!((s.lateral_m - t.lateral_m).abs() < 1e-12, "{} vs {}", s.lateral_m, t.lateral_m);
+    }
+
+    #[test]
+    fn scaling_keeps_the_thesis_gait_on_its_own_robot_and_scales_lengths_and_the_shift_apart() {
+        let g = GaitParams::thesis();
+        assert_eq!(g.scaled(&Stance::THESIS, &Stance::THESIS), g);
+        let twice = Stance { leg_length_m: 2.0 * LEG_LENGTH, lateral_m: 3.0 * 0.0405, ..Stance::THESIS };
+        let s = g.scaled(&Stance::THESIS, &twice);
+        assert!((s.step_height_m - 0.040).abs() < 1e-15 && (s.step_length_m - 0.060).abs() < 1e-15);
+        assert!((s.lowering_m - 0.080).abs() < 1e-15 && (s.lateral_shift_m - 0.150).abs() < 1e-15);
+        assert_eq!((s.step_duration_s, s.steps), (g.step_duration_s, g.steps));
     }
 }

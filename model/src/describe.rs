@@ -53,10 +53,35 @@ pub struct RobotDescription {
     /// A factor on every link's inertia tensor (a URDF written in the wrong
     /// unit); 1 when absent.
     pub inertia_scale: Option<f64>,
+    /// The sole frames: links fixed to each foot whose axes are the sole's, z
+    /// up, x forward (Wolfgang-OP's `l_sole` at its cleats' tips); the origin
+    /// moves along z to the foot's lowest collision point. The sole rectangle
+    /// is the footprint of the shapes within 1 mm of that plane. Default: the
+    /// foot's lowest collision box.
+    pub soles: Option<Soles>,
+    /// With `soles`: collision shapes whose lowest point is within this height
+    /// above the sole plane (mm) are the sole's (not fall colliders); those
+    /// within 1 mm of it make the rectangle. Default 2 mm.
+    pub sole_band_mm: Option<f64>,
+    /// The standing pose (deg) where q = 0 is not one (Wolfgang-OP's knees are
+    /// hyperextended at 0): the gait's stance starts from it. Joints not named
+    /// stand at 0.
+    #[serde(default)]
+    pub standing_deg: BTreeMap<String, f64>,
     /// Links whose inertia tensor is a placeholder (copied from another link):
     /// taken as point masses at their centre of mass (tensor zero).
     #[serde(default)]
     pub point_masses: Vec<String>,
+}
+
+/// The two sole frame links.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Soles {
+    /// The left sole's frame link.
+    pub left: String,
+    /// The right sole's frame link.
+    pub right: String,
 }
 
 /// The two foot links.
@@ -82,11 +107,19 @@ impl RobotDescription {
                 message: format!("`inertia_scale` = {s}: expected a finite number > 0"),
             });
         }
-        for (joint, deg) in &d.frozen_deg {
+        if let Some(b) = d.sole_band_mm
+            && !(b.is_finite() && b >= 0.0)
+        {
+            return Err(ModelError::Description {
+                file: file.to_string(),
+                message: format!("`sole_band_mm` = {b}: expected a finite height >= 0 in mm"),
+            });
+        }
+        for (joint, deg) in d.standing_deg.iter().chain(&d.frozen_deg) {
             if !deg.is_finite() {
                 return Err(ModelError::Description {
                     file: file.to_string(),
-                    message: format!("`frozen_deg.{joint}` = {deg}: expected a finite angle in degrees"),
+                    message: format!("`{joint}` = {deg}: expected a finite angle in degrees"),
                 });
             }
         }

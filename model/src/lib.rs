@@ -51,7 +51,7 @@ mod robot;
 pub mod thesis;
 pub mod urdf_gen;
 
-pub use describe::{Feet, RobotDescription};
+pub use describe::{Feet, RobotDescription, Soles};
 pub use error::ModelError;
 pub use ik::{IkConfig, IkFailure, IkSolution, Knee};
 pub use kinematics::{FootPose, LegFrames, angular_velocity_from_rpy_rates, rpy_from_rotation};
@@ -179,5 +179,10 @@ pub const BUILTIN_ROBOTS: &[BuiltinRobot] = &[
         name: "darwin-op",
         urdf: include_str!("../../assets/robots/darwin-op/robot.urdf"),
         description: Some(include_str!("../../assets/robots/darwin-op/robot.toml")),
+    },
+    BuiltinRobot {
+        name: "wolfgang-op",
+        urdf: include_str!("../../assets/robots/wolfgang-op/robot.urdf"),
+        description: Some(include_str!("../../assets/robots/wolfgang-op/robot.toml")),
     },
 ];

@@ -20,7 +20,7 @@
 //!   the torso's x (forward), the box moved from the foot onto the sole.
 
 use crate::robot::{Tree, joint_info, link_inertial, pose_of};
-use crate::{Geom, JointInfo, Leg, LinkInertial, ModelError, Robot, RobotDescription, Shape, Side};
+use crate::{Geom, JointInfo, Leg, LegJoints, LinkInertial, ModelError, Robot, RobotDescription, Shape, Side};
 use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use std::collections::{HashMap, HashSet};
 use urdf_rs::JointType;
@@ -414,13 +414,17 @@ pub(crate) fn from_urdf_generic(urdf: &urdf_rs::Robot, desc: &RobotDescription) 
         for k in 0..6 {
             let mut p = parts.remove(&Group::Leg(s, k)).expect("every leg link is in its group");
             if k == foot_role {
-                sole_found = Some(take_sole(
-                    &mut p,
-                    side,
-                    &torso_from_root,
-                    &root_from[base_of(Group::Leg(s, k)).as_str()],
-                    &tree,
-                )?);
+                let named = desc.soles.as_ref().map(|so| if s == 0 { so.left.as_str() } else { so.right.as_str() });
+                sole_found = Some(match named {
+                    Some(name) => sole_at_frame(&mut p, side, name, desc.sole_band_mm.unwrap_or(2.0) * 1e-3)?,
+                    None => take_sole(
+                        &mut p,
+                        side,
+                        &torso_from_root,
+                        &root_from[base_of(Group::Leg(s, k)).as_str()],
+                        &tree,
+                    )?,
+                });
             }
             let l = with_visuals(merge(p));
             if l.mass <= 0.0 || l.mass.is_nan() {
@@ -452,7 +456,19 @@ pub(crate) fn from_urdf_generic(urdf: &urdf_rs::Robot, desc: &RobotDescription) 
         });
     }
     let [left, right]: [Leg; 2] = legs.try_into().expect("two legs");
-    Ok(Robot { name: desc.name.clone().unwrap_or_else(|| urdf.name.clone()), torso, legs: [left, right] })
+    // The standing pose, by joint name.
+    let mut standing = [LegJoints::zeros(); 2];
+    for (name, deg) in &desc.standing_deg {
+        let found = [&left, &right]
+            .iter()
+            .enumerate()
+            .find_map(|(s, leg)| leg.joints.iter().position(|j| &j.name == name).map(|k| (s, k)));
+        let Some((s, k)) = found else {
+            return Err(described(format!("`standing_deg.{name}`: `{name}` is not one of the twelve leg joints")));
+        };
+        standing[s][k] = deg.to_radians();
+    }
+    Ok(Robot { name: desc.name.clone().unwrap_or_else(|| urdf.name.clone()), torso, legs: [left, right], standing })
 }
 
 /// `base` from `link` when `link` hangs below `base`: the joints' origins (and
@@ -488,6 +504,111 @@ fn with_visuals(mut l: LinkInertial) -> LinkInertial {
         l.visuals = l.collisions.clone();
     }
     l
+}
+
+/// The lowest point of a shape and, when it is within `touch` of `plane_z`,
+/// its contact points' (x, y), all in the frame `frame_from_shape` maps into.
+fn lowest_and_contacts(g: &Geom, frame_from_link: &Isometry3<f64>) -> (f64, Vec<(f64, f64)>, f64) {
+    let t = frame_from_link * g.link_from_shape;
+    match g.shape {
+        Shape::Box { size } => {
+            let h = size / 2.0;
+            let pts: Vec<Point3<f64>> = (0..8)
+                .map(|c| {
+                    t * Point3::new(
+                        if c & 1 == 0 { -h.x } else { h.x },
+                        if c & 2 == 0 { -h.y } else { h.y },
+                        if c & 4 == 0 { -h.z } else { h.z },
+                    )
+                })
+                .collect();
+            let low = pts.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
+            let touching = pts.iter().filter(|p| p.z < low + 1e-9).map(|p| (p.x, p.y)).collect();
+            (low, touching, 0.0)
+        }
+        Shape::Sphere { radius } => {
+            let c = t * Point3::origin();
+            (c.z - radius, vec![(c.x, c.y)], 0.0)
+        }
+        Shape::Cylinder { radius, length } => {
+            let a = t.rotation * Vector3::z();
+            let c = t * Point3::origin();
+            let ends = [c + a * (length / 2.0), c - a * (length / 2.0)];
+            let lateral = radius * (1.0 - a.z * a.z).max(0.0).sqrt();
+            let low = ends.iter().map(|p| p.z).fold(f64::INFINITY, f64::min) - lateral;
+            let lowest_end = if ends[0].z <= ends[1].z { ends[0] } else { ends[1] };
+            (low, vec![(lowest_end.x, lowest_end.y)], radius)
+        }
+    }
+}
+
+/// The sole at a named frame link fixed to the foot (module docs): the
+/// rectangle around the contact points of the shapes within 1 mm of its
+/// plane; every shape within `band_m` of it leaves the foot's fall colliders.
+fn sole_at_frame(
+    parts: &mut [(LinkInertial, Isometry3<f64>)],
+    side: Side,
+    name: &str,
+    band_m: f64,
+) -> Result<(LinkInertial, Isometry3<f64>), ModelError> {
+    let foot = parts[0].0.name.clone();
+    let Some(i) = parts.iter().position(|(l, _)| l.name == name) else {
+        return Err(ModelError::Description {
+            file: "robot.toml".into(),
+            message: format!("`soles.{}` = \"{name}\": not a link fixed to the {side} foot `{foot}`", side.name()),
+        });
+    };
+    // The plane: the frame's axes at the foot's lowest collision point (the
+    // shapes physics sees; a URDF's frame may sit a little off them).
+    let named_from_foot = parts[i].1.inverse();
+    let lowest = parts
+        .iter()
+        .flat_map(|(l, t)| l.collisions.iter().map(move |g| lowest_and_contacts(g, &(named_from_foot * t)).0))
+        .fold(f64::INFINITY, f64::min);
+    if !lowest.is_finite() {
+        return Err(not_a_biped(format!(
+            "the {side} foot `{foot}` (with the links fixed to it) has no collision shape"
+        )));
+    }
+    let foot_from_sole = parts[i].1 * Isometry3::translation(0.0, 0.0, lowest);
+    let sole_from_foot = foot_from_sole.inverse();
+    let mut xs = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut ys = (f64::INFINITY, f64::NEG_INFINITY);
+    for (l, t) in parts.iter_mut() {
+        let sole_from_link = sole_from_foot * *t;
+        l.collisions.retain(|g| {
+            let (low, contacts, r) = lowest_and_contacts(g, &sole_from_link);
+            if low <= 1e-3 {
+                for (x, y) in contacts {
+                    xs = (xs.0.min(x - r), xs.1.max(x + r));
+                    ys = (ys.0.min(y - r), ys.1.max(y + r));
+                }
+            }
+            low > band_m
+        });
+    }
+    if !(xs.0 < xs.1 && ys.0 < ys.1) {
+        return Err(not_a_biped(format!(
+            "the {side} foot `{foot}`'s lowest collision shapes (within 1 mm of its lowest point, under the sole \
+             frame `{name}`) span no rectangle: expected at least two contact points apart in x and in y"
+        )));
+    }
+    let (cx, cy) = ((xs.0 + xs.1) / 2.0, (ys.0 + ys.1) / 2.0);
+    let h = band_m.max(1e-3);
+    let sole = LinkInertial {
+        name: format!("{name}_contact"),
+        mass: 0.0,
+        com: Point3::origin(),
+        inertia: Matrix3::zeros(),
+        visuals: vec![],
+        collisions: vec![Geom {
+            name: format!("{name}_contact"),
+            link_from_shape: Isometry3::translation(cx, cy, h / 2.0),
+            shape: Shape::Box { size: Vector3::new(xs.1 - xs.0, ys.1 - ys.0, h) },
+            rgba: None,
+        }],
+    };
+    Ok((sole, foot_from_sole))
 }
 
 /// Takes the sole out of the foot's parts: a link named `*sole*` whose first

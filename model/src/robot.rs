@@ -146,6 +146,9 @@ pub struct Robot {
     /// The torso link (frame = UKKS): the upper body as one rigid mass.
     pub torso: LinkInertial,
     pub(crate) legs: [Leg; 2],
+    /// The standing pose per leg (left, right), thesis order: the zero pose
+    /// unless the robot's description names another ([`crate::RobotDescription`]).
+    pub(crate) standing: [LegJoints; 2],
 }
 
 fn finite3(element: &str, field: &str, v: &[f64; 3]) -> Result<(), ModelError> {
@@ -515,7 +518,7 @@ impl Robot {
             .map_err(|_| ModelError::NoMass { link: torso.name.clone(), mass: torso.mass })?;
         let legs = [Side::Left, Side::Right].map(|s| Self::build_leg(s, &joints, &links, &materials));
         let [left, right] = legs;
-        Ok(Robot { name: urdf.name.clone(), torso, legs: [left?, right?] })
+        Ok(Robot { name: urdf.name.clone(), torso, legs: [left?, right?], standing: [LegJoints::zeros(); 2] })
     }
 
     fn build_leg(
@@ -623,6 +626,12 @@ impl Robot {
             Point2::new(c.x - hx, c.y - hy),
         ];
         Ok((corners, c.z - size.z / 2.0))
+    }
+
+    /// The standing pose of a leg: where the gait's stance starts (the zero
+    /// pose unless the robot's description gives `standing_deg`).
+    pub fn standing(&self, side: Side) -> LegJoints {
+        self.standing[side.index()]
     }
 
     /// One leg.

@@ -358,3 +358,57 @@ fn an_unknown_robot_name_lists_the_built_in_ones() {
     assert!(e.to_string().contains("thesis, darwin-op"), "{e}");
     assert_eq!(Robot::from_name_or_path("thesis").unwrap().total_mass(), Robot::thesis().total_mass());
 }
+
+#[test]
+fn wolfgang_op_forward_kinematics_mass_and_standing_pose_match_its_urdf() {
+    let (r, u) = builtin("wolfgang-op");
+    for side in Side::BOTH {
+        assert_eq!(r.leg(side).chain, [1, 0, 2, 3, 4, 5], "{side}: hip yaw first");
+    }
+    let total: f64 = u.links.iter().map(|l| l.inertial.mass.value).sum();
+    assert!((r.total_mass() - total).abs() < 1e-9, "{} vs {total}", r.total_mass());
+    assert!((total - 6.117).abs() < 1e-3, "6.1 kg (the issue's figure): {total}");
+    // FK of the foot link against the URDF's own transforms, at random poses:
+    // relative to the chain's first joint frame, so UKKS's offset drops out.
+    let mut rng = rand::rngs::StdRng::seed_from_u64(5);
+    for _ in 0..20 {
+        let q = [random_q(&mut rng, &r, Side::Left), random_q(&mut rng, &r, Side::Right)];
+        let angle = |name: &str| {
+            Side::BOTH
+                .iter()
+                .find_map(|&s| r.leg(s).joints.iter().position(|j| j.name == name).map(|k| q[s.index()][k]))
+                .unwrap_or(0.0)
+        };
+        let p = urdf_poses(&u, &angle);
+        for side in Side::BOTH {
+            let leg = r.leg(side);
+            let f = leg.frames(&q[side.index()]);
+            let first = leg.chain[0];
+            let model = f.bbks_from_joint[first].inverse() * f.bbks_from_joint[leg.foot_index()];
+            let (a, b) = (&leg.links[first].name, &leg.links[leg.foot_index()].name);
+            let urdf = p[a.as_str()].inverse() * p[b.as_str()];
+            assert!((model.translation.vector - urdf.translation.vector).norm() < 1e-12, "{side}");
+            assert!(model.rotation.angle_to(&urdf.rotation) < 1e-12, "{side}");
+        }
+    }
+    // Standing (knees +-15 deg, robot.toml): both soles flat within 1.3 deg
+    // (the URDF's right sole frame is rolled 1.29 deg against its left one,
+    // research notes) and their cleat footprints ~0.184 x 0.090 m.
+    for side in Side::BOTH {
+        let leg = r.leg(side);
+        let foot = leg.bbks_from_foot(&r.standing(side));
+        let (roll, pitch, _) = foot.rotation.euler_angles();
+        assert!(pitch.abs() < 1e-3, "{side} pitch {pitch}");
+        assert!(roll.abs() < 1.3f64.to_radians(), "{side} roll {}", roll.to_degrees());
+        let c = leg.sole_corners;
+        let (lx, ly) = (c[0].x - c[2].x, c[1].y - c[0].y);
+        assert!((lx - 0.184).abs() < 0.005 && (ly - 0.090).abs() < 0.005, "{side} footprint {lx} x {ly}");
+        // The cleats are the sole: no fall collider of the foot reaches 10 mm.
+        let foot_link = &leg.links[leg.foot_index()];
+        let sole_from_foot = leg.ankle_from_foot.inverse();
+        for g in &foot_link.collisions {
+            let z = (sole_from_foot * g.link_from_shape).translation.z;
+            assert!(z > 0.010, "{side}: `{}` at {z} m is the sole's", g.name);
+        }
+    }
+}

@@ -102,6 +102,19 @@ pub fn model(args: &RobotArgs) -> Result<ExitCode> {
     }
     let c = mm(&com);
     println!("  centre of mass UKKS ({:8.3}, {:8.3}, {:8.3}) mm", c[0], c[1], c[2]);
+    let stance = biped_gait::Stance::of(&robot);
+    let g = biped_gait::GaitParams::thesis().scaled(&biped_gait::Stance::THESIS, &stance);
+    println!(
+        "
+standing: leg {:.1} mm, feet {:.1} mm from the middle; the thesis gait (h 20, l 30, s 50, d 40 mm) \
+         scaled to it: h {:.1}, l {:.1}, s {:.1}, d {:.1} mm",
+        stance.leg_length_m * MM_PER_M,
+        stance.lateral_m * MM_PER_M,
+        g.step_height_m * MM_PER_M,
+        g.step_length_m * MM_PER_M,
+        g.lateral_shift_m * MM_PER_M,
+        g.lowering_m * MM_PER_M
+    );
     println!("\n{:<16} {:>22} {:>22} {:>8}", "joint", "delta range [deg]", "motor chi range [deg]", "effort");
     for (n, lo, hi, clo, chi, eff) in &ranges {
         println!(
