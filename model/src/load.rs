@@ -351,7 +351,9 @@ pub(crate) fn from_urdf_generic(urdf: &urdf_rs::Robot, desc: &RobotDescription) 
         let base = base_of(g);
         let t = relative(&tree, &desc.frozen_deg, &base, &l.name)
             .unwrap_or_else(|| root_from[base.as_str()].inverse() * root_from[l.name.as_str()]);
-        let mut inertial = link_inertial(l, &tree.materials, scale)?;
+        // Drawn by its collision shapes when no visual is drawable (meshes),
+        // link by link (a merged body may mix both).
+        let mut inertial = with_visuals(link_inertial(l, &tree.materials, scale)?);
         if desc.point_masses.contains(&l.name) {
             inertial.inertia = Matrix3::zeros();
         }

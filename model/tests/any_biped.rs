@@ -149,6 +149,14 @@ fn a_rotated_joint_frame_loads_to_the_same_kinematics() {
     }
 }
 
+/// The angle of the leg joint named `name` in `q` (by side), 0 for any other joint.
+fn leg_angle(r: &Robot, q: &[LegJoints; 2], name: &str) -> f64 {
+    Side::BOTH
+        .iter()
+        .find_map(|&s| r.leg(s).joints.iter().position(|j| j.name == name).map(|k| q[s.index()][k]))
+        .unwrap_or(0.0)
+}
+
 fn builtin(name: &str) -> (Robot, urdf_rs::Robot) {
     let b = BUILTIN_ROBOTS.iter().find(|b| b.name == name).unwrap();
     (b.load().unwrap(), urdf_rs::read_from_string(b.urdf).unwrap())
@@ -197,12 +205,7 @@ fn darwin_op_forward_kinematics_mass_and_com_match_its_urdf() {
     let mut rng = rand::rngs::StdRng::seed_from_u64(11);
     for _ in 0..20 {
         let q = [random_q(&mut rng, &r, Side::Left), random_q(&mut rng, &r, Side::Right)];
-        let angle = |name: &str| {
-            Side::BOTH
-                .iter()
-                .find_map(|&s| r.leg(s).joints.iter().position(|j| j.name == name).map(|k| q[s.index()][k]))
-                .unwrap_or(0.0)
-        };
+        let angle = |name: &str| leg_angle(&r, &q, name);
         let p = urdf_poses(&u, &angle);
         let torso_from_root = p[torso].inverse();
         // UKKS is the torso frame moved by a translation: find it from one leg's first joint.
@@ -373,12 +376,7 @@ fn wolfgang_op_forward_kinematics_mass_and_standing_pose_match_its_urdf() {
     let mut rng = rand::rngs::StdRng::seed_from_u64(5);
     for _ in 0..20 {
         let q = [random_q(&mut rng, &r, Side::Left), random_q(&mut rng, &r, Side::Right)];
-        let angle = |name: &str| {
-            Side::BOTH
-                .iter()
-                .find_map(|&s| r.leg(s).joints.iter().position(|j| j.name == name).map(|k| q[s.index()][k]))
-                .unwrap_or(0.0)
-        };
+        let angle = |name: &str| leg_angle(&r, &q, name);
         let p = urdf_poses(&u, &angle);
         for side in Side::BOTH {
             let leg = r.leg(side);

@@ -44,11 +44,16 @@ impl Camera {
     /// The side-front view of a walk whose torso (UKKS origin) moves over
     /// `torso_x_range_m` at lateral position `torso_y_m`, torso height
     /// `torso_z_m`: looking at the point halfway up from the feet to the torso
-    /// in the middle of the walk, from the front right (+x, -y), a little above.
+    /// in the middle of the walk, from the front right (+x, -y), a little above;
+    /// a robot taller than the thesis's (torso at ~0.25 m) from farther away.
     pub fn side_front(torso_x_range_m: (f64, f64), torso_y_m: f64, torso_z_m: f64) -> Camera {
         let x = (torso_x_range_m.0 + torso_x_range_m.1) / 2.0;
-        let target = [x, torso_y_m, 0.25 * torso_z_m];
-        Camera { position_m: [target[0] + 0.28, target[1] - 0.36, target[2] + 0.27], look_target_m: target }
+        let k = (torso_z_m / 0.25).max(1.0);
+        let target = [x, torso_y_m, 0.25 * torso_z_m * k];
+        Camera {
+            position_m: [target[0] + 0.28 * k * k, target[1] - 0.36 * k * k, target[2] + 0.27 * k],
+            look_target_m: target,
+        }
     }
 }
 
