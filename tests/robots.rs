@@ -23,6 +23,9 @@ fn every_robot_scenario_plans_on_its_own_robot_without_violations() {
         ("darwin-op-factory-servos.toml", "darwin-op", 3.219),
         ("wolfgang-op-walk.toml", "wolfgang-op", 6.117),
         ("wolfgang-op-dx117.toml", "wolfgang-op", 6.117),
+        ("darwin-op-mx28-factory.toml", "darwin-op", 3.219),
+        ("darwin-op-mx28-p128.toml", "darwin-op", 3.219),
+        ("wolfgang-op-mx106.toml", "wolfgang-op", 6.117),
     ] {
         let s = scenario(file);
         assert_eq!(s.robot.as_deref(), Some(robot), "{file}");
@@ -35,7 +38,7 @@ fn every_robot_scenario_plans_on_its_own_robot_without_violations() {
 
 #[test]
 fn the_wolfgang_scenarios_gait_is_the_thesis_gait_scaled_by_the_rule() {
-    for file in ["wolfgang-op-walk.toml", "wolfgang-op-dx117.toml"] {
+    for file in ["wolfgang-op-walk.toml", "wolfgang-op-dx117.toml", "wolfgang-op-mx106.toml"] {
         let s = scenario(file);
         let r = robot_for(&s).unwrap();
         let want = GaitParams::thesis().scaled(&Stance::THESIS, &Stance::of(&r));

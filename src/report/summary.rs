@@ -170,6 +170,19 @@ pub fn servo_line(model: &ServoModel) -> String {
             let s = &servos[0];
             let c = &s.control;
             let same = servos.iter().all(|x| x == s);
+            let count = if same { " x12" } else { " (per group; first shown)" };
+            let tail = format!(
+                "backlash {:.2} deg, armature {} kg m^2, friction {} N m; goals every {}, latency {} ms",
+                s.backlash_rad.to_degrees(),
+                (s.armature_kg_m2 * 1e4).round() / 1e4,
+                (s.coulomb_friction_nm * 1e4).round() / 1e4,
+                command_period_s.map_or("plan sample".to_string(), |p| format!("{} ms", p * 1e3)),
+                latency_s * 1e3
+            );
+            if let Some(p) = s.p_gain {
+                let label = s.kind.label();
+                return format!("{label}{count} at {} V: P gain {p}, limit {}; {tail}", s.supply_v, c.torque_limit);
+            }
             // The firmware uses the slope register in bins (2, 4, ..., 128): say so
             // where the register is not a bin's own value.
             let slope = |r: u8| {
@@ -177,8 +190,7 @@ pub fn servo_line(model: &ServoModel) -> String {
                 if bin == r { r.to_string() } else { format!("{r} (acts as {bin})") }
             };
             format!(
-                "DX-117{} at {} V: slope {}/{}, margin {}/{}, punch {}, limit {}; backlash {:.2} deg, armature {} kg m^2, friction {} N m; goals every {}, latency {} ms",
-                if same { " x12" } else { " (per group; first shown)" },
+                "DX-117{count} at {} V: slope {}/{}, margin {}/{}, punch {}, limit {}; {tail}",
                 s.supply_v,
                 slope(c.cw_slope),
                 slope(c.ccw_slope),
@@ -186,11 +198,6 @@ pub fn servo_line(model: &ServoModel) -> String {
                 c.ccw_margin,
                 c.punch,
                 c.torque_limit,
-                s.backlash_rad.to_degrees(),
-                s.armature_kg_m2,
-                s.coulomb_friction_nm,
-                command_period_s.map_or("plan sample".to_string(), |p| format!("{} ms", p * 1e3)),
-                latency_s * 1e3
             )
         }
     }

@@ -4,7 +4,9 @@
 //!
 //! ```toml
 //! [servo]
-//! model = "dx117"            # or "ideal" (the PD servo; gains in [physics] kp_nm_per_rad / kd_nm_s_per_rad)
+//! model = "dx117"            # or "mx28", "mx64", "mx106" (the MX series, sim::servo::ServoKind),
+//!                            # or "ideal" (the PD servo; gains in [physics] kp_nm_per_rad / kd_nm_s_per_rad)
+//! p_gain = 32                # the MX series' P gain (instead of the compliance keys)
 //! supply_v = 14.8
 //! compliance_slope = 32      # both directions; cw_compliance_slope / ccw_compliance_slope for one
 //! compliance_margin = 1      # likewise cw_ / ccw_
@@ -34,8 +36,9 @@ use crate::scenario::ScenarioError;
 
 /// Every key of `[servo]` (its own and the per-servo ones), for the message of a
 /// typo there (serde names none for a flattened table).
-pub const SERVO_KEYS: [&str; 24] = [
+pub const SERVO_KEYS: [&str; 25] = [
     "model",
+    "p_gain",
     "hips",
     "knees",
     "ankles",
@@ -99,6 +102,8 @@ pub struct ServoParamsToml {
     pub viscous_friction_nm_s_per_rad: Option<f64>,
     /// Position resolution, deg (0 = continuous).
     pub resolution_deg: Option<f64>,
+    /// The MX series' P gain register (1..=254) [32]; the DX series has compliance keys instead.
+    pub p_gain: Option<i64>,
 }
 
 /// The `[servo]` table.
@@ -148,7 +153,8 @@ impl ServoParamsToml {
             armature_kg_m2,
             friction_nm,
             viscous_friction_nm_s_per_rad,
-            resolution_deg
+            resolution_deg,
+            p_gain
         );
     }
 
@@ -179,6 +185,31 @@ impl ServoParamsToml {
             }
         };
         let mut s = base;
+        let compliance = [
+            ("compliance_slope", self.compliance_slope),
+            ("cw_compliance_slope", self.cw_compliance_slope),
+            ("ccw_compliance_slope", self.ccw_compliance_slope),
+            ("compliance_margin", self.compliance_margin),
+            ("cw_compliance_margin", self.cw_compliance_margin),
+            ("ccw_compliance_margin", self.ccw_compliance_margin),
+            ("punch", self.punch),
+        ];
+        match (s.p_gain.is_some(), self.p_gain) {
+            (true, Some(p)) => s.p_gain = Some(int("p_gain", Some(p), 1, 254)?.expect("given") as u8),
+            (false, Some(p)) => {
+                return Err(bad("p_gain", p.to_string(), "no P gain on a DX-117: its compliance slope and margin"));
+            }
+            _ => {}
+        }
+        if s.p_gain.is_some()
+            && let Some((key, v)) = compliance.iter().find(|(_, v)| v.is_some())
+        {
+            return Err(bad(
+                key,
+                v.expect("found").to_string(),
+                &format!("no {key} on an {}: the MX series' position loop is its P gain, `p_gain`", s.kind.label()),
+            ));
+        }
         if let Some(v) = real("supply_v", self.supply_v, &|x| x > 0.0 && x <= 30.0, "a voltage in (0, 30] V")? {
             s.supply_v = v;
         }
@@ -306,28 +337,27 @@ impl ServoToml {
             expected: expected.into(),
         };
         let model = self.model.as_deref().unwrap_or("dx117");
-        match model {
-            "ideal" => {
-                if self.all != ServoParamsToml::default()
-                    || self.hips.is_some()
-                    || self.knees.is_some()
-                    || self.ankles.is_some()
-                    || self.moving_speed.is_some()
-                    || self.command_period_ms.is_some()
-                    || self.latency_ms.is_some()
-                {
-                    return Err(bad(
-                        "model",
-                        "\"ideal\"".into(),
-                        "no DX-117 keys with the ideal servo (its gains are [physics] kp_nm_per_rad, kd_nm_s_per_rad)",
-                    ));
-                }
-                return Ok(ServoSpec { model: ServoModel::ideal(), moving_speed: None });
+        if model == "ideal" {
+            if self.all != ServoParamsToml::default()
+                || self.hips.is_some()
+                || self.knees.is_some()
+                || self.ankles.is_some()
+                || self.moving_speed.is_some()
+                || self.command_period_ms.is_some()
+                || self.latency_ms.is_some()
+            {
+                return Err(bad(
+                    "model",
+                    "\"ideal\"".into(),
+                    "no DX-117 keys with the ideal servo (its gains are [physics] kp_nm_per_rad, kd_nm_s_per_rad)",
+                ));
             }
-            "dx117" => {}
-            other => return Err(bad("model", format!("\"{other}\""), "\"dx117\" or \"ideal\"")),
+            return Ok(ServoSpec { model: ServoModel::ideal(), moving_speed: None });
         }
-        let all = self.all.apply(Dx117::default(), origin, "servo.")?;
+        let Some(kind) = biped_sim::servo::ServoKind::ALL.into_iter().find(|k| k.key() == model) else {
+            return Err(bad("model", format!("\"{model}\""), "\"dx117\", \"mx28\", \"mx64\", \"mx106\" or \"ideal\""));
+        };
+        let all = self.all.apply(kind.servo(), origin, "servo.")?;
         let groups = [("hips", &self.hips), ("knees", &self.knees), ("ankles", &self.ankles)];
         let mut per_group = [all; 3];
         for (g, (name, table)) in groups.iter().enumerate() {
@@ -400,6 +430,7 @@ mod tests {
             friction_nm: Some(1.0),
             viscous_friction_nm_s_per_rad: Some(1.0),
             resolution_deg: Some(1.0),
+            p_gain: Some(1),
         };
         let t = ServoToml {
             model: Some("dx117".into()),
@@ -442,8 +473,22 @@ mod tests {
         assert!(err.contains("servo.model"), "{err}");
         let err = parse("latency_ms = -1").unwrap_err().to_string();
         assert!(err.contains("servo.latency_ms"), "{err}");
-        let err = parse("model = \"mx64\"").unwrap_err().to_string();
-        assert!(err.contains("dx117"), "{err}");
+        let err = parse("model = \"xm430\"").unwrap_err().to_string();
+        assert!(err.contains("dx117") && err.contains("mx106"), "{err}");
+        // The MX series: a P gain, no compliance keys; the DX series: no P gain.
+        let err = parse("model = \"mx106\"\ncompliance_slope = 4").unwrap_err().to_string();
+        assert!(err.contains("servo.compliance_slope") && err.contains("p_gain"), "{err}");
+        let err = parse("p_gain = 64").unwrap_err().to_string();
+        assert!(err.contains("servo.p_gain") && err.contains("DX-117"), "{err}");
+        let err = parse("model = \"mx28\"\n[knees]\np_gain = 300").unwrap_err().to_string();
+        assert!(err.contains("servo.knees.p_gain") && err.contains("1..=254"), "{err}");
+        let ServoModel::Dx117 { servos, .. } = parse("model = \"mx106\"\n[knees]\np_gain = 64").unwrap().model else {
+            panic!()
+        };
+        assert_eq!(
+            (servos[0].kind, servos[0].p_gain, servos[3].p_gain),
+            (biped_sim::servo::ServoKind::Mx106, Some(32), Some(64))
+        );
     }
 
     #[test]

@@ -1,5 +1,7 @@
 //! The joint actuator: a Robotis Dynamixel DX-117 as its owner configures it
-//! (`../shared/spec/servo-dx117.md`), or the idealised PD servo of earlier
+//! (`../shared/spec/servo-dx117.md`), an MX-28 / MX-64 / MX-106 (the same
+//! motor law with their own constants, and the MX firmware's P loop instead of
+//! compliance slopes: [`ServoKind`]), or the idealised PD servo of earlier
 //! versions ([`ServoModel::Ideal`]) for comparison.
 //!
 //! # The DX-117 model
@@ -81,6 +83,107 @@ pub const DX117_STALL_TORQUE_AT_REFERENCE_NM: f64 = 3.7;
 /// The DX-117's no-load speed at [`DX117_REFERENCE_V`] (rad/s): 85 rpm, datasheet.
 pub const DX117_NO_LOAD_SPEED_AT_REFERENCE_RAD_S: f64 = 85.0 * std::f64::consts::TAU / 60.0;
 
+/// The MX series' firmware position loop, as Rhoban's BAM measured it with an
+/// oscilloscope on MX-64s and MX-106s (`Rhoban/bam`, `bam/dynamixel/actuator.py`,
+/// Apache-2.0): PWM duty = `MX_ERROR_GAIN_PER_RAD` x P gain x error (rad),
+/// at most [`MX_MAX_PWM`].
+pub const MX_ERROR_GAIN_PER_RAD: f64 = 0.158;
+/// The MX series' largest PWM duty (BAM, oscilloscope).
+pub const MX_MAX_PWM: f64 = 0.9625;
+/// The MX series' factory P gain (control table address 28).
+pub const MX_FACTORY_P_GAIN: u8 = 32;
+/// The MX series' position resolution: 4096 counts per turn (rad).
+pub const MX_RESOLUTION_RAD: f64 = std::f64::consts::TAU / 4096.0;
+
+/// Which Dynamixel a [`Dx117`] model is: every protocol 1.0 type here shares
+/// the motor law (module docs, item 4); the DX series drives by compliance
+/// slopes (item 3), the MX series by a P gain ([`Dx117::p_gain`]).
+///
+/// | type | stall torque, no-load speed | armature, friction | position loop | source |
+/// |---|---|---|---|---|
+/// | DX-117 | 3.7 N m, 85 rpm at 18.5 V | stand-ins (MX-64) | compliance | datasheet; the module docs' table |
+/// | MX-28 | 2.5 N m, 55 rpm at 12 V | stand-ins (MX-64's, a larger servo: an upper bound) | P gain | ROBOTIS e-manual MX-28 |
+/// | MX-64 | kt 1.622 N m/A, R 3.949 ohm: 4.93 N m, 70.6 rpm at 12 V | 0.01195 kg m^2, 0.0904 N m, 0.0117 N m s/rad | P gain | BAM `params/mx64/m1.json` (identified) |
+/// | MX-106 | kt 2.191 N m/A, R 2.965 ohm: 8.87 N m, 52.3 rpm at 12 V | 0.0266 kg m^2, 0.1035 N m, 0.0352 N m s/rad | P gain | BAM `params/mx106/m1.json` (identified) |
+///
+/// From an identified kt and R: stall torque `kt V / R`, no-load speed `V / kt`
+/// (so the back-EMF damping `kt^2 / R`, BAM's voltage-controlled model). The
+/// MX position resolution is 0.088 deg; their backlash is the DX-117's
+/// stand-in, which is the MX datasheets' 0.33 deg.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ServoKind {
+    /// Robotis DX-117 (the thesis robot's).
+    #[default]
+    Dx117,
+    /// Robotis MX-28 (Darwin-OP's).
+    Mx28,
+    /// Robotis MX-64.
+    Mx64,
+    /// Robotis MX-106 (Wolfgang-OP's hips and ankles).
+    Mx106,
+}
+
+impl ServoKind {
+    /// Every type, for lists in messages.
+    pub const ALL: [ServoKind; 4] = [ServoKind::Dx117, ServoKind::Mx28, ServoKind::Mx64, ServoKind::Mx106];
+
+    /// The name in scenario files (`[servo] model = "mx106"`).
+    pub fn key(self) -> &'static str {
+        match self {
+            ServoKind::Dx117 => "dx117",
+            ServoKind::Mx28 => "mx28",
+            ServoKind::Mx64 => "mx64",
+            ServoKind::Mx106 => "mx106",
+        }
+    }
+
+    /// The name in reports (`MX-106`).
+    pub fn label(self) -> &'static str {
+        match self {
+            ServoKind::Dx117 => "DX-117",
+            ServoKind::Mx28 => "MX-28",
+            ServoKind::Mx64 => "MX-64",
+            ServoKind::Mx106 => "MX-106",
+        }
+    }
+
+    /// The servo of this type at its defaults (the table above; MX at 12 V, P 32).
+    pub fn servo(self) -> Dx117 {
+        let from_kt_r = |kt: f64, r_ohm: f64| (kt * 12.0 / r_ohm, 12.0 / kt);
+        let mx = |stall_nm: f64, no_load_rad_s: f64, gear: f64, armature: f64, coulomb: f64, viscous: f64| Dx117 {
+            kind: self,
+            supply_v: 12.0,
+            reference_v: 12.0,
+            stall_torque_at_reference_nm: stall_nm,
+            no_load_speed_at_reference_rad_s: no_load_rad_s,
+            gear_ratio: gear,
+            p_gain: Some(MX_FACTORY_P_GAIN),
+            armature_kg_m2: armature,
+            coulomb_friction_nm: coulomb,
+            viscous_friction_nm_s_per_rad: viscous,
+            resolution_rad: MX_RESOLUTION_RAD,
+            ..Dx117::default()
+        };
+        match self {
+            ServoKind::Dx117 => Dx117::default(),
+            ServoKind::Mx28 => mx(2.5, 55.0 * std::f64::consts::TAU / 60.0, 193.0, 0.012, 0.09, 0.012),
+            ServoKind::Mx64 => {
+                let (t, w) = from_kt_r(1.6224667906987444, 3.949433673232461);
+                mx(t, w, 200.0, 0.011951238325312509, 0.09038677246291783, 0.011691602145974832)
+            }
+            ServoKind::Mx106 => {
+                let (t, w) = from_kt_r(2.1913757006745245, 2.9649903987776804);
+                mx(t, w, 225.0, 0.026609234235148084, 0.10352026623606064, 0.03520238029013507)
+            }
+        }
+    }
+}
+
+fn is_dx117(k: &ServoKind) -> bool {
+    *k == ServoKind::Dx117
+}
+
 /// The firmware's slope bin: a register value of 0-3 acts as 2, 4-7 as 4,
 /// 8-15 as 8, 16-31 as 16, 32-63 as 32, 64-127 as 64, 128-254 as 128.
 pub fn slope_bin(register: u8) -> u8 {
@@ -122,6 +225,13 @@ impl ControlTable {
 /// All values output-side, SI unless the name says otherwise.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Dx117 {
+    /// Which Dynamixel ([`ServoKind`]); absent in files = DX-117.
+    #[serde(default, skip_serializing_if = "is_dx117")]
+    pub kind: ServoKind,
+    /// The MX series' P gain register (0..=254; `None` for the DX series, which
+    /// drives by its compliance slopes and punch instead).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub p_gain: Option<u8>,
     /// Supply voltage (V).
     pub supply_v: f64,
     /// The voltage the stall torque and no-load speed are given at (V).
@@ -151,6 +261,8 @@ impl Default for Dx117 {
     /// The defaults of the module docs' table.
     fn default() -> Self {
         Self {
+            kind: ServoKind::Dx117,
+            p_gain: None,
             supply_v: 14.8,
             reference_v: DX117_REFERENCE_V,
             stall_torque_at_reference_nm: DX117_STALL_TORQUE_AT_REFERENCE_NM,
@@ -190,6 +302,9 @@ impl Dx117 {
             "a speed > 0",
         )?;
         check(pos(self.gear_ratio), "servo.gear_ratio", self.gear_ratio, "a ratio > 0")?;
+        if let Some(p) = self.p_gain {
+            check((1..=254).contains(&p), "servo.p_gain", f64::from(p), "1..=254")?;
+        }
         let c = &self.control;
         for (field, v) in [("servo.cw_margin", c.cw_margin), ("servo.ccw_margin", c.ccw_margin)] {
             check(v <= 254, field, f64::from(v), "0..=254 position units")?;
@@ -249,19 +364,32 @@ impl Dx117 {
         self.back_emf_nm_s_per_rad() + self.viscous_friction_nm_s_per_rad
     }
 
-    /// Torque limit as a fraction of full drive, `L`.
+    /// Torque limit as a fraction of full drive, `L` (the MX series: at most
+    /// its largest duty, [`MX_MAX_PWM`]).
     pub fn limit_fraction(&self) -> f64 {
-        f64::from(self.control.torque_limit) / 1023.0
+        let l = f64::from(self.control.torque_limit) / 1023.0;
+        if self.p_gain.is_some() { l.min(MX_MAX_PWM) } else { l }
     }
 
-    /// Punch as a fraction of full drive, `P` (never above `L`).
+    /// Punch as a fraction of full drive, `P` (never above `L`; 0 for the MX
+    /// series' P loop).
     pub fn punch_fraction(&self) -> f64 {
+        if self.p_gain.is_some() {
+            return 0.0;
+        }
         (f64::from(self.control.punch) / 1023.0).min(self.limit_fraction())
     }
 
     /// `(margin, slope)` in position units for an error of this sign
     /// (CCW for `e > 0`, CW for `e < 0`), the slope as the firmware's bin.
+    /// The MX series' P loop as the same ramp: no margin, and the slope whose
+    /// ramp is BAM's `duty = 0.158 P e_rad` (reaching the limit `L` at `L / (0.158 P)` rad).
     pub fn margin_and_slope(&self, error_units: f64) -> (f64, f64) {
+        if let Some(p) = self.p_gain {
+            // The ramp reaches the limit L at |e| = S: S = L / (duty per unit).
+            let per_unit = MX_ERROR_GAIN_PER_RAD * f64::from(p.max(1)) * POSITION_UNIT_RAD;
+            return (0.0, self.limit_fraction().max(1e-9) / per_unit);
+        }
         let c = &self.control;
         if error_units >= 0.0 {
             (f64::from(c.ccw_margin), f64::from(slope_bin(c.ccw_slope)))
@@ -459,11 +587,11 @@ impl ServoModel {
         }
     }
 
-    /// `"ideal"` or `"dx117"`.
+    /// `"ideal"`, or the (first) servo's type: `"dx117"`, `"mx106"`, ...
     pub fn name(&self) -> &'static str {
         match self {
             ServoModel::Ideal(_) => "ideal",
-            ServoModel::Dx117 { .. } => "dx117",
+            ServoModel::Dx117 { servos, .. } => servos[0].kind.key(),
         }
     }
 }
@@ -597,5 +725,40 @@ mod tests {
         let s = Dx117 { control: ControlTable { torque_limit: 2000, ..ControlTable::FACTORY }, ..Dx117::default() };
         assert!(s.validate().unwrap_err().to_string().contains("servo.torque_limit"));
         Dx117::default().validate().unwrap();
+    }
+}
+
+#[cfg(test)]
+mod mx_tests {
+    use super::*;
+
+    #[test]
+    fn the_mx_drive_is_bams_measured_p_loop() {
+        // BAM (bam/dynamixel/actuator.py): duty = 0.158 kp e_rad, at most 0.9625;
+        // computed here from that formula, not from the ramp the model maps it to.
+        for kind in [ServoKind::Mx28, ServoKind::Mx64, ServoKind::Mx106] {
+            for kp in [8u8, 32, 64] {
+                let s = Dx117 { p_gain: Some(kp), ..kind.servo() };
+                for e_deg in [-20.0, -3.0, -0.5, 0.2, 1.0, 4.0, 15.0] {
+                    let e_rad = f64::to_radians(e_deg);
+                    let bam = (0.158 * f64::from(kp) * e_rad).clamp(-0.9625, 0.9625);
+                    let ours = s.drive(e_rad / POSITION_UNIT_RAD);
+                    assert!((ours - bam).abs() < 1e-12, "{kind:?} kp {kp} e {e_deg} deg: {ours} vs BAM {bam}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn an_identified_mx_stalls_at_kt_v_over_r_and_runs_free_at_v_over_kt() {
+        // BAM params/mx106/m1.json: kt 2.1914 N m/A, R 2.9650 ohm; at 14.8 V.
+        let s = Dx117 { supply_v: 14.8, ..ServoKind::Mx106.servo() };
+        assert!((s.stall_torque_nm() - 2.1913757006745245 * 14.8 / 2.9649903987776804).abs() < 1e-12);
+        assert!((s.no_load_speed_rad_s() - 14.8 / 2.1913757006745245).abs() < 1e-12);
+        // The back-EMF damping kt^2 / R, whatever the supply.
+        assert!((s.back_emf_nm_s_per_rad() - 2.1913757006745245f64.powi(2) / 2.9649903987776804).abs() < 1e-12);
+        // The DX-117 is unchanged by the MX types: its defaults, no P gain.
+        assert_eq!(ServoKind::Dx117.servo(), Dx117::default());
+        assert!(Dx117::default().p_gain.is_none());
     }
 }
