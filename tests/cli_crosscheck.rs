@@ -151,6 +151,24 @@ fn a_second_robot_walks_in_both_engines_and_falls_in_both_on_factory_servos() {
     assert_eq!(c["agree"], true, "{}", c["criteria"]);
     assert_eq!(code, 0);
     std::fs::remove_dir_all(&out).ok();
+    // --robot replaces the scenario's robot (and its [expect], written for the
+    // file's, is not checked): Darwin's walk file on Wolfgang, in both engines.
+    let out = temp("robot-flag");
+    let o = biped(&[
+        "crosscheck",
+        "scenarios/darwin-op-walk.toml",
+        "--robot",
+        "wolfgang-op",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(matches!(o.status.code(), Some(0 | 4)), "{}", String::from_utf8_lossy(&o.stderr));
+    for engine in ["rapier", "mujoco"] {
+        let m = read_json(&out.join(format!("{engine}/report.json")))["mass_kg"].as_f64().unwrap();
+        assert!((m - 6.117).abs() < 1e-3, "{engine}: mass {m} kg, Wolfgang's is 6.117");
+    }
+    std::fs::remove_dir_all(&out).ok();
     let (_, v, out) = crosscheck("scenarios/darwin-op-factory-servos.toml", "darwin-factory");
     let c = &v["comparison"];
     assert_eq!((c["fell"]["rapier"].as_bool(), c["fell"]["mujoco"].as_bool()), (Some(true), Some(true)));

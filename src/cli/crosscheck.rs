@@ -51,6 +51,9 @@ Exit codes: 0 the engines agree by the criteria of docs/crosscheck.md; 2 bad inp
 pub struct CrosscheckCmd {
     /// Scenario file (TOML).
     pub scenario: PathBuf,
+    /// The robot instead of the scenario's: a built-in one (thesis, darwin-op, wolfgang-op), a robot.toml or a URDF file.
+    #[arg(long, value_name = "NAME|FILE")]
+    pub robot: Option<String>,
     /// Output folder [default: out/crosscheck/<scenario name>].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -135,7 +138,11 @@ fn write_report(scenario: &biped::scenario::Scenario, plan: &biped_gait::Plan, r
 
 /// Runs `biped crosscheck`.
 pub fn crosscheck(cmd: &CrosscheckCmd) -> Result<ExitCode> {
-    let gait = crate::cli::plan::GaitArgs { scenario: Some(cmd.scenario.clone()), ..Default::default() };
+    let gait = crate::cli::plan::GaitArgs {
+        scenario: Some(cmd.scenario.clone()),
+        robot: cmd.robot.clone(),
+        ..Default::default()
+    };
     let scenario = crate::cli::simulate::scenario(&gait, &crate::cli::simulate::PhysicsArgs::default())?;
     crate::cli::simulate::check_walk_duration(&scenario)?;
     let experiment = crosscheck::parse_experiment(&cmd.mujoco_set).map_err(|e| anyhow::anyhow!(e))?;
