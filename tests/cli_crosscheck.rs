@@ -176,6 +176,17 @@ fn a_second_robot_walks_in_both_engines_and_falls_in_both_on_factory_servos() {
     std::fs::remove_dir_all(&out).ok();
 }
 
+/// Cross-checks a shipped scenario: both engines fall (or both walk) as `fell`
+/// says, and they agree by every criterion.
+#[cfg(feature = "mujoco")]
+fn both_engines_agree(file: &str, fell: bool) {
+    let (_, v, out) = crosscheck(&format!("scenarios/{file}"), file);
+    let c = &v["comparison"];
+    assert_eq!((c["fell"]["rapier"].as_bool(), c["fell"]["mujoco"].as_bool()), (Some(fell), Some(fell)), "{file}");
+    assert_eq!(c["agree"], true, "{file}: {}", c["criteria"]);
+    std::fs::remove_dir_all(&out).ok();
+}
+
 #[cfg(feature = "mujoco")]
 #[test]
 fn darwin_on_its_own_mx28s_falls_at_the_factory_p_gain_and_walks_at_128_in_both_engines() {
@@ -183,11 +194,7 @@ fn darwin_on_its_own_mx28s_falls_at_the_factory_p_gain_and_walks_at_128_in_both_
     // one Rust loop. Characterisations (docs/robots.md, converged in dt): P 32
     // falls at 2.81 / 2.78 s, P 128 walks 90.7 / 90.2 mm.
     for (file, fell) in [("darwin-op-mx28-factory.toml", true), ("darwin-op-mx28-p128.toml", false)] {
-        let (_, v, out) = crosscheck(&format!("scenarios/{file}"), file);
-        let c = &v["comparison"];
-        assert_eq!((c["fell"]["rapier"].as_bool(), c["fell"]["mujoco"].as_bool()), (Some(fell), Some(fell)), "{file}");
-        assert_eq!(c["agree"], true, "{file}: {}", c["criteria"]);
-        std::fs::remove_dir_all(&out).ok();
+        both_engines_agree(file, fell);
     }
 }
 
@@ -197,11 +204,7 @@ fn a_6_kg_robot_walks_in_both_engines_on_the_ideal_servo_and_falls_in_both_on_dx
     // Wolfgang-OP (issue 26). Characterisations (docs/robots.md): walks 144.2 /
     // 144.3 mm, converged in dt; on DX-117s falls at 1.694 / 1.695 s.
     for (file, fell) in [("wolfgang-op-walk.toml", false), ("wolfgang-op-dx117.toml", true)] {
-        let (_, v, out) = crosscheck(&format!("scenarios/{file}"), file);
-        let c = &v["comparison"];
-        assert_eq!((c["fell"]["rapier"].as_bool(), c["fell"]["mujoco"].as_bool()), (Some(fell), Some(fell)), "{file}");
-        assert_eq!(c["agree"], true, "{file}: {}", c["criteria"]);
-        std::fs::remove_dir_all(&out).ok();
+        both_engines_agree(file, fell);
     }
 }
 
