@@ -1,7 +1,8 @@
 //! The joint actuator: a Robotis Dynamixel DX-117 as its owner configures it
-//! (`../shared/spec/servo-dx117.md`), an MX-28 / MX-64 / MX-106 (the same
-//! motor law with their own constants, and the MX firmware's P loop instead of
-//! compliance slopes: [`ServoKind`]), or the idealised PD servo of earlier
+//! (`../shared/spec/servo-dx117.md`), an MX-28 / MX-64 / MX-106 or an
+//! XM430-W350 / XH540-W270 (the same motor law with their own constants, and
+//! the MX firmware's P loop or the X series' protocol 2.0 position PID instead
+//! of compliance slopes: [`ServoKind`]), or the idealised PD servo of earlier
 //! versions ([`ServoModel::Ideal`]) for comparison.
 //!
 //! # The DX-117 model
@@ -95,9 +96,25 @@ pub const MX_FACTORY_P_GAIN: u8 = 32;
 /// The MX series' position resolution: 4096 counts per turn (rad).
 pub const MX_RESOLUTION_RAD: f64 = std::f64::consts::TAU / 4096.0;
 
-/// Which Dynamixel a [`Dx117`] model is: every protocol 1.0 type here shares
-/// the motor law (module docs, item 4); the DX series drives by compliance
-/// slopes (item 3), the MX series by a P gain ([`Dx117::p_gain`]).
+/// The X series' position P gain divisor: the firmware's `K_PP = K_PP(TBL) /
+/// 128` (ROBOTIS e-manual, "Position PID Gain(84, 82, 80)"), on the position
+/// error in pulses (4096 per turn), giving PWM in units of 1/885 of full duty
+/// (the PWM Limit register's top, 885 = 100 %). Rhoban's BAM measured 256 on
+/// an XL330 (`bam/dynamixel/actuator.py`, "manual mentions 128"); on the
+/// XM430-W350 the manual's 128 gives 18.9 N m/rad at the factory P 800 and
+/// 12 V, within 11 % of MuJoCo Menagerie's OP3 position actuator (kp 21.1),
+/// so the manual's value is kept (the test `x_series_stiffness_is_menageries_kp`).
+pub const X_P_GAIN_DIVISOR: f64 = 128.0;
+/// The X series' full PWM in PWM units (the PWM Limit register's range, 0..=885).
+pub const X_PWM_FULL: u16 = 885;
+/// The X series' factory position P gain (control table address 84).
+pub const X_FACTORY_P_GAIN: u16 = 800;
+
+/// Which Dynamixel a [`Dx117`] model is: every type here shares the motor law
+/// (module docs, item 4); the DX series drives by compliance slopes (item 3),
+/// the MX series (protocol 1.0) and the X series (protocol 2.0) by a P gain
+/// ([`Dx117::p_gain`], each series in its own register units:
+/// [`Dx117::duty_per_rad`]).
 ///
 /// | type | stall torque, no-load speed | armature, friction | position loop | source |
 /// |---|---|---|---|---|
@@ -105,11 +122,16 @@ pub const MX_RESOLUTION_RAD: f64 = std::f64::consts::TAU / 4096.0;
 /// | MX-28 | 2.5 N m, 55 rpm at 12 V | stand-ins (MX-64's, a larger servo: an upper bound) | P gain | ROBOTIS e-manual MX-28 |
 /// | MX-64 | kt 1.622 N m/A, R 3.949 ohm: 4.93 N m, 70.6 rpm at 12 V | 0.01195 kg m^2, 0.0904 N m, 0.0117 N m s/rad | P gain | BAM `params/mx64/m1.json` (identified) |
 /// | MX-106 | kt 2.191 N m/A, R 2.965 ohm: 8.87 N m, 52.3 rpm at 12 V | 0.0266 kg m^2, 0.1035 N m, 0.0352 N m s/rad | P gain | BAM `params/mx106/m1.json` (identified) |
+/// | XM430-W350 | 4.1 N m, 46 rpm at 12 V; 353.5:1 | 0.045 kg m^2, 0.03 N m; viscous 1.084 N m s/rad less the back-EMF 0.851 | position PID, P 800 | ROBOTIS e-manual xm430-w350; MuJoCo Menagerie `robotis_op3/op3.xml` (armature, frictionloss, damping) |
+/// | XH540-W270 | 9.9 N m, 39 rpm at 12 V; 272.5:1 | stand-ins (MX-106's, a servo of its size) | position PID, P 800 | ROBOTIS e-manual xh540-w270 |
 ///
 /// From an identified kt and R: stall torque `kt V / R`, no-load speed `V / kt`
 /// (so the back-EMF damping `kt^2 / R`, BAM's voltage-controlled model). The
-/// MX position resolution is 0.088 deg; their backlash is the DX-117's
-/// stand-in, which is the MX datasheets' 0.33 deg.
+/// MX and X position resolution is 0.088 deg (4096 pulses per turn); their
+/// backlash is the DX-117's stand-in, which is the MX datasheets' 0.33 deg
+/// (the X540 datasheets give 0.25 deg). The X series' position D and I gains
+/// and feed-forward gains are at their factory 0: ROBOTIS does not publish
+/// the time unit of the D and I terms, so they are not modelled.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ServoKind {
@@ -122,11 +144,34 @@ pub enum ServoKind {
     Mx64,
     /// Robotis MX-106 (Wolfgang-OP's hips and ankles).
     Mx106,
+    /// Robotis XM430-W350 (ROBOTIS OP3's), protocol 2.0.
+    #[serde(rename = "xm430-w350")]
+    Xm430W350,
+    /// Robotis XH540-W270 (Wolfgang-OP's knees), protocol 2.0.
+    #[serde(rename = "xh540-w270")]
+    Xh540W270,
 }
 
 impl ServoKind {
     /// Every type, for lists in messages.
-    pub const ALL: [ServoKind; 4] = [ServoKind::Dx117, ServoKind::Mx28, ServoKind::Mx64, ServoKind::Mx106];
+    pub const ALL: [ServoKind; 6] = [
+        ServoKind::Dx117,
+        ServoKind::Mx28,
+        ServoKind::Mx64,
+        ServoKind::Mx106,
+        ServoKind::Xm430W350,
+        ServoKind::Xh540W270,
+    ];
+
+    /// The series' position loop: the DX series' compliance slopes, the MX
+    /// series' P gain (protocol 1.0) or the X series' position PID (protocol 2.0).
+    pub fn series(self) -> ServoSeries {
+        match self {
+            ServoKind::Dx117 => ServoSeries::Dx,
+            ServoKind::Mx28 | ServoKind::Mx64 | ServoKind::Mx106 => ServoSeries::Mx,
+            ServoKind::Xm430W350 | ServoKind::Xh540W270 => ServoSeries::X,
+        }
+    }
 
     /// The name in scenario files (`[servo] model = "mx106"`).
     pub fn key(self) -> &'static str {
@@ -135,6 +180,8 @@ impl ServoKind {
             ServoKind::Mx28 => "mx28",
             ServoKind::Mx64 => "mx64",
             ServoKind::Mx106 => "mx106",
+            ServoKind::Xm430W350 => "xm430-w350",
+            ServoKind::Xh540W270 => "xh540-w270",
         }
     }
 
@@ -145,10 +192,13 @@ impl ServoKind {
             ServoKind::Mx28 => "MX-28",
             ServoKind::Mx64 => "MX-64",
             ServoKind::Mx106 => "MX-106",
+            ServoKind::Xm430W350 => "XM430-W350",
+            ServoKind::Xh540W270 => "XH540-W270",
         }
     }
 
-    /// The servo of this type at its defaults (the table above; MX at 12 V, P 32).
+    /// The servo of this type at its defaults (the table above; MX at 12 V, P
+    /// 32; X at 12 V, P 800, PWM limit 885).
     pub fn servo(self) -> Dx117 {
         let from_kt_r = |kt: f64, r_ohm: f64| (kt * 12.0 / r_ohm, 12.0 / kt);
         let mx = |stall_nm: f64, no_load_rad_s: f64, gear: f64, armature: f64, coulomb: f64, viscous: f64| Dx117 {
@@ -158,7 +208,7 @@ impl ServoKind {
             stall_torque_at_reference_nm: stall_nm,
             no_load_speed_at_reference_rad_s: no_load_rad_s,
             gear_ratio: gear,
-            p_gain: Some(MX_FACTORY_P_GAIN),
+            p_gain: Some(u16::from(MX_FACTORY_P_GAIN)),
             armature_kg_m2: armature,
             coulomb_friction_nm: coulomb,
             viscous_friction_nm_s_per_rad: viscous,
@@ -176,8 +226,41 @@ impl ServoKind {
                 let (t, w) = from_kt_r(2.1913757006745245, 2.9649903987776804);
                 mx(t, w, 225.0, 0.026609234235148084, 0.10352026623606064, 0.03520238029013507)
             }
+            ServoKind::Xm430W350 => {
+                let (t, w) = (4.1, 46.0 * std::f64::consts::TAU / 60.0);
+                // Menagerie's joint damping 1.084 is all speed-proportional
+                // torque: the back-EMF t / w (0.851) plus the gear's viscous rest.
+                Dx117 {
+                    p_gain: Some(X_FACTORY_P_GAIN),
+                    pwm_limit: Some(X_PWM_FULL),
+                    ..mx(t, w, 353.5, 0.045, 0.03, 1.084 - t / w)
+                }
+            }
+            ServoKind::Xh540W270 => Dx117 {
+                p_gain: Some(X_FACTORY_P_GAIN),
+                pwm_limit: Some(X_PWM_FULL),
+                ..mx(
+                    9.9,
+                    39.0 * std::f64::consts::TAU / 60.0,
+                    272.5,
+                    0.026609234235148084,
+                    0.10352026623606064,
+                    0.03520238029013507,
+                )
+            },
         }
     }
+}
+
+/// How a series closes its position loop.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ServoSeries {
+    /// Compliance margin, slope and punch (protocol 1.0 DX series).
+    Dx,
+    /// A P gain, `duty = 0.158 P e_rad` (protocol 1.0 MX series, BAM).
+    Mx,
+    /// A position PID, `PWM = (P / 128) e_pulses` of 885 (protocol 2.0 X series).
+    X,
 }
 
 fn is_dx117(k: &ServoKind) -> bool {
@@ -228,10 +311,15 @@ pub struct Dx117 {
     /// Which Dynamixel ([`ServoKind`]); absent in files = DX-117.
     #[serde(default, skip_serializing_if = "is_dx117")]
     pub kind: ServoKind,
-    /// The MX series' P gain register (0..=254; `None` for the DX series, which
-    /// drives by its compliance slopes and punch instead).
+    /// The P gain register: the MX series' (1..=254, address 28) or the X
+    /// series' Position P Gain (1..=16383, address 84); `None` for the DX
+    /// series, which drives by its compliance slopes and punch instead.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub p_gain: Option<u8>,
+    pub p_gain: Option<u16>,
+    /// The X series' PWM Limit register (0..=885 of full duty, address 36);
+    /// `None` for the DX and MX series (their torque limit is `control.torque_limit`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pwm_limit: Option<u16>,
     /// Supply voltage (V).
     pub supply_v: f64,
     /// The voltage the stall torque and no-load speed are given at (V).
@@ -263,6 +351,7 @@ impl Default for Dx117 {
         Self {
             kind: ServoKind::Dx117,
             p_gain: None,
+            pwm_limit: None,
             supply_v: 14.8,
             reference_v: DX117_REFERENCE_V,
             stall_torque_at_reference_nm: DX117_STALL_TORQUE_AT_REFERENCE_NM,
@@ -302,8 +391,20 @@ impl Dx117 {
             "a speed > 0",
         )?;
         check(pos(self.gear_ratio), "servo.gear_ratio", self.gear_ratio, "a ratio > 0")?;
-        if let Some(p) = self.p_gain {
-            check((1..=254).contains(&p), "servo.p_gain", f64::from(p), "1..=254")?;
+        match (self.kind.series(), self.p_gain) {
+            (ServoSeries::Dx, Some(p)) => check(false, "servo.p_gain", f64::from(p), "none on the DX series")?,
+            (ServoSeries::Mx, Some(p)) => check((1..=254).contains(&p), "servo.p_gain", f64::from(p), "1..=254")?,
+            (ServoSeries::X, Some(p)) => check((1..=16383).contains(&p), "servo.p_gain", f64::from(p), "1..=16383")?,
+            (ServoSeries::Dx, None) => {}
+            (_, None) => check(false, "servo.p_gain", f64::NAN, "a P gain on the MX and X series")?,
+        }
+        match (self.kind.series(), self.pwm_limit) {
+            (ServoSeries::X, Some(l)) => {
+                check(l <= X_PWM_FULL, "servo.pwm_limit", f64::from(l), "0..=885 (of full duty)")?
+            }
+            (ServoSeries::X, None) => check(false, "servo.pwm_limit", f64::NAN, "a PWM limit on the X series")?,
+            (_, Some(l)) => check(false, "servo.pwm_limit", f64::from(l), "none on the DX and MX series")?,
+            (_, None) => {}
         }
         let c = &self.control;
         for (field, v) in [("servo.cw_margin", c.cw_margin), ("servo.ccw_margin", c.ccw_margin)] {
@@ -365,16 +466,33 @@ impl Dx117 {
     }
 
     /// Torque limit as a fraction of full drive, `L` (the MX series: at most
-    /// its largest duty, [`MX_MAX_PWM`]).
+    /// its largest duty, [`MX_MAX_PWM`]; the X series: its PWM limit of 885).
     pub fn limit_fraction(&self) -> f64 {
         let l = f64::from(self.control.torque_limit) / 1023.0;
-        if self.p_gain.is_some() { l.min(MX_MAX_PWM) } else { l }
+        match self.kind.series() {
+            ServoSeries::Dx => l,
+            ServoSeries::Mx => l.min(MX_MAX_PWM),
+            ServoSeries::X => f64::from(self.pwm_limit.unwrap_or(X_PWM_FULL)) / f64::from(X_PWM_FULL),
+        }
+    }
+
+    /// The P loop's PWM duty per radian of position error: the MX series'
+    /// `0.158 P` (BAM), the X series' `(P / 128) (4096 / 2 pi) / 885` (the
+    /// e-manual's gain conversion, [`X_P_GAIN_DIVISOR`]); `None` for the DX
+    /// series (compliance slopes).
+    pub fn duty_per_rad(&self) -> Option<f64> {
+        let p = f64::from(self.p_gain?.max(1));
+        match self.kind.series() {
+            ServoSeries::Dx => None,
+            ServoSeries::Mx => Some(MX_ERROR_GAIN_PER_RAD * p),
+            ServoSeries::X => Some(p / X_P_GAIN_DIVISOR / MX_RESOLUTION_RAD / f64::from(X_PWM_FULL)),
+        }
     }
 
     /// Punch as a fraction of full drive, `P` (never above `L`; 0 for the MX
-    /// series' P loop).
+    /// and X series' P loops).
     pub fn punch_fraction(&self) -> f64 {
-        if self.p_gain.is_some() {
+        if self.duty_per_rad().is_some() {
             return 0.0;
         }
         (f64::from(self.control.punch) / 1023.0).min(self.limit_fraction())
@@ -382,12 +500,13 @@ impl Dx117 {
 
     /// `(margin, slope)` in position units for an error of this sign
     /// (CCW for `e > 0`, CW for `e < 0`), the slope as the firmware's bin.
-    /// The MX series' P loop as the same ramp: no margin, and the slope whose
-    /// ramp is BAM's `duty = 0.158 P e_rad` (reaching the limit `L` at `L / (0.158 P)` rad).
+    /// The MX and X series' P loops as the same ramp: no margin, and the slope
+    /// whose ramp is [`Self::duty_per_rad`] (BAM's `duty = 0.158 P e_rad` for
+    /// the MX series), reaching the limit `L` at `L / duty_per_rad` rad.
     pub fn margin_and_slope(&self, error_units: f64) -> (f64, f64) {
-        if let Some(p) = self.p_gain {
+        if let Some(per_rad) = self.duty_per_rad() {
             // The ramp reaches the limit L at |e| = S: S = L / (duty per unit).
-            let per_unit = MX_ERROR_GAIN_PER_RAD * f64::from(p.max(1)) * POSITION_UNIT_RAD;
+            let per_unit = per_rad * POSITION_UNIT_RAD;
             return (0.0, self.limit_fraction().max(1e-9) / per_unit);
         }
         let c = &self.control;
@@ -738,7 +857,7 @@ mod mx_tests {
         // computed here from that formula, not from the ramp the model maps it to.
         for kind in [ServoKind::Mx28, ServoKind::Mx64, ServoKind::Mx106] {
             for kp in [8u8, 32, 64] {
-                let s = Dx117 { p_gain: Some(kp), ..kind.servo() };
+                let s = Dx117 { p_gain: Some(u16::from(kp)), ..kind.servo() };
                 for e_deg in [-20.0, -3.0, -0.5, 0.2, 1.0, 4.0, 15.0] {
                     let e_rad = f64::to_radians(e_deg);
                     let bam = (0.158 * f64::from(kp) * e_rad).clamp(-0.9625, 0.9625);
@@ -760,5 +879,66 @@ mod mx_tests {
         // The DX-117 is unchanged by the MX types: its defaults, no P gain.
         assert_eq!(ServoKind::Dx117.servo(), Dx117::default());
         assert!(Dx117::default().p_gain.is_none());
+    }
+}
+
+#[cfg(test)]
+mod x_tests {
+    use super::*;
+
+    #[test]
+    fn the_x_drive_is_the_manuals_position_p_gain() {
+        // ROBOTIS e-manual, "Position PID Gain(84, 82, 80)": K_PP = K_PP(TBL) / 128
+        // on the error in pulses (4096 per turn), PWM out of 885, clamped at the
+        // PWM Limit(36). Computed here from that conversion in pulses, not from
+        // the model's duty per radian.
+        for kind in [ServoKind::Xm430W350, ServoKind::Xh540W270] {
+            for (kp, pwm_limit) in [(800u16, 885u16), (400, 885), (1600, 600)] {
+                let s = Dx117 { p_gain: Some(kp), pwm_limit: Some(pwm_limit), ..kind.servo() };
+                for e_deg in [-20.0, -3.0, -0.5, 0.2, 1.0, 4.0, 15.0] {
+                    let e_pulses = f64::to_radians(e_deg) / (std::f64::consts::TAU / 4096.0);
+                    let pwm = (f64::from(kp) / 128.0 * e_pulses).clamp(-f64::from(pwm_limit), f64::from(pwm_limit));
+                    let manual = pwm / 885.0;
+                    let ours = s.drive(f64::to_radians(e_deg) / POSITION_UNIT_RAD);
+                    assert!((ours - manual).abs() < 1e-12, "{kind:?} P {kp} e {e_deg} deg: {ours} vs {manual}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn x_series_stiffness_is_menageries_kp() {
+        // An independent figure: MuJoCo Menagerie's OP3 (robotis_op3/op3.xml)
+        // drives its XM430-W350s by position actuators of kp 21.1 N m/rad. Ours
+        // at the factory P 800 and 12 V: stall torque x duty per rad. The bar,
+        // set before the first run: within 15 % (Menagerie's kp is a fit, and
+        // BAM saw a divisor of 256 rather than 128 on an XL330, which would
+        // halve ours).
+        let s = ServoKind::Xm430W350.servo();
+        let kp = s.stall_torque_nm() * s.duty_per_rad().expect("a P loop");
+        assert!((kp / 21.1 - 1.0).abs() < 0.15, "{kp} N m/rad vs Menagerie's 21.1");
+        // Menagerie's joint damping (1.084 N m s/rad) is all the speed-proportional
+        // torque here; the datasheet's 4.1 N m and 46 rpm at 12 V give the back-EMF share.
+        assert!((s.damping_nm_s_per_rad() - 1.084).abs() < 1e-12);
+        assert!((s.back_emf_nm_s_per_rad() - 4.1 / (46.0 * std::f64::consts::TAU / 60.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_series_refuse_each_others_registers() {
+        let x = ServoKind::Xh540W270.servo();
+        x.validate().unwrap();
+        // The X series' P gain reaches 16383; the MX series' stops at 254.
+        Dx117 { p_gain: Some(3000), ..x }.validate().unwrap();
+        let err = Dx117 { p_gain: Some(3000), ..ServoKind::Mx106.servo() }.validate().unwrap_err().to_string();
+        assert!(err.contains("servo.p_gain") && err.contains("1..=254"), "{err}");
+        let err = Dx117 { pwm_limit: Some(886), ..x }.validate().unwrap_err().to_string();
+        assert!(err.contains("servo.pwm_limit") && err.contains("885"), "{err}");
+        let err = Dx117 { pwm_limit: Some(500), ..ServoKind::Mx28.servo() }.validate().unwrap_err().to_string();
+        assert!(err.contains("servo.pwm_limit"), "{err}");
+        let err = Dx117 { p_gain: Some(32), ..Dx117::default() }.validate().unwrap_err().to_string();
+        assert!(err.contains("servo.p_gain") && err.contains("DX"), "{err}");
+        // The PWM limit is the X series' torque limit: half the duty, half the stall torque.
+        let half = Dx117 { pwm_limit: Some(442), ..x };
+        assert!((half.envelope_nm(0.0) / x.envelope_nm(0.0) - 442.0 / 885.0).abs() < 1e-12);
     }
 }
