@@ -17,6 +17,10 @@
 //! # A correction of the URDF, stated with its evidence:
 //! inertia_scale = 1e-3          # every link's inertia tensor times this
 //! point_masses = ["MP_BACK_L"]  # placeholder tensors: these links as point masses
+//!
+//! [servos]                      # the leg servos (sim::servo::ServoKind keys),
+//! model = "mx106"               # every joint; per group over it:
+//! knees = "xh540-w270"          # hips (yaw, roll, pitch), knees, ankles (pitch, roll)
 //! ```
 //!
 //! Every field is optional: a URDF whose structure shows the legs (two chains
@@ -72,6 +76,32 @@ pub struct RobotDescription {
     /// taken as point masses at their centre of mass (tensor zero).
     #[serde(default)]
     pub point_masses: Vec<String>,
+    /// The leg servos the robot is built with (names as a scenario's `[servo]
+    /// model`, checked there): a scenario on this robot that names no servo
+    /// model runs on these.
+    pub servos: Option<Servos>,
+}
+
+/// The leg servos by joint group: `model` for every joint, a group's over it.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Servos {
+    /// Every leg joint's servo.
+    pub model: Option<String>,
+    /// Hip yaw, roll and pitch.
+    pub hips: Option<String>,
+    /// The knees.
+    pub knees: Option<String>,
+    /// Ankle pitch and roll.
+    pub ankles: Option<String>,
+}
+
+impl Servos {
+    /// The servo of each group (hips, knees, ankles), `None` where neither the
+    /// group nor `model` names one.
+    pub fn by_group(&self) -> [Option<&str>; 3] {
+        [&self.hips, &self.knees, &self.ankles].map(|g| g.as_deref().or(self.model.as_deref()))
+    }
 }
 
 /// The two sole frame links.
@@ -131,5 +161,20 @@ impl RobotDescription {
         let text = std::fs::read_to_string(path)
             .map_err(|e| ModelError::Io { path: path.display().to_string(), message: e.to_string() })?;
         Self::from_toml_str(&text, &path.display().to_string())
+    }
+
+    /// The description of a robot as `--robot` and a scenario's `robot = ...`
+    /// name it (a built-in name, a robot.toml, or a URDF: none), with the
+    /// file to name in errors (`assets/robots/NAME/robot.toml` for a built-in one).
+    pub fn for_name_or_path(robot: &str) -> Result<Option<(RobotDescription, String)>, ModelError> {
+        if let Some(b) = crate::BUILTIN_ROBOTS.iter().find(|b| b.name == robot) {
+            let file = format!("assets/robots/{}/robot.toml", b.name);
+            return b.description.map(|text| Self::from_toml_str(text, &file).map(|d| (d, file))).transpose();
+        }
+        let path = Path::new(robot);
+        if path.extension().is_some_and(|e| e == "toml") {
+            return Self::from_file(path).map(|d| Some((d, path.display().to_string())));
+        }
+        Ok(None)
     }
 }

@@ -51,7 +51,7 @@ mod robot;
 pub mod thesis;
 pub mod urdf_gen;
 
-pub use describe::{Feet, RobotDescription, Soles};
+pub use describe::{Feet, RobotDescription, Servos, Soles};
 pub use error::ModelError;
 pub use ik::{IkConfig, IkFailure, IkSolution, Knee};
 pub use kinematics::{FootPose, LegFrames, angular_velocity_from_rpy_rates, rpy_from_rotation};

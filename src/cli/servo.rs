@@ -69,7 +69,7 @@ impl ServoCmd {
             },
             ..Default::default()
         };
-        let spec = table.resolve("command line")?;
+        let spec = table.resolve("command line", None)?;
         match spec.model {
             biped_sim::ServoModel::Dx117 { servos, .. } => Ok(servos[0]),
             biped_sim::ServoModel::Ideal(_) => unreachable!("model = dx117 above"),

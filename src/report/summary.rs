@@ -168,21 +168,51 @@ pub fn servo_line(model: &ServoModel) -> String {
         ),
         ServoModel::Dx117 { servos, command_period_s, latency_s } => {
             let s = &servos[0];
-            let c = &s.control;
-            let same = servos.iter().all(|x| x == s);
-            let count = if same { " x12" } else { " (per group; first shown)" };
             let tail = format!(
-                "backlash {:.2} deg, armature {} kg m^2, friction {} N m; goals every {}, latency {} ms",
-                s.backlash_rad.to_degrees(),
-                (s.armature_kg_m2 * 1e4).round() / 1e4,
-                (s.coulomb_friction_nm * 1e4).round() / 1e4,
+                "goals every {}, latency {} ms",
                 command_period_s.map_or("plan sample".to_string(), |p| format!("{} ms", p * 1e3)),
                 latency_s * 1e3
             );
-            if let Some(p) = s.p_gain {
-                let label = s.kind.label();
-                return format!("{label}{count} at {} V: P gain {p}, limit {}; {tail}", s.supply_v, c.torque_limit);
+            if servos.iter().all(|x| x == s) {
+                return format!("{}; {tail}", one_servo(s, " x12"));
             }
+            // Per joint group (hips 0-2, knee 3, ankles 4-5 of each leg, both
+            // legs alike), groups with the same servo named together.
+            let mut groups: Vec<(Vec<&str>, &biped_sim::servo::Dx117)> = Vec::new();
+            for (name, k) in [("hips", 0), ("knees", 3), ("ankles", 4)] {
+                match groups.iter_mut().find(|(_, s)| **s == servos[k]) {
+                    Some((names, _)) => names.push(name),
+                    None => groups.push((vec![name], &servos[k])),
+                }
+            }
+            let text: Vec<String> =
+                groups.iter().map(|(names, s)| format!("{}: {}", names.join(", "), one_servo(s, ""))).collect();
+            format!("{}; {tail}", text.join("; "))
+        }
+    }
+}
+
+/// One servo's type, supply, position loop, limit and mechanics; `count` after the type.
+fn one_servo(s: &biped_sim::servo::Dx117, count: &str) -> String {
+    use biped_sim::servo::ServoSeries;
+    let c = &s.control;
+    let mechanics = format!(
+        "backlash {:.2} deg, armature {} kg m^2, friction {} N m",
+        s.backlash_rad.to_degrees(),
+        (s.armature_kg_m2 * 1e4).round() / 1e4,
+        (s.coulomb_friction_nm * 1e4).round() / 1e4,
+    );
+    let label = s.kind.label();
+    match (s.kind.series(), s.p_gain) {
+        (ServoSeries::X, Some(p)) => format!(
+            "{label}{count} at {} V: P gain {p}, PWM limit {}, {mechanics}",
+            s.supply_v,
+            s.pwm_limit.unwrap_or(biped_sim::servo::X_PWM_FULL)
+        ),
+        (_, Some(p)) => {
+            format!("{label}{count} at {} V: P gain {p}, limit {}, {mechanics}", s.supply_v, c.torque_limit)
+        }
+        (_, None) => {
             // The firmware uses the slope register in bins (2, 4, ..., 128): say so
             // where the register is not a bin's own value.
             let slope = |r: u8| {
@@ -190,7 +220,7 @@ pub fn servo_line(model: &ServoModel) -> String {
                 if bin == r { r.to_string() } else { format!("{r} (acts as {bin})") }
             };
             format!(
-                "DX-117{count} at {} V: slope {}/{}, margin {}/{}, punch {}, limit {}; {tail}",
+                "{label}{count} at {} V: slope {}/{}, margin {}/{}, punch {}, limit {}, {mechanics}",
                 s.supply_v,
                 slope(c.cw_slope),
                 slope(c.ccw_slope),
@@ -476,5 +506,16 @@ mod tests {
         // The firmware: 4-7 act as 4 (sim/src/servo, slope_bin).
         assert!(servo_line(&servo(5)).contains("slope 5 (acts as 4)/5 (acts as 4)"), "{}", servo_line(&servo(5)));
         assert!(servo_line(&servo(4)).contains("slope 4/4,"), "{}", servo_line(&servo(4)));
+        // Per group, the groups with the same servo together.
+        use biped_sim::servo::ServoKind;
+        let mut servos = [ServoKind::Mx106.servo(); 12];
+        servos[3] = ServoKind::Xh540W270.servo();
+        servos[9] = ServoKind::Xh540W270.servo();
+        let line = servo_line(&ServoModel::Dx117 { servos: Box::new(servos), command_period_s: None, latency_s: 0.0 });
+        assert!(
+            line.starts_with("hips, ankles: MX-106 at 12 V: P gain 32")
+                && line.contains("; knees: XH540-W270 at 12 V: P gain 800, PWM limit 885"),
+            "{line}"
+        );
     }
 }

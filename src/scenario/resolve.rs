@@ -153,8 +153,34 @@ impl Scenario {
         let name = file.name.clone().unwrap_or_else(|| {
             Path::new(origin).file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| origin.into())
         });
+        let in_dir = |u: &Path| base_dir.map(|b| b.join(u)).unwrap_or_else(|| u.to_path_buf()).display().to_string();
+        let robot = match (&file.urdf, &file.robot) {
+            (Some(_), Some(_)) => {
+                return Err(ScenarioError::Invalid {
+                    path: origin.to_string(),
+                    field: "robot".into(),
+                    value: file.robot.clone().unwrap_or_default(),
+                    expected: "either `robot` or `urdf`, not both".into(),
+                });
+            }
+            (Some(u), None) => Some(in_dir(u)),
+            (None, Some(r)) if biped_model::BUILTIN_ROBOTS.iter().any(|b| b.name == r.as_str()) => Some(r.clone()),
+            (None, Some(r)) => Some(in_dir(Path::new(r))),
+            (None, None) => None,
+        };
+        // The robot's own servos, for the groups `[servo]` names no type for.
+        let description = match &robot {
+            Some(r) => biped_model::RobotDescription::for_name_or_path(r).map_err(|e| ScenarioError::Invalid {
+                path: origin.to_string(),
+                field: "robot".into(),
+                value: r.clone(),
+                expected: format!("a robot whose description reads: {e}"),
+            })?,
+            None => None,
+        };
+        let robot_servos = description.as_ref().and_then(|(d, f)| d.servos.as_ref().map(|s| (s, f.as_str())));
         let mut physics = file.physics.resolve(origin, &file.disturbance)?;
-        physics.servo = file.servo.resolve(origin)?;
+        physics.servo = file.servo.resolve(origin, robot_servos)?;
         physics.contact = file.contact.resolve(origin)?;
         physics.sensors = file.sensors.resolve(origin)?;
         physics.controller = file.controller.resolve(origin)?;
@@ -204,21 +230,6 @@ impl Scenario {
                 }
             }
         }
-        let in_dir = |u: &Path| base_dir.map(|b| b.join(u)).unwrap_or_else(|| u.to_path_buf()).display().to_string();
-        let robot = match (&file.urdf, &file.robot) {
-            (Some(_), Some(_)) => {
-                return Err(ScenarioError::Invalid {
-                    path: origin.to_string(),
-                    field: "robot".into(),
-                    value: file.robot.clone().unwrap_or_default(),
-                    expected: "either `robot` or `urdf`, not both".into(),
-                });
-            }
-            (Some(u), None) => Some(in_dir(u)),
-            (None, Some(r)) if biped_model::BUILTIN_ROBOTS.iter().any(|b| b.name == r.as_str()) => Some(r.clone()),
-            (None, Some(r)) => Some(in_dir(Path::new(r))),
-            (None, None) => None,
-        };
         Ok(Scenario {
             name,
             description: file.description.clone().unwrap_or_default(),

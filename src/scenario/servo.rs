@@ -4,9 +4,13 @@
 //!
 //! ```toml
 //! [servo]
-//! model = "dx117"            # or "mx28", "mx64", "mx106" (the MX series, sim::servo::ServoKind),
-//!                            # or "ideal" (the PD servo; gains in [physics] kp_nm_per_rad / kd_nm_s_per_rad)
-//! p_gain = 32                # the MX series' P gain (instead of the compliance keys)
+//! model = "dx117"            # or "mx28", "mx64", "mx106" (the MX series), "xm430-w350",
+//!                            # "xh540-w270" (the X series; sim::servo::ServoKind), or "ideal"
+//!                            # (the PD servo; gains in [physics] kp_nm_per_rad / kd_nm_s_per_rad);
+//!                            # unset = the robot's own ([servos] in its robot.toml), else "dx117"
+//! p_gain = 32                # the MX series' P gain (1..=254), or the X series' Position P Gain
+//!                            # (1..=16383, factory 800), instead of the compliance keys
+//! pwm_limit = 885            # the X series' PWM Limit (0..=885), its torque limit
 //! supply_v = 14.8
 //! compliance_slope = 32      # both directions; cw_compliance_slope / ccw_compliance_slope for one
 //! compliance_margin = 1      # likewise cw_ / ccw_
@@ -23,22 +27,28 @@
 //!
 //! [servo.ankles]             # per joint group: hips (roll, yaw, pitch), knees, ankles (pitch, roll)
 //! compliance_slope = 8
+//! [servo.knees]
+//! model = "xh540-w270"       # a group's own servo type, over the top level's
 //! ```
 //!
 //! Every per-servo key may appear at the top level (all twelve servos) and in
 //! `[servo.hips]`, `[servo.knees]`, `[servo.ankles]` (that group, over the top
-//! level). Unknown keys and out-of-range values are errors that name the key.
+//! level). Unknown keys and out-of-range values are errors that name the key;
+//! so is a key of another series (a compliance slope on an MX or X servo, a P
+//! gain on a DX-117), and a top-level `p_gain` where the groups are of both
+//! the MX and the X series (the two registers differ: set it per group).
 
-use biped_sim::servo::{Dx117, ServoModel};
+use biped_sim::servo::{Dx117, ServoKind, ServoModel, ServoSeries as Series};
 use serde::{Deserialize, Serialize};
 
 use crate::scenario::ScenarioError;
 
 /// Every key of `[servo]` (its own and the per-servo ones), for the message of a
 /// typo there (serde names none for a flattened table).
-pub const SERVO_KEYS: [&str; 25] = [
+pub const SERVO_KEYS: [&str; 26] = [
     "model",
     "p_gain",
+    "pwm_limit",
     "hips",
     "knees",
     "ankles",
@@ -102,8 +112,14 @@ pub struct ServoParamsToml {
     pub viscous_friction_nm_s_per_rad: Option<f64>,
     /// Position resolution, deg (0 = continuous).
     pub resolution_deg: Option<f64>,
-    /// The MX series' P gain register (1..=254) [32]; the DX series has compliance keys instead.
+    /// The P gain register: the MX series' (1..=254) [32] or the X series'
+    /// (1..=16383) [800]; the DX series has compliance keys instead.
     pub p_gain: Option<i64>,
+    /// The X series' PWM Limit register (0..=885 of full duty) [885].
+    pub pwm_limit: Option<i64>,
+    /// A joint group's servo type (in `[servo.hips]` etc.; at the top level
+    /// this is [`ServoToml::model`]).
+    pub model: Option<String>,
 }
 
 /// The `[servo]` table.
@@ -154,8 +170,12 @@ impl ServoParamsToml {
             friction_nm,
             viscous_friction_nm_s_per_rad,
             resolution_deg,
-            p_gain
+            p_gain,
+            pwm_limit
         );
+        if other.model.is_some() {
+            self.model.clone_from(&other.model);
+        }
     }
 
     /// A servo: `base` with these keys applied; `prefix` names the table in errors.
@@ -194,20 +214,44 @@ impl ServoParamsToml {
             ("ccw_compliance_margin", self.ccw_compliance_margin),
             ("punch", self.punch),
         ];
-        match (s.p_gain.is_some(), self.p_gain) {
-            (true, Some(p)) => s.p_gain = Some(int("p_gain", Some(p), 1, 254)?.expect("given") as u8),
-            (false, Some(p)) => {
+        let series = s.kind.series();
+        let label = s.kind.label();
+        match (series, self.p_gain) {
+            (Series::Mx, Some(p)) => s.p_gain = Some(int("p_gain", Some(p), 1, 254)?.expect("given") as u16),
+            (Series::X, Some(p)) => s.p_gain = Some(int("p_gain", Some(p), 1, 16383)?.expect("given") as u16),
+            (Series::Dx, Some(p)) => {
                 return Err(bad("p_gain", p.to_string(), "no P gain on a DX-117: its compliance slope and margin"));
             }
-            _ => {}
+            (_, None) => {}
         }
-        if s.p_gain.is_some()
+        match (series, self.pwm_limit) {
+            (Series::X, Some(l)) => s.pwm_limit = Some(int("pwm_limit", Some(l), 0, 885)?.expect("given") as u16),
+            (_, Some(l)) => {
+                return Err(bad(
+                    "pwm_limit",
+                    l.to_string(),
+                    &format!("no PWM limit on an {label} (the X series' register): its `torque_limit`"),
+                ));
+            }
+            (_, None) => {}
+        }
+        if series != Series::Dx
             && let Some((key, v)) = compliance.iter().find(|(_, v)| v.is_some())
         {
+            let lead = if series == Series::Mx { "the MX series'" } else { "the X series'" };
             return Err(bad(
                 key,
                 v.expect("found").to_string(),
-                &format!("no {key} on an {}: the MX series' position loop is its P gain, `p_gain`", s.kind.label()),
+                &format!("no {key} on an {label}: {lead} position loop is its P gain, `p_gain`"),
+            ));
+        }
+        if series == Series::X
+            && let Some(v) = self.torque_limit
+        {
+            return Err(bad(
+                "torque_limit",
+                v.to_string(),
+                &format!("no torque_limit on an {label}: the X series' is `pwm_limit` (0..=885)"),
             ));
         }
         if let Some(v) = real("supply_v", self.supply_v, &|x| x > 0.0 && x <= 30.0, "a voltage in (0, 30] V")? {
@@ -328,17 +372,28 @@ impl ServoToml {
         take!(moving_speed, command_period_ms, latency_ms);
     }
 
-    /// Validates the table; `origin` names the file in errors.
-    pub fn resolve(&self, origin: &str) -> Result<ServoSpec, ScenarioError> {
+    /// Validates the table; `origin` names the file in errors. `robot`: the
+    /// robot's own servos (its robot.toml's `[servos]`, and that file's name),
+    /// taken for a group whose type the table does not name.
+    pub fn resolve(
+        &self,
+        origin: &str,
+        robot: Option<(&biped_model::Servos, &str)>,
+    ) -> Result<ServoSpec, ScenarioError> {
         let bad = |field: &str, value: String, expected: &str| ScenarioError::Invalid {
             path: origin.into(),
             field: format!("servo.{field}"),
             value,
             expected: expected.into(),
         };
-        let model = self.model.as_deref().unwrap_or("dx117");
-        if model == "ideal" {
-            if self.all != ServoParamsToml::default()
+        let known = "\"dx117\", \"mx28\", \"mx64\", \"mx106\", \"xm430-w350\", \"xh540-w270\"";
+        let kind_of = |name: &str| ServoKind::ALL.into_iter().find(|k| k.key() == name);
+        let groups = [("hips", &self.hips), ("knees", &self.knees), ("ankles", &self.ankles)];
+        let model = self.model.as_deref().or(self.all.model.as_deref());
+        let group_models = groups.map(|(_, t)| t.as_ref().and_then(|t| t.model.as_deref()));
+        if model == Some("ideal") || group_models.contains(&Some("ideal")) {
+            if model != Some("ideal")
+                || self.all != (ServoParamsToml { model: self.all.model.clone(), ..ServoParamsToml::default() })
                 || self.hips.is_some()
                 || self.knees.is_some()
                 || self.ankles.is_some()
@@ -349,21 +404,48 @@ impl ServoToml {
                 return Err(bad(
                     "model",
                     "\"ideal\"".into(),
-                    "no DX-117 keys with the ideal servo (its gains are [physics] kp_nm_per_rad, kd_nm_s_per_rad)",
+                    "the ideal servo on every joint and no servo keys with it (its gains are [physics] kp_nm_per_rad, kd_nm_s_per_rad)",
                 ));
             }
             return Ok(ServoSpec { model: ServoModel::ideal(), moving_speed: None });
         }
-        let Some(kind) = biped_sim::servo::ServoKind::ALL.into_iter().find(|k| k.key() == model) else {
-            return Err(bad("model", format!("\"{model}\""), "\"dx117\", \"mx28\", \"mx64\", \"mx106\" or \"ideal\""));
-        };
-        let all = self.all.apply(kind.servo(), origin, "servo.")?;
-        let groups = [("hips", &self.hips), ("knees", &self.knees), ("ankles", &self.ankles)];
-        let mut per_group = [all; 3];
+        let robot_groups = robot.map(|(r, _)| r.by_group()).unwrap_or_default();
+        let mut kinds = [ServoKind::Dx117; 3];
+        for (g, (name, _)) in groups.iter().enumerate() {
+            kinds[g] = match (group_models[g], model, robot_groups[g]) {
+                (Some(m), _, _) => {
+                    kind_of(m).ok_or_else(|| bad(&format!("{name}.model"), format!("\"{m}\""), known))?
+                }
+                (None, Some(m), _) => {
+                    kind_of(m).ok_or_else(|| bad("model", format!("\"{m}\""), &format!("{known} or \"ideal\"")))?
+                }
+                (None, None, Some(m)) => kind_of(m).ok_or_else(|| ScenarioError::Invalid {
+                    path: robot.map(|(_, f)| f.to_string()).unwrap_or_default(),
+                    field: format!("servos.{name}"),
+                    value: format!("\"{m}\""),
+                    expected: known.into(),
+                })?,
+                (None, None, None) => ServoKind::Dx117,
+            };
+        }
+        let series: Vec<Series> = kinds.iter().map(|k| k.series()).collect();
+        if let Some(p) = self.all.p_gain
+            && series.contains(&Series::Mx)
+            && series.contains(&Series::X)
+        {
+            return Err(bad(
+                "p_gain",
+                p.to_string(),
+                "a P gain per group ([servo.hips] etc.): the groups are of the MX series (P 1..=254, factory 32) and the X series (P 1..=16383, factory 800)",
+            ));
+        }
+        let mut per_group = [Dx117::default(); 3];
         for (g, (name, table)) in groups.iter().enumerate() {
-            if let Some(t) = table {
-                per_group[g] = t.apply(all, origin, &format!("servo.{name}."))?;
-            }
+            let all = self.all.apply(kinds[g].servo(), origin, "servo.")?;
+            per_group[g] = match table {
+                Some(t) => t.apply(all, origin, &format!("servo.{name}."))?,
+                None => all,
+            };
         }
         let servos: [Dx117; 12] = std::array::from_fn(|i| per_group[group_of(i % 6)]);
         let moving_speed = match self.moving_speed {
@@ -394,7 +476,7 @@ mod tests {
     fn parse(text: &str) -> Result<ServoSpec, ScenarioError> {
         let t: ServoToml =
             toml::from_str(text).map_err(|e| ScenarioError::Toml { path: "t".into(), message: e.to_string() })?;
-        t.resolve("t.toml")
+        t.resolve("t.toml", None)
     }
 
     #[test]
@@ -431,6 +513,9 @@ mod tests {
             viscous_friction_nm_s_per_rad: Some(1.0),
             resolution_deg: Some(1.0),
             p_gain: Some(1),
+            pwm_limit: Some(1),
+            // The top level's type is ServoToml::model (below); a group's is its own.
+            model: None,
         };
         let t = ServoToml {
             model: Some("dx117".into()),
@@ -474,7 +559,7 @@ mod tests {
         let err = parse("latency_ms = -1").unwrap_err().to_string();
         assert!(err.contains("servo.latency_ms"), "{err}");
         let err = parse("model = \"xm430\"").unwrap_err().to_string();
-        assert!(err.contains("dx117") && err.contains("mx106"), "{err}");
+        assert!(err.contains("dx117") && err.contains("mx106") && err.contains("xm430-w350"), "{err}");
         // The MX series: a P gain, no compliance keys; the DX series: no P gain.
         let err = parse("model = \"mx106\"\ncompliance_slope = 4").unwrap_err().to_string();
         assert!(err.contains("servo.compliance_slope") && err.contains("p_gain"), "{err}");
@@ -489,6 +574,63 @@ mod tests {
             (servos[0].kind, servos[0].p_gain, servos[3].p_gain),
             (biped_sim::servo::ServoKind::Mx106, Some(32), Some(64))
         );
+    }
+
+    #[test]
+    fn a_group_has_its_own_type_and_each_series_its_own_registers() {
+        use biped_sim::servo::ServoKind;
+        let spec =
+            parse("model = \"mx106\"\nsupply_v = 14.8\n[knees]\nmodel = \"xh540-w270\"\np_gain = 1600\n").unwrap();
+        let ServoModel::Dx117 { servos, .. } = spec.model else { panic!() };
+        for i in 0..12 {
+            let (kind, p) = if i % 6 == 3 { (ServoKind::Xh540W270, 1600) } else { (ServoKind::Mx106, 32) };
+            assert_eq!((servos[i].kind, servos[i].p_gain, servos[i].supply_v), (kind, Some(p), 14.8), "joint {i}");
+        }
+        assert_eq!(servos[3].pwm_limit, Some(885));
+        // A top-level P gain over both series is refused: the registers differ.
+        let err = parse("model = \"mx106\"\np_gain = 64\n[knees]\nmodel = \"xh540-w270\"\n").unwrap_err().to_string();
+        assert!(err.contains("servo.p_gain") && err.contains("per group"), "{err}");
+        // The X series' registers: P up to 16383, PWM limit up to 885, no torque limit, no slopes.
+        let err = parse("model = \"xm430-w350\"\npwm_limit = 900").unwrap_err().to_string();
+        assert!(err.contains("servo.pwm_limit") && err.contains("0..=885"), "{err}");
+        let err = parse("model = \"xm430-w350\"\ntorque_limit = 500").unwrap_err().to_string();
+        assert!(err.contains("servo.torque_limit") && err.contains("pwm_limit"), "{err}");
+        let err = parse("model = \"xm430-w350\"\n[ankles]\ncompliance_slope = 4").unwrap_err().to_string();
+        assert!(err.contains("servo.ankles.compliance_slope") && err.contains("X series"), "{err}");
+        let err = parse("model = \"mx28\"\npwm_limit = 500").unwrap_err().to_string();
+        assert!(err.contains("servo.pwm_limit") && err.contains("MX-28"), "{err}");
+        let err = parse("[hips]\nmodel = \"mx999\"").unwrap_err().to_string();
+        assert!(err.contains("servo.hips.model") && err.contains("mx999"), "{err}");
+        // "ideal" is every joint or none.
+        let err = parse("model = \"mx106\"\n[knees]\nmodel = \"ideal\"").unwrap_err().to_string();
+        assert!(err.contains("servo.model") && err.contains("every joint"), "{err}");
+    }
+
+    #[test]
+    fn the_robots_own_servos_fill_the_groups_the_table_leaves_open() {
+        use biped_sim::servo::ServoKind;
+        let own =
+            biped_model::Servos { model: Some("mx106".into()), knees: Some("xh540-w270".into()), ..Default::default() };
+        let with = |text: &str| {
+            let t: ServoToml = toml::from_str(text).unwrap();
+            t.resolve("t.toml", Some((&own, "robot.toml")))
+        };
+        let kinds = |spec: ServoSpec| {
+            let ServoModel::Dx117 { servos, .. } = spec.model else { panic!() };
+            [servos[0].kind, servos[3].kind, servos[10].kind]
+        };
+        assert_eq!(kinds(with("").unwrap()), [ServoKind::Mx106, ServoKind::Xh540W270, ServoKind::Mx106]);
+        // A type in the scenario wins: at the top level for every group, or a group's own.
+        assert_eq!(kinds(with("model = \"dx117\"").unwrap()), [ServoKind::Dx117; 3]);
+        assert_eq!(
+            kinds(with("[hips]\nmodel = \"mx64\"").unwrap()),
+            [ServoKind::Mx64, ServoKind::Xh540W270, ServoKind::Mx106]
+        );
+        // A robot.toml naming an unknown servo is refused naming that file and key.
+        let odd = biped_model::Servos { knees: Some("xh999".into()), ..Default::default() };
+        let t = ServoToml::default();
+        let err = t.resolve("t.toml", Some((&odd, "robot.toml"))).unwrap_err().to_string();
+        assert!(err.contains("robot.toml") && err.contains("servos.knees") && err.contains("xh999"), "{err}");
     }
 
     #[test]
