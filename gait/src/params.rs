@@ -6,6 +6,7 @@ use std::str::FromStr;
 use serde::{Deserialize, Serialize};
 
 use crate::error::GaitError;
+#[cfg(doc)]
 use crate::support::LEG_LENGTH;
 
 /// Largest number of steps [`GaitParams::validate`] accepts.
@@ -58,10 +59,12 @@ impl GaitParams {
         }
     }
 
-    /// Checks every parameter: all finite and >= 0, `step_duration_s > 0`,
-    /// `1 <= steps <= MAX_STEPS`, and `lowering_m` below the leg length
-    /// ([`LEG_LENGTH`], 266.5 mm), so that the lean factor s / (266.5 mm - d)
-    /// of section 6 stays finite.
+    /// Checks every parameter on its own: all finite and >= 0,
+    /// `step_duration_s > 0`, `1 <= steps <= MAX_STEPS`. That `lowering_m` stays
+    /// below the leg length, so that the lean factor s / (leg length - d) of
+    /// section 6 stays finite, depends on the robot: [`crate::support_points_from`]
+    /// checks it against the robot's [`crate::Stance`] (the thesis robot's
+    /// [`LEG_LENGTH`], 266.5 mm, in [`crate::support_points`]).
     ///
     /// The first violation found is returned; its message names the
     /// parameter, the value and the allowed range.
@@ -76,11 +79,11 @@ impl GaitParams {
                 return Err(GaitError::InvalidParameter { name, value, expected: "a finite value >= 0" });
             }
         }
-        if !(self.lowering_m.is_finite() && self.lowering_m >= 0.0 && self.lowering_m < LEG_LENGTH) {
+        if !(self.lowering_m.is_finite() && self.lowering_m >= 0.0) {
             return Err(GaitError::InvalidParameter {
                 name: "lowering_m",
                 value: self.lowering_m,
-                expected: "a finite value >= 0 and < 0.2665 (the leg length)",
+                expected: "a finite value >= 0 (and below the robot's leg length)",
             });
         }
         if !(self.step_duration_s.is_finite() && self.step_duration_s > 0.0) {
@@ -231,13 +234,22 @@ mod tests {
     }
 
     #[test]
-    fn lowering_must_stay_below_the_leg_length() {
+    fn lowering_must_stay_below_the_robots_leg_length() {
+        use crate::{Stance, support_points, support_points_from};
+        // The thesis robot's leg: 266.5 mm (eq. 5.3's stance height).
         let mut p = GaitParams::thesis();
         p.lowering_m = 0.2665;
-        let err = p.validate().unwrap_err();
-        assert_eq!(err.to_string(), "lowering_m = 0.2665: expected a finite value >= 0 and < 0.2665 (the leg length)");
+        let err = support_points(&p, None).unwrap_err();
+        assert!(err.to_string().starts_with("lowering_m = 0.2665: expected below the robot's leg length"), "{err}");
         p.lowering_m = 0.2664;
+        assert!(support_points(&p, None).is_ok());
+        // A robot with longer legs (Wolfgang-OP's 430 mm) may lower further.
+        let tall = Stance { leg_length_m: 0.430, ..Stance::THESIS };
+        p.lowering_m = 0.300;
         assert_eq!(p.validate(), Ok(()));
+        assert!(support_points_from(&p, None, &tall).is_ok());
+        p.lowering_m = 0.430;
+        assert!(support_points_from(&p, None, &tall).is_err());
     }
 
     #[test]

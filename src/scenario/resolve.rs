@@ -68,13 +68,20 @@ impl Scenario {
         let h = mm("step_height_mm", g.step_height_mm, d.step_height_m)?;
         let l = mm("step_length_mm", g.step_length_mm, d.step_length_m)?;
         let s = mm("lateral_shift_mm", g.lateral_shift_mm, d.lateral_shift_m)?;
-        let low = check(
-            origin,
-            "gait.lowering_mm",
-            g.lowering_mm.unwrap_or(d.lowering_m * 1e3),
-            |x| (0.0..266.5).contains(&x),
-            "a finite value in [0, 266.5) mm (below the leg length)",
-        )?;
+        // Below the leg length: the thesis robot's 266.5 mm here; another
+        // robot's own, when its plan is made (`support_points_from`).
+        let thesis_robot = file.robot.as_deref().is_none_or(|r| r == "thesis") && file.urdf.is_none();
+        let low = if thesis_robot {
+            check(
+                origin,
+                "gait.lowering_mm",
+                g.lowering_mm.unwrap_or(d.lowering_m * 1e3),
+                |x| (0.0..266.5).contains(&x),
+                "a finite value in [0, 266.5) mm (below the leg length)",
+            )?
+        } else {
+            mm("lowering_mm", g.lowering_mm, d.lowering_m)?
+        };
         let t = check(
             origin,
             "gait.step_duration_s",
