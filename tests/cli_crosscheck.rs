@@ -208,6 +208,15 @@ fn a_6_kg_robot_walks_in_both_engines_on_the_ideal_servo_and_falls_in_both_on_dx
     }
 }
 
+#[cfg(feature = "mujoco")]
+#[test]
+fn wolfgang_walks_on_its_own_mx106_and_xh540_servos_in_both_engines() {
+    // The X series' protocol 2.0 position P gain (the e-manual's conversion)
+    // in the knees beside the MX-106's, per joint group from its robot.toml.
+    // Characterisation (docs/robots.md, converged in dt): walks 107.4 / 115.3 mm.
+    both_engines_agree("wolfgang-op-own-servos.toml", false);
+}
+
 #[cfg(not(feature = "mujoco"))]
 #[test]
 fn without_mujoco_it_says_how_to_build_with_it_and_exits_7() {

@@ -26,6 +26,7 @@ fn every_robot_scenario_plans_on_its_own_robot_without_violations() {
         ("darwin-op-mx28-factory.toml", "darwin-op", 3.219),
         ("darwin-op-mx28-p128.toml", "darwin-op", 3.219),
         ("wolfgang-op-mx106.toml", "wolfgang-op", 6.117),
+        ("wolfgang-op-own-servos.toml", "wolfgang-op", 6.117),
     ] {
         let s = scenario(file);
         assert_eq!(s.robot.as_deref(), Some(robot), "{file}");
@@ -38,7 +39,9 @@ fn every_robot_scenario_plans_on_its_own_robot_without_violations() {
 
 #[test]
 fn the_wolfgang_scenarios_gait_is_the_thesis_gait_scaled_by_the_rule() {
-    for file in ["wolfgang-op-walk.toml", "wolfgang-op-dx117.toml", "wolfgang-op-mx106.toml"] {
+    for file in
+        ["wolfgang-op-walk.toml", "wolfgang-op-dx117.toml", "wolfgang-op-mx106.toml", "wolfgang-op-own-servos.toml"]
+    {
         let s = scenario(file);
         let r = robot_for(&s).unwrap();
         let want = GaitParams::thesis().scaled(&Stance::THESIS, &Stance::of(&r));
@@ -53,4 +56,29 @@ fn the_wolfgang_scenarios_gait_is_the_thesis_gait_scaled_by_the_rule() {
             assert!((a - b).abs() <= 0.05e-3 + 1e-12, "{file}: {name} {a} m, the rule gives {b} m");
         }
     }
+}
+
+#[test]
+fn a_scenario_that_names_no_servo_runs_on_the_robots_own() {
+    use biped_sim::servo::ServoKind;
+    // Wolfgang's robot.toml: MX-106 hips and ankles, XH540-W270 knees.
+    let s = scenario("wolfgang-op-own-servos.toml");
+    let biped_sim::ServoModel::Dx117 { servos, .. } = &s.physics.servo.model else { panic!("servos expected") };
+    for (i, servo) in servos.iter().enumerate() {
+        let want = if i % 6 == 3 { ServoKind::Xh540W270 } else { ServoKind::Mx106 };
+        assert_eq!((servo.kind, servo.supply_v), (want, 14.8), "joint {i}");
+    }
+    // The same file on the thesis robot (no robot.toml): the DX-117, the default.
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/wolfgang-op-own-servos.toml");
+    let mut file = biped::scenario::ScenarioToml::read(&p).unwrap();
+    file.robot = None;
+    let t = Scenario::resolve(file, "t.toml", None).unwrap();
+    let biped_sim::ServoModel::Dx117 { servos, .. } = &t.physics.servo.model else { panic!("servos expected") };
+    assert!(servos.iter().all(|s| s.kind == ServoKind::Dx117));
+    // Darwin's: MX-28 everywhere.
+    let mut file = biped::scenario::ScenarioToml::read(&p).unwrap();
+    file.robot = Some("darwin-op".into());
+    let d = Scenario::resolve(file, "t.toml", None).unwrap();
+    let biped_sim::ServoModel::Dx117 { servos, .. } = &d.physics.servo.model else { panic!("servos expected") };
+    assert!(servos.iter().all(|s| s.kind == ServoKind::Mx28));
 }
