@@ -471,3 +471,41 @@ fn drake_refuses_the_dx117_before_any_work() {
         assert!(!out.join("rows.csv").exists() && !out.join("sweep.csv").exists(), "{args:?}: nothing ran");
     }
 }
+
+#[test]
+fn robot_draws_the_perturbed_robots_around_that_robot() {
+    // `--robot darwin-op`: the spec records the robot (a resume knows it);
+    // an unknown robot is bad input naming it, before any work.
+    // Darwin's knees bend forward (scenarios/darwin-op-walk.toml).
+    let p = write(
+        "robot.toml",
+        "[gait]\nsteps = 1\nstep_duration_s = 2.0\nknee = \"forward\"\n[physics]\nsettle_s = 0.3\nhold_s = 0.2\n\
+         [uncertainty]\nfriction = { min = 0.6, max = 1.0 }\n",
+    );
+    let out = dir("robot");
+    ok(&biped(&[
+        "robustness",
+        p.to_str().unwrap(),
+        "--samples",
+        "2",
+        "--robot",
+        "darwin-op",
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    let spec = read(&out.join("robustness-spec.json"));
+    assert!(spec.contains("robot = \\\"darwin-op\\\""), "{spec}");
+    let bad = dir("robot_bad");
+    let o = biped(&[
+        "robustness",
+        p.to_str().unwrap(),
+        "--samples",
+        "2",
+        "--robot",
+        "nosuch",
+        "--out",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("nosuch"), "{}", text(&o));
+}

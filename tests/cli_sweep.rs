@@ -240,3 +240,47 @@ fn merging_incomplete_or_foreign_shards_is_an_error() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("holds a different sweep"));
 }
+
+#[test]
+fn robot_sweeps_the_base_on_that_robot_and_is_another_sweep() {
+    // `--robot darwin-op` on the thesis-robot base: the spec records the robot
+    // (so a resume or merge knows it), the rows are Darwin's (its own stance and
+    // soles give another static margin), and the thesis folder is not resumed with it.
+    let (thesis, darwin) = (dir("robot_thesis"), dir("robot_darwin"));
+    // Darwin's knees bend forward (scenarios/darwin-op-walk.toml); one short step.
+    let b = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli_sweep").join("robot-base.toml");
+    std::fs::create_dir_all(b.parent().unwrap()).unwrap();
+    std::fs::write(
+        &b,
+        "name = \"sweep-robot-base\"\n[gait]\nsteps = 1\nstep_duration_s = 1.0\nknee = \"forward\"\n\
+         [physics]\nsettle_s = 0.3\nhold_s = 0.2\n",
+    )
+    .unwrap();
+    let run = |out: &Path, extra: &[&str]| {
+        let mut args =
+            vec!["sweep", "--scenario", b.to_str().unwrap(), "--grid", "friction=0.8", "--out", out.to_str().unwrap()];
+        args.push("--no-plots");
+        args.extend(extra);
+        biped(&args, &[])
+    };
+    ok(&run(&thesis, &[]));
+    ok(&run(&darwin, &["--robot", "darwin-op"]));
+    let spec: Value = serde_json::from_str(&read(&darwin.join("sweep-spec.json"))).unwrap();
+    let base_toml = spec["base_toml"].as_str().unwrap();
+    assert!(base_toml.contains("robot = \"darwin-op\""), "{base_toml}");
+    let margin = |d: &Path| -> String {
+        let rows = read(&d.join("rows.csv"));
+        let mut lines = rows.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let col = header.iter().position(|h| *h == "predicted_min_margin_mm").expect("a margin column");
+        lines.next().unwrap().split(',').nth(col).unwrap().to_string()
+    };
+    assert_ne!(margin(&thesis), margin(&darwin), "the same static margin on both robots");
+    // Both plans are ones their robot can follow (class column: not `infeasible`).
+    for d in [&thesis, &darwin] {
+        assert!(!read(&d.join("rows.csv")).contains("infeasible"), "{}", read(&d.join("rows.csv")));
+    }
+    let o = run(&thesis, &["--robot", "darwin-op"]);
+    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("different sweep"), "{}", String::from_utf8_lossy(&o.stderr));
+}

@@ -203,3 +203,25 @@ fn a_killed_study_resumes_with_nothing_lost() {
     let read = |d: &Path| std::fs::read_to_string(d.join("trials.jsonl")).unwrap();
     assert_eq!(read(&whole), read(&killed), "the killed and resumed study is the uninterrupted one");
 }
+
+#[test]
+fn an_unknown_robot_is_bad_input_before_any_trial() {
+    let s = write("short-robot.toml", SHORT);
+    let p = write("robot-space.toml", SPACE);
+    let out = dir("robot_bad");
+    let o = biped(&[
+        "tune",
+        s.to_str().unwrap(),
+        "--space",
+        p.to_str().unwrap(),
+        "--trials",
+        "2",
+        "--robot",
+        "nosuch",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("nosuch"), "{}", text(&o));
+    assert!(!out.join("trials.jsonl").exists(), "a trial ran");
+}

@@ -84,13 +84,37 @@ impl GaitArgs {
     /// own paths are relative to its folder).
     pub fn overlay_robot(&self, file: &mut biped::scenario::ScenarioToml) {
         if let Some(r) = &self.robot {
-            let builtin = biped_model::BUILTIN_ROBOTS.iter().any(|b| b.name == r.as_str());
-            let p = std::path::PathBuf::from(r);
-            file.robot =
-                Some(if builtin { r.clone() } else { std::path::absolute(&p).unwrap_or(p).display().to_string() });
-            file.urdf = None;
+            set_robot(file, r);
         }
     }
+}
+
+/// Puts `robot` (a `--robot` value) in the file in place of its `robot` / `urdf`
+/// ([`GaitArgs::overlay_robot`]'s rule).
+fn set_robot(file: &mut biped::scenario::ScenarioToml, robot: &str) {
+    let builtin = biped_model::BUILTIN_ROBOTS.iter().any(|b| b.name == robot);
+    let p = std::path::PathBuf::from(robot);
+    file.robot =
+        Some(if builtin { robot.to_string() } else { std::path::absolute(&p).unwrap_or(p).display().to_string() });
+    file.urdf = None;
+}
+
+/// A scenario file's text as the many-run commands store it in their spec
+/// (`biped sweep`, `robustness`, `tune`): the file itself, or with `--robot`
+/// the file with that robot in it, written out again (so a resumed or merged
+/// run sees the robot it was started on, and another robot is another run).
+pub fn scenario_text(path: &std::path::Path, robot: Option<&str>) -> Result<String> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read scenario {}", path.display()))?;
+    with_robot(&text, &path.display().to_string(), robot)
+}
+
+/// Scenario text with `--robot` in it ([`scenario_text`]); `origin` names it.
+pub fn with_robot(text: &str, origin: &str, robot: Option<&str>) -> Result<String> {
+    let Some(robot) = robot else { return Ok(text.to_string()) };
+    let mut file = biped::scenario::ScenarioToml::parse(text, origin)?;
+    set_robot(&mut file, robot);
+    let body = toml::to_string(&file).with_context(|| format!("cannot write {origin} with --robot {robot}"))?;
+    Ok(format!("# {origin} with --robot {robot}\n{body}"))
 }
 
 pub fn parse_ids(text: &str) -> Result<[u8; 12]> {

@@ -62,6 +62,10 @@ struct RunArgs {
     /// Take the [uncertainty] table from this file instead of the scenario's.
     #[arg(long, value_name = "FILE")]
     uncertainty: Option<PathBuf>,
+    /// The robot: a built-in one (thesis, darwin-op, wolfgang-op), a robot.toml or a URDF
+    /// file [default: the scenario's, or thesis].
+    #[arg(long, value_name = "NAME|FILE")]
+    robot: Option<String>,
     /// Number of perturbed robots.
     #[arg(long, value_name = "N", required = true)]
     samples: Option<usize>,
@@ -129,7 +133,7 @@ fn run(args: &RunArgs) -> Result<ExitCode> {
     };
     let spec = RobustnessSpec {
         scenario_source: scenario.display().to_string(),
-        scenario_toml: read(scenario, "scenario")?,
+        scenario_toml: crate::cli::plan::scenario_text(scenario, args.robot.as_deref())?,
         scenario_dir: scenario.parent().map(Path::to_path_buf),
         uncertainty_source: args.uncertainty.as_ref().map(|p| p.display().to_string()),
         uncertainty_toml: args.uncertainty.as_ref().map(|p| read(p, "uncertainty file")).transpose()?,

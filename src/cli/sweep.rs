@@ -86,6 +86,10 @@ struct SweepArgs {
     /// Base scenario (TOML) that the grid varies [default: the sweep file's `base`, else the thesis walk].
     #[arg(long, value_name = "BASE.toml")]
     scenario: Option<PathBuf>,
+    /// The robot: a built-in one (thesis, darwin-op, wolfgang-op), a robot.toml or a URDF
+    /// file [default: the base scenario's, or thesis].
+    #[arg(long, value_name = "NAME|FILE")]
+    robot: Option<String>,
     /// A grid axis, `KEY=START:STOP:STEP` or `KEY=V1,V2,...` (repeatable; see below).
     #[arg(long, value_name = "KEY=RANGE", required_unless_present = "sweep", allow_hyphen_values = true)]
     grid: Vec<String>,
@@ -170,10 +174,14 @@ fn base(args: &SweepArgs) -> Result<(String, String, Option<PathBuf>, ScenarioTo
     let (source, text, dir) = match &args.scenario {
         Some(p) => (
             p.display().to_string(),
-            std::fs::read_to_string(p).with_context(|| format!("cannot read scenario {}", p.display()))?,
+            crate::cli::plan::scenario_text(p, args.robot.as_deref())?,
             p.parent().map(Path::to_path_buf),
         ),
-        None => ("scenarios/thesis-walk.toml (built in)".to_string(), THESIS_WALK_TOML.to_string(), None),
+        None => {
+            let source = "scenarios/thesis-walk.toml (built in)".to_string();
+            let text = crate::cli::plan::with_robot(THESIS_WALK_TOML, &source, args.robot.as_deref())?;
+            (source, text, None)
+        }
     };
     let toml = ScenarioToml::parse(&text, &source)?;
     // The base must be valid on its own, so that a typo there is one error, not N.

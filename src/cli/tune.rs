@@ -58,6 +58,10 @@ pub struct TuneArgs {
     /// Take the [uncertainty] table from this file instead of the scenario's.
     #[arg(long, value_name = "FILE")]
     uncertainty: Option<PathBuf>,
+    /// The robot: a built-in one (thesis, darwin-op, wolfgang-op), a robot.toml or a URDF
+    /// file [default: the scenario's, or thesis].
+    #[arg(long, value_name = "NAME|FILE")]
+    robot: Option<String>,
     /// The engine of every walk: rapier, mujoco, or both (the worse of the two counts).
     #[arg(long, value_enum, default_value = "rapier")]
     engine: Engine,
@@ -126,7 +130,7 @@ pub fn tune(args: &TuneArgs) -> Result<ExitCode> {
     };
     let spec = TuneSpec {
         scenario_source: args.scenario.display().to_string(),
-        scenario_toml: read(&args.scenario, "scenario")?,
+        scenario_toml: crate::cli::plan::scenario_text(&args.scenario, args.robot.as_deref())?,
         scenario_dir: args.scenario.parent().map(Path::to_path_buf),
         space_source: args.space.display().to_string(),
         space_toml: read(&args.space, "space file")?,
