@@ -17,7 +17,7 @@ The space file (TOML) gives each parameter's key, kind and range:
   [params.compliance_slope]  kind = \"ordinal\", values = [2, 4, 8, 16, 32]
   [params.interp]            kind = \"categorical\", values = [\"cubic\", \"bspline\"]
 (keys: those of `biped sweep --grid`; a joint group's control table hips_KEY, knees_KEY, ankles_KEY for
-compliance_slope, compliance_margin, punch, torque_limit; the stabiliser's gains tilt_ankle, tilt_hip,
+compliance_slope, compliance_margin, punch, torque_limit, p_gain; the stabiliser's gains tilt_ankle, tilt_hip,
 rate_ankle_s, rate_hip_s, cop_damping_nm_s_per_rad, sag_gain_per_s (one of them turns it on); and interp).
 Example: scenarios/tune/thesis-walk.toml.
 
@@ -403,23 +403,46 @@ fn write_best(setup: &TuneSetup, winner: &TrialRecord, score: &tune::Score, rech
     let plan = biped_gait::plan(&setup.robot, &scenario.plan)?;
     let ids = biped_sim::servo::stream::DEFAULT_SERVO_IDS;
     biped::report::plan::write_servo_csv(&plan, &setup.robot, &ids, &out.join("best-servo.csv"))?;
-    // The control table to flash, per servo ID (the DX-117's registers).
-    let mut csv = String::from(
-        "id,joint,cw_compliance_margin,ccw_compliance_margin,cw_compliance_slope,ccw_compliance_slope,punch,torque_limit\n",
-    );
-    if let biped_sim::ServoModel::Dx117 { servos, .. } = &scenario.physics.servo.model {
-        let names: Vec<String> =
-            setup.robot.legs().iter().flat_map(|l| l.joints.iter().map(|j| j.name.clone())).collect();
-        for (i, s) in servos.iter().enumerate() {
-            let c = &s.control;
-            csv += &format!(
-                "{},{},{},{},{},{},{},{}\n",
-                ids[i], names[i], c.cw_margin, c.ccw_margin, c.cw_slope, c.ccw_slope, c.punch, c.torque_limit
-            );
+    // The control table to flash, per servo ID: each series' own registers.
+    let csv = match &scenario.physics.servo.model {
+        biped_sim::ServoModel::Dx117 { servos, .. } => {
+            let names: Vec<String> =
+                setup.robot.legs().iter().flat_map(|l| l.joints.iter().map(|j| j.name.clone())).collect();
+            control_table_csv(&ids, &names, servos)
         }
-    }
+        biped_sim::ServoModel::Ideal(_) => CONTROL_TABLE_HEADER.to_string(),
+    };
     biped::store::write_atomic(&out.join("best-control-table.csv"), csv.as_bytes())?;
     Ok(())
+}
+
+/// The header of `best-control-table.csv`.
+const CONTROL_TABLE_HEADER: &str = "id,joint,model,cw_compliance_margin,ccw_compliance_margin,cw_compliance_slope,\
+     ccw_compliance_slope,punch,torque_limit,p_gain,pwm_limit\n";
+
+/// `best-control-table.csv`: per servo ID its type and the registers its series
+/// has, blank where it has none: the DX series' compliance margins (addresses
+/// 26, 27), slopes (28, 29), punch (48) and torque limit (34); the MX series' P
+/// gain (28) and torque limit (34); the X series' Position P Gain (84) and PWM
+/// Limit (36).
+fn control_table_csv(ids: &[u8; 12], names: &[String], servos: &[biped_sim::servo::Dx117; 12]) -> String {
+    use biped_sim::servo::ServoSeries;
+    let mut csv = CONTROL_TABLE_HEADER.to_string();
+    for (i, s) in servos.iter().enumerate() {
+        let c = &s.control;
+        let p = s.p_gain.map_or(String::new(), |p| p.to_string());
+        let row = match s.kind.series() {
+            ServoSeries::Dx => format!(
+                "{},{},{},{},{},{},,",
+                c.cw_margin, c.ccw_margin, c.cw_slope, c.ccw_slope, c.punch, c.torque_limit
+            ),
+            ServoSeries::Mx => format!(",,,,,{},{p},", c.torque_limit),
+            ServoSeries::X => format!(",,,,,,{p},{}", s.pwm_limit.unwrap_or(biped_sim::servo::X_PWM_FULL)),
+        };
+        let name = names.get(i).map_or("", String::as_str);
+        csv += &format!("{},{name},{},{row}\n", ids[i], s.kind.key());
+    }
+    csv
 }
 
 fn print_summary(setup: &TuneSetup, winner: &TrialRecord, score: &tune::Score, n: usize, out: &Path) {
@@ -444,4 +467,42 @@ fn print_summary(setup: &TuneSetup, winner: &TrialRecord, score: &tune::Score, n
         out.join("best.toml").display(),
         out.display()
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use biped_sim::servo::ServoKind;
+
+    #[test]
+    fn the_control_table_to_flash_has_each_series_own_registers() {
+        let mut servos = [ServoKind::Mx106.servo(); 12];
+        servos[3].kind = ServoKind::Xh540W270;
+        servos[3] = biped_sim::servo::Dx117 { p_gain: Some(1600), ..ServoKind::Xh540W270.servo() };
+        servos[0] = biped_sim::servo::Dx117 { p_gain: Some(64), ..servos[0] };
+        servos[6] = biped_sim::servo::Dx117::default();
+        let names: Vec<String> = (0..12).map(|i| format!("j{i}")).collect();
+        let csv = control_table_csv(&biped_sim::servo::stream::DEFAULT_SERVO_IDS, &names, &servos);
+        let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
+        assert_eq!(rows.len(), 13);
+        assert!(rows.iter().all(|r| r.len() == rows[0].len()), "{csv}");
+        let col = |name: &str| rows[0].iter().position(|h| *h == name).unwrap();
+        // An MX-106: P gain and torque limit, no compliance.
+        assert_eq!(
+            (rows[1][col("model")], rows[1][col("p_gain")], rows[1][col("torque_limit")]),
+            ("mx106", "64", "1023")
+        );
+        assert_eq!(rows[1][col("cw_compliance_slope")], "");
+        // An XH540-W270: its P gain and PWM limit, no torque limit.
+        assert_eq!(
+            (rows[4][col("model")], rows[4][col("p_gain")], rows[4][col("pwm_limit")]),
+            ("xh540-w270", "1600", "885")
+        );
+        assert_eq!(rows[4][col("torque_limit")], "");
+        // A DX-117: the compliance registers, no P gain.
+        assert_eq!(
+            (rows[7][col("cw_compliance_slope")], rows[7][col("punch")], rows[7][col("p_gain")]),
+            ("32", "32", "")
+        );
+    }
 }

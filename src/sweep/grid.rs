@@ -26,6 +26,7 @@ pub const KEYS: &[(&str, &str)] = &[
     ("compliance_margin", "servo"),
     ("punch", "servo"),
     ("torque_limit", "servo"),
+    ("p_gain", "servo"),
     ("supply_v", "servo"),
     ("backlash_deg", "servo"),
     ("armature_kg_m2", "servo"),
@@ -36,7 +37,8 @@ pub const KEYS: &[(&str, &str)] = &[
 ];
 
 /// Servo keys whose values are register contents: whole numbers.
-const WHOLE_SERVO_KEYS: [&str; 5] = ["compliance_slope", "compliance_margin", "punch", "torque_limit", "moving_speed"];
+const WHOLE_SERVO_KEYS: [&str; 6] =
+    ["compliance_slope", "compliance_margin", "punch", "torque_limit", "p_gain", "moving_speed"];
 
 /// Most variants one sweep may have (a typo like `:0.0001` should not start a month of work).
 pub const MAX_VARIANTS: usize = 1_000_000;
@@ -189,6 +191,7 @@ impl Grid {
                 "compliance_margin" => servo.all.compliance_margin = Some(v as i64),
                 "punch" => servo.all.punch = Some(v as i64),
                 "torque_limit" => servo.all.torque_limit = Some(v as i64),
+                "p_gain" => servo.all.p_gain = Some(v as i64),
                 "supply_v" => servo.all.supply_v = Some(v),
                 "backlash_deg" => servo.all.backlash_deg = Some(v),
                 "armature_kg_m2" => servo.all.armature_kg_m2 = Some(v),

@@ -22,7 +22,8 @@
 //! and its step count, friction, torso mass, the ideal servo's gains, the
 //! servos' control table and model, for all twelve servos); a joint group's
 //! control table, `hips_KEY`, `knees_KEY`, `ankles_KEY` for KEY one of
-//! compliance_slope, compliance_margin, punch, torque_limit (`[servo.hips]`
+//! compliance_slope, compliance_margin, punch, torque_limit, p_gain (the MX
+//! and X series' P gain register) (`[servo.hips]`
 //! and so on); the built-in stabiliser's gains ([`STABILISER_KEYS`]: setting
 //! one turns the stabiliser on, `[controller] kind = "stabiliser"`); and
 //! `interp` (categorical only).
@@ -142,13 +143,14 @@ pub struct Space {
 }
 
 /// Keys whose values are whole numbers (register contents, the step count).
-const WHOLE: [&str; 6] = ["steps", "compliance_slope", "compliance_margin", "punch", "torque_limit", "moving_speed"];
+const WHOLE: [&str; 7] =
+    ["steps", "compliance_slope", "compliance_margin", "punch", "torque_limit", "p_gain", "moving_speed"];
 
 /// The joint groups whose control table a space may vary on its own.
 pub const GROUPS: [&str; 3] = ["hips", "knees", "ankles"];
 
 /// The control-table keys of a joint group (`hips_compliance_slope`, ...).
-pub const GROUP_KEYS: [&str; 4] = ["compliance_slope", "compliance_margin", "punch", "torque_limit"];
+pub const GROUP_KEYS: [&str; 5] = ["compliance_slope", "compliance_margin", "punch", "torque_limit", "p_gain"];
 
 /// The built-in stabiliser's gains a space may vary (`[controller]` keys).
 pub const STABILISER_KEYS: [&str; 6] =
@@ -183,7 +185,7 @@ impl Space {
                 let known: Vec<String> = KEYS
                     .iter()
                     .map(|(k, _)| k.to_string())
-                    .chain(["GROUP_KEY (GROUP hips, knees, ankles; KEY compliance_slope, compliance_margin, punch, torque_limit)".into()])
+                    .chain(["GROUP_KEY (GROUP hips, knees, ankles; KEY compliance_slope, compliance_margin, punch, torque_limit, p_gain)".into()])
                     .chain(STABILISER_KEYS.iter().map(|k| k.to_string()))
                     .chain(["interp".into()])
                     .collect();
@@ -317,6 +319,7 @@ pub fn apply(base: &ScenarioToml, params: &[Param], point: &[Value]) -> Scenario
                     "compliance_slope" => table.compliance_slope = v,
                     "compliance_margin" => table.compliance_margin = v,
                     "punch" => table.punch = v,
+                    "p_gain" => table.p_gain = v,
                     _ => table.torque_limit = v,
                 }
             }
