@@ -470,7 +470,91 @@ pub(crate) fn from_urdf_generic(urdf: &urdf_rs::Robot, desc: &RobotDescription) 
         };
         standing[s][k] = deg.to_radians();
     }
+    // No standing pose given and q = 0 is not one (a sole tilted at q = 0, as
+    // Wolfgang-OP's are by its hyperextended knees): a flat-footed stance by IK.
+    if desc.standing_deg.is_empty() {
+        for (s, leg) in [&left, &right].into_iter().enumerate() {
+            let tilt = tilt_rad(&leg.bbks_from_foot(&LegJoints::zeros()));
+            if tilt > STANDING_TILT_TOLERANCE_RAD {
+                standing[s] = standing_by_ik(leg).ok_or_else(|| {
+                    described(format!(
+                        "the {} sole is tilted {:.2} deg at q = 0 and no knee angle within its range flattens it \
+                         (IK, the hip and ankle pitch at 0): give the standing pose as [standing_deg]",
+                        leg.side,
+                        tilt.to_degrees()
+                    ))
+                })?;
+            }
+        }
+    }
     Ok(Robot { name: desc.name.clone().unwrap_or_else(|| urdf.name.clone()), torso, legs: [left, right], standing })
+}
+
+/// A sole tilt (rad) below which q = 0 counts as a flat-footed stance (0.1 deg:
+/// Darwin-OP's URDF writes pi as 3.14159, 2.7e-6 rad).
+const STANDING_TILT_TOLERANCE_RAD: f64 = 0.1 * std::f64::consts::PI / 180.0;
+
+/// How far a sole frame's z axis leans from BBKS z (rad).
+fn tilt_rad(bbks_from_foot: &Isometry3<f64>) -> f64 {
+    (bbks_from_foot.rotation * Vector3::z()).angle(&Vector3::z())
+}
+
+/// The standing pose of a leg whose zero pose is not one (issue 26): hip roll,
+/// hip pitch and ankle pitch at their zeros, the knee where the sole is not
+/// pitched (a hyperextended zero pose straightened: Wolfgang-OP's knees at
+/// 15 deg, the research notes' pose), then the knee, the ankle roll and the hip
+/// yaw solved together (Newton, finite-difference Jacobian of the forward
+/// kinematics) for a sole flat, level and heading along BBKS x. `None` if no
+/// knee angle in its range unpitches the sole, Newton does not converge, or a
+/// joint leaves its range.
+fn standing_by_ik(leg: &Leg) -> Option<LegJoints> {
+    const KNEE: usize = 3;
+    let zero = LegJoints::zeros();
+    let with_knee = |knee: f64| {
+        let mut q = zero;
+        q[KNEE] = knee;
+        q
+    };
+    // The sole's pitch: how far its forward axis leaves the BBKS xy plane.
+    let pitch = |q: &LegJoints| (leg.bbks_from_foot(q).rotation * Vector3::x()).z;
+    // The unpitching knee angle nearest 0: a 0.5 deg scan over the knee's range, then bisection.
+    let (lo, hi) =
+        (leg.joints[KNEE].lower.max(-std::f64::consts::PI), leg.joints[KNEE].upper.min(std::f64::consts::PI));
+    let steps = (((hi - lo) / 0.5f64.to_radians()).ceil() as usize).max(2);
+    let grid: Vec<f64> = (0..=steps).map(|i| lo + (hi - lo) * i as f64 / steps as f64).collect();
+    let (mut a, mut b) = grid
+        .windows(2)
+        .filter(|w| pitch(&with_knee(w[0])).signum() != pitch(&with_knee(w[1])).signum())
+        .map(|w| (w[0], w[1]))
+        .min_by(|x, y| x.0.abs().min(x.1.abs()).total_cmp(&y.0.abs().min(y.1.abs())))?;
+    for _ in 0..60 {
+        let m = (a + b) / 2.0;
+        if pitch(&with_knee(m)).signum() == pitch(&with_knee(a)).signum() { a = m } else { b = m }
+    }
+    let mut q = with_knee((a + b) / 2.0);
+    // Flat, level, heading along x: knee, ankle roll, hip yaw (thesis order 3, 5, 1).
+    let residual = |q: &LegJoints| {
+        let r = leg.bbks_from_foot(q).rotation.inverse().scaled_axis();
+        nalgebra::Vector3::new(r.x, r.y, r.z)
+    };
+    let free = [KNEE, 5, 1];
+    for _ in 0..50 {
+        let r = residual(&q);
+        if r.norm() < 1e-13 {
+            break;
+        }
+        let mut jac = Matrix3::zeros();
+        for (c, &k) in free.iter().enumerate() {
+            let mut qh = q;
+            qh[k] += 1e-7;
+            jac.set_column(c, &((residual(&qh) - r) / 1e-7));
+        }
+        let dq = jac.lu().solve(&(-r))?;
+        for (c, &k) in free.iter().enumerate() {
+            q[k] += dq[c].clamp(-0.2, 0.2);
+        }
+    }
+    (residual(&q).norm() < 1e-9 && leg.limit_violation(&q).is_none()).then_some(q)
 }
 
 /// `base` from `link` when `link` hangs below `base`: the joints' origins (and

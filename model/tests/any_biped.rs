@@ -410,3 +410,56 @@ fn wolfgang_op_forward_kinematics_mass_and_standing_pose_match_its_urdf() {
         }
     }
 }
+
+#[test]
+fn without_a_standing_pose_a_tilted_zero_pose_stands_by_ik_on_flat_soles() {
+    // Wolfgang-OP's description without its [standing_deg] (knees +-15 deg, the
+    // research notes' FK check): the loader finds the stance itself. The
+    // independent reference is that note's pose: straight legs at knees +-15 deg.
+    let b = BUILTIN_ROBOTS.iter().find(|b| b.name == "wolfgang-op").unwrap();
+    let text = b.description.unwrap();
+    let cut = text.find("[standing_deg]").unwrap();
+    let rest = &text[cut..];
+    let end = rest.find("\n\n").map_or(text.len(), |e| cut + e);
+    let without = format!("{}{}", &text[..cut], &text[end..]);
+    assert!(!without.contains("LKnee"), "{without}");
+    let desc = RobotDescription::from_toml_str(&without, "robot.toml").unwrap();
+    let r = Robot::from_urdf_described(b.urdf, &desc).unwrap();
+    let (described, _) = builtin("wolfgang-op");
+    for side in Side::BOTH {
+        let q = r.standing(side);
+        let want = described.standing(side);
+        // The knee: where the notes put it (0.1 deg).
+        assert!(
+            (q[3] - want[3]).abs() < 0.1f64.to_radians(),
+            "{side} knee {} vs {} deg",
+            q[3].to_degrees(),
+            want[3].to_degrees()
+        );
+        // The sole flat, level and heading along x (the described pose leaves
+        // the right sole's 1.29 deg roll; the IK takes it out at the ankle).
+        let foot = r.leg(side).bbks_from_foot(&q);
+        assert!(foot.rotation.angle() < 1e-9, "{side}: {} rad", foot.rotation.angle());
+        // Hip roll, hip pitch and ankle pitch stay at their zeros; the rest within 2 deg of the notes' pose.
+        for k in [0, 2, 4] {
+            assert_eq!(q[k], 0.0, "{side} joint {k}");
+        }
+        for k in [1, 5] {
+            assert!(
+                (q[k] - want[k]).abs() < 2f64.to_radians(),
+                "{side} joint {k}: {} vs {} deg",
+                q[k].to_degrees(),
+                want[k].to_degrees()
+            );
+        }
+    }
+    // A knee range that cannot flatten the sole: refused, saying what to give.
+    let stiff = b.urdf.replace(r#"lower="-0.2" upper="2.8""#, r#"lower="-0.2" upper="0.1""#);
+    let err = Robot::from_urdf_described(&stiff, &desc).unwrap_err().to_string();
+    assert!(err.contains("left sole is tilted") && err.contains("[standing_deg]"), "{err}");
+    // A zero pose that is a stance stays the stance: Darwin's.
+    let (darwin, _) = builtin("darwin-op");
+    for side in Side::BOTH {
+        assert_eq!(darwin.standing(side), LegJoints::zeros());
+    }
+}
