@@ -119,6 +119,11 @@ fn model_reads_a_built_in_robot_other_than_the_thesis_one_by_name() {
     let roll = text.find("LHipRoll").expect("LHipRoll listed");
     let yaw = text.find("LHipYaw").expect("LHipYaw listed");
     assert!(roll < yaw, "thesis order: hip roll before hip yaw\n{text}");
+    // Its servos, as its robot.toml names them; Wolfgang's per group.
+    assert!(text.contains("servos (its robot.toml): hips mx28, knees mx28, ankles mx28"), "{text}");
+    let w = biped(&["model", "--robot", "wolfgang-op"]);
+    let wt = String::from_utf8_lossy(&w.stdout);
+    assert!(wt.contains("hips mx106, knees xh540-w270, ankles mx106"), "{wt}");
     // An unknown name: exit 2, the built-in robots listed.
     let out = biped(&["model", "--robot", "darwin"]);
     assert_eq!(out.status.code(), Some(2));

@@ -62,9 +62,26 @@ pub fn model(args: &RobotArgs) -> Result<ExitCode> {
             ranges.push((j.name.clone(), j.lower, j.upper, chi[0].min(chi[1]), chi[0].max(chi[1]), j.effort));
         }
     }
+    // The leg servos its robot.toml names (hips, knees, ankles), if any.
+    let servos: Option<[Option<String>; 3]> = match (&args.urdf, &args.robot) {
+        (None, Some(r)) => biped_model::RobotDescription::for_name_or_path(r)?
+            .and_then(|(d, _)| d.servos)
+            .map(|s| s.by_group().map(|g| g.map(str::to_string))),
+        _ => None,
+    };
+    let servo_text = match &servos {
+        Some(g) => format!(
+            "servos (its robot.toml): hips {}, knees {}, ankles {}",
+            g[0].as_deref().unwrap_or("dx117"),
+            g[1].as_deref().unwrap_or("dx117"),
+            g[2].as_deref().unwrap_or("dx117")
+        ),
+        None => "servos: none named (a scenario without [servo] model runs DX-117s)".to_string(),
+    };
     if args.json {
         let out = json!({
             "robot": robot.name,
+            "servos": servos.as_ref().map(|g| json!({"hips": g[0], "knees": g[1], "ankles": g[2]})),
             "total_mass_g": robot.total_mass() * 1e3,
             "links": links.iter().map(|(n, m)| json!({"link": n, "mass_g": m * 1e3})).collect::<Vec<_>>(),
             "zero_pose_feet": feet.iter().map(|(s, b, u)| json!({
@@ -82,6 +99,7 @@ pub fn model(args: &RobotArgs) -> Result<ExitCode> {
         return Ok(ExitCode::SUCCESS);
     }
     println!("robot `{}`: total mass {:.4} g ({} links)", robot.name, robot.total_mass() * 1e3, links.len());
+    println!("{servo_text}");
     println!("\n{:<18} {:>12}", "link", "mass [g]");
     for (n, m) in &links {
         println!("{n:<18} {:>12.4}", m * 1e3);
