@@ -187,7 +187,21 @@ pub fn servo_line(model: &ServoModel) -> String {
             }
             let text: Vec<String> =
                 groups.iter().map(|(names, s)| format!("{}: {}", names.join(", "), one_servo(s, ""))).collect();
-            format!("{}; {tail}", text.join("; "))
+            // A group whose joints differ (a perturbed robot's servos are
+            // drawn one by one) is shown by its left leg's first joint: say so.
+            let members: [&[usize]; 3] = [&[0, 1, 2, 6, 7, 8], &[3, 9], &[4, 5, 10, 11]];
+            let mixed: Vec<&str> = ["hips", "knees", "ankles"]
+                .into_iter()
+                .zip(members)
+                .filter(|(_, m)| m.iter().any(|&j| servos[j] != servos[m[0]]))
+                .map(|(name, _)| name)
+                .collect();
+            let note = if mixed.is_empty() {
+                String::new()
+            } else {
+                format!(" (the {} differ joint to joint: each group's left-leg first joint shown)", mixed.join(", "))
+            };
+            format!("{}{note}; {tail}", text.join("; "))
         }
     }
 }
@@ -517,5 +531,10 @@ mod tests {
                 && line.contains("; knees: XH540-W270 at 12 V: P gain 800, PWM limit 885"),
             "{line}"
         );
+        assert!(!line.contains("differ"), "{line}");
+        // A group whose joints differ says so.
+        servos[7].supply_v = 11.0;
+        let line = servo_line(&ServoModel::Dx117 { servos: Box::new(servos), command_period_s: None, latency_s: 0.0 });
+        assert!(line.contains("(the hips differ joint to joint"), "{line}");
     }
 }

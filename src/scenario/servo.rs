@@ -126,7 +126,9 @@ pub struct ServoParamsToml {
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ServoToml {
-    /// `"dx117"` (default) or `"ideal"`.
+    /// Every joint's servo type (`"dx117"`, `"mx106"`, ..., `"ideal"`); a
+    /// group's `model` beats it; unset: the robot's own (its robot.toml's
+    /// `[servos]`), else `"dx117"`.
     pub model: Option<String>,
     /// Every servo.
     #[serde(flatten)]
@@ -353,10 +355,15 @@ pub struct ServoSpec {
 }
 
 impl ServoToml {
-    /// Values of `other` replace those of `self` where `other` has them.
+    /// Values of `other` replace those of `self` where `other` has them; a
+    /// top-level `model` in `other` (`biped simulate --servo`) is every
+    /// joint's, so it also clears the groups' own types.
     pub fn overlay(&mut self, other: &ServoToml) {
         if other.model.is_some() {
             self.model.clone_from(&other.model);
+            for g in [&mut self.hips, &mut self.knees, &mut self.ankles].into_iter().flatten() {
+                g.model = None;
+            }
         }
         self.all.overlay(&other.all);
         for (mine, theirs) in
@@ -409,6 +416,25 @@ impl ServoToml {
             }
             return Ok(ServoSpec { model: ServoModel::ideal(), moving_speed: None });
         }
+        if let Some(m) = model
+            && kind_of(m).is_none()
+        {
+            return Err(bad("model", format!("\"{m}\""), &format!("{known} or \"ideal\"")));
+        }
+        if let Some((r, file)) = robot {
+            for (key, name) in [("model", &r.model), ("hips", &r.hips), ("knees", &r.knees), ("ankles", &r.ankles)] {
+                if let Some(n) = name
+                    && kind_of(n).is_none()
+                {
+                    return Err(ScenarioError::Invalid {
+                        path: file.to_string(),
+                        field: format!("servos.{key}"),
+                        value: format!("\"{n}\""),
+                        expected: known.into(),
+                    });
+                }
+            }
+        }
         let robot_groups = robot.map(|(r, _)| r.by_group()).unwrap_or_default();
         let mut kinds = [ServoKind::Dx117; 3];
         for (g, (name, _)) in groups.iter().enumerate() {
@@ -441,9 +467,19 @@ impl ServoToml {
         }
         let mut per_group = [Dx117::default(); 3];
         for (g, (name, table)) in groups.iter().enumerate() {
-            let all = self.all.apply(kinds[g].servo(), origin, "servo.")?;
+            // A servo type from the robot's robot.toml: say so in an error.
+            let from_robot = |e: ScenarioError| match (e, robot) {
+                (ScenarioError::Invalid { path, field, value, expected }, Some((_, file)))
+                    if group_models[g].is_none() && model.is_none() =>
+                {
+                    let expected = format!("{expected} (the {name}' servo type is the robot's, from {file} [servos])");
+                    ScenarioError::Invalid { path, field, value, expected }
+                }
+                (e, _) => e,
+            };
+            let all = self.all.apply(kinds[g].servo(), origin, "servo.").map_err(from_robot)?;
             per_group[g] = match table {
-                Some(t) => t.apply(all, origin, &format!("servo.{name}."))?,
+                Some(t) => t.apply(all, origin, &format!("servo.{name}.")).map_err(from_robot)?,
                 None => all,
             };
         }

@@ -301,6 +301,20 @@ pub(super) fn check_pairs(
             ));
         }
     }
+    if has("compliance_slope")
+        && let ServoModel::Dx117 { servos, .. } = servo
+        && let Some(s) = servos.iter().find(|s| s.kind.series() != biped_sim::servo::ServoSeries::Dx)
+    {
+        return Err(invalid(
+            origin,
+            format!("{table}.compliance_slope"),
+            "given".into(),
+            format!(
+                "compliance_slope only on DX-117s: the {} closes its loop by its P gain and has no compliance slope",
+                s.kind.label()
+            ),
+        ));
+    }
     if has("push_impulse_n_s") != has("push_t_s") {
         let (given, missing) =
             if has("push_t_s") { ("push_t_s", "push_impulse_n_s") } else { ("push_impulse_n_s", "push_t_s") };
