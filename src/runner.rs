@@ -126,7 +126,7 @@ pub fn servo_stream(
     };
     let mut stream = match replay {
         Some(s) => s.clone(),
-        None => ServoStream::from_plan(plan, *command_period_s)?,
+        None => ServoStream::from_plan(plan, *command_period_s, &physics.servo.model.units())?,
     };
     if let Some(v) = physics.servo.moving_speed {
         for c in &mut stream.commands {

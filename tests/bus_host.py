@@ -3,10 +3,13 @@
 compliance slopes, then streams a `biped plan --export-servo` file with
 SYNC_WRITE (goal position and moving speed, 4 bytes from address 30), one
 write per command period, reading servo 1's present position back after
-each. Usage: bus_host.py PORT SERVO_CSV [TORQUE_LIMIT] [--pace] (with
+each. Usage: bus_host.py PORT SERVO_CSV [TORQUE_LIMIT] [--pace] [--model N] (with
 TORQUE_LIMIT, it writes that torque limit, 0..1023, to every servo before
 streaming; with --pace it sends each period at its time on the wall clock,
-counted from the first SYNC_WRITE, as a host does against `--clock real`).
+counted from the first SYNC_WRITE, as a host does against `--clock real`;
+--model N: the model number every PING must answer, default 117 = DX-117;
+29 = MX-28, whose address 28, read as "slopes", is its P gain where a
+DX-117 has its CW compliance slope).
 Prints a summary line; exits 0 when
 it sent its stream or the bus went away after at least one period (the
 simulation ended: a fall stops it), 1 on any other failure."""
@@ -20,6 +23,11 @@ import dynamixel_sdk as sdk
 
 pace = "--pace" in sys.argv[1:]
 argv = [a for a in sys.argv if a != "--pace"]
+want_model = 117
+if "--model" in argv:
+    k = argv.index("--model")
+    want_model = int(argv[k + 1])
+    del argv[k : k + 2]
 port_path, stream_path = argv[1], argv[2]
 periods = OrderedDict()
 with open(stream_path, newline="") as f:
@@ -36,7 +44,7 @@ if not port.openPort():
 ids = [i for i, _, _ in next(iter(periods.values()))]
 for dxl in ids:
     model, comm, err = ph.ping(port, dxl)
-    if comm != sdk.COMM_SUCCESS or model != 117:
+    if comm != sdk.COMM_SUCCESS or model != want_model:
         print(f"FAIL ping {dxl}: model {model}, comm {comm}, error {err}")
         sys.exit(1)
 slopes = []
@@ -77,5 +85,6 @@ try:
         reads.append(position)
 except Exception as e:  # the bus went away: the simulation ended
     print("bus closed:", type(e).__name__)
-print(f"host: {len(ids)} servos, slopes {sorted(set(slopes))}, sent {sent} of {len(periods)} periods, read {len(reads)} positions")
+first = reads[0] if reads else None
+print(f"host: {len(ids)} servos, slopes {sorted(set(slopes))}, sent {sent} of {len(periods)} periods, read {len(reads)} positions, first {first}")
 sys.exit(0 if sent >= 1 else 1)

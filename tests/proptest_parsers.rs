@@ -650,13 +650,16 @@ fn servo_streams_damaged_byte_by_byte() {
     let plan = biped_gait::plan(&robot, &cfg).unwrap();
     let ids: [u8; 12] = std::array::from_fn(|i| i as u8 + 1);
     let good = d.join("good.csv");
-    ServoStream::from_plan(&plan, None).unwrap().write_csv(&robot, &ids, &good).unwrap();
+    ServoStream::from_plan(&plan, None, &[biped_sim::ServoUnits::DX; 12])
+        .unwrap()
+        .write_csv(&robot, &ids, &good)
+        .unwrap();
     let text: &'static str = Box::leak(std::fs::read_to_string(&good).unwrap().into_boxed_str());
-    ServoStream::read_csv(&good, &ids).expect("the exported stream reads back");
+    ServoStream::read_csv(&good, &ids, &[biped_sim::ServoUnits::DX; 12]).expect("the exported stream reads back");
     campaign("servo streams (damaged exports)", damaged(text), move |b| {
         let p = d.join("stream.csv");
         std::fs::write(&p, &b).unwrap();
-        if let Err(e) = ServoStream::read_csv(&p, &ids) {
+        if let Err(e) = ServoStream::read_csv(&p, &ids, &[biped_sim::ServoUnits::DX; 12]) {
             let msg = e.to_string();
             prop_assert!(msg.contains(&p.display().to_string()) && msg.contains("line"), "{msg}");
         }

@@ -30,11 +30,16 @@ pub struct Servo {
 }
 
 impl Servo {
-    /// A DX-117 at its factory values with ID `id`.
-    pub fn dx117(id: u8) -> Self {
-        let mut memory = Memory::factory(DX117);
+    /// A servo of `table` at its factory values with ID `id`.
+    pub fn new(table: &'static [Register], id: u8) -> Self {
+        let mut memory = Memory::factory(table);
         memory.set_value("id", id as u16);
         Self { memory, registered: None, alarms: 0 }
+    }
+
+    /// A DX-117 at its factory values with ID `id`.
+    pub fn dx117(id: u8) -> Self {
+        Self::new(DX117, id)
     }
 
     /// Its ID now.
@@ -96,6 +101,12 @@ impl Bus {
     /// DX-117s with the given IDs.
     pub fn dx117(ids: impl IntoIterator<Item = u8>) -> Self {
         Self { servos: ids.into_iter().map(Servo::dx117).collect() }
+    }
+
+    /// Servos with the given IDs and tables (one bus may mix types of one
+    /// protocol, as protocol 1.0 robots mix MX-28s and MX-64s).
+    pub fn of(servos: impl IntoIterator<Item = (u8, &'static [Register])>) -> Self {
+        Self { servos: servos.into_iter().map(|(id, table)| Servo::new(table, id)).collect() }
     }
 
     /// The servo with ID `id` now.
@@ -217,7 +228,7 @@ fn act(s: &mut Servo, i: Instruction, params: &[u8], events: &mut Vec<Event>) ->
         },
         (Instruction::Reset, []) => {
             let alarms = s.alarms;
-            *s = Servo::dx117(1);
+            *s = Servo::new(s.memory.table(), 1);
             s.alarms = alarms;
             (0, vec![])
         }
@@ -328,6 +339,27 @@ mod tests {
         assert_eq!(out.events, vec![Event::Reset { was_id: 2 }]);
         assert_eq!(bus.servos[1].id(), 1);
         assert_eq!(bus.servos[1].memory.value("cw_compliance_slope"), Some(32));
+    }
+
+    #[test]
+    fn an_mx_bus_answers_with_its_model_and_keeps_its_table_through_a_reset() {
+        use crate::table::{MX28, MX64};
+        // A Darwin-like bus: MX-28s and one MX-64 on protocol 1.0.
+        let mut bus = Bus::of([(1, MX28), (2, MX28), (3, MX64)]);
+        let ping = send(&mut bus, &packet(3, Instruction::Ping, &[]));
+        assert_eq!(ping.replies.len(), 1);
+        // READ_DATA of the model number: 310 (0x0136) for the MX-64.
+        let read = send(&mut bus, &packet(3, Instruction::ReadData, &[0, 2]));
+        assert_eq!(read.replies[0].params, vec![0x36, 0x01]);
+        // The P gain (28) written and read back; a goal of 4000 lands (an MX's range).
+        send(&mut bus, &packet(1, Instruction::WriteData, &[28, 128]));
+        let out = send(&mut bus, &packet(1, Instruction::WriteData, &[30, 0xA0, 0x0F]));
+        assert_eq!(out.replies[0].error.0, 0);
+        assert_eq!(bus.servo(1).unwrap().memory.value("goal_position"), Some(4000));
+        assert_eq!(bus.servo(1).unwrap().memory.value("p_gain"), Some(128));
+        send(&mut bus, &packet(2, Instruction::Reset, &[]));
+        assert_eq!(bus.servos[1].memory.value("model_number"), Some(29), "still an MX-28 after RESET");
+        assert_eq!(bus.servos[1].memory.value("p_gain"), Some(32));
     }
 
     #[test]

@@ -9,8 +9,10 @@
 //!   [`packet::Parser`] that never loses sync (garbage and corrupt packets are
 //!   reported and skipped);
 //! * [`table`]: a servo's control table as data (EEPROM and RAM registers,
-//!   access, ranges, factory values): the DX-117's ([`table::DX117`]); writes
-//!   are all-or-nothing, as the datasheet's range error says;
+//!   access, ranges, factory values): the DX-117's ([`table::DX117`]) and
+//!   the MX series' on protocol 1.0 ([`table::MX28`], [`table::MX64`],
+//!   [`table::MX106`]); writes are all-or-nothing, as the datasheet's range
+//!   error says;
 //! * [`device`]: servos on one [`device::Bus`] answering PING, READ_DATA,
 //!   WRITE_DATA, REG_WRITE / ACTION, RESET and SYNC_WRITE, with the broadcast
 //!   ID, the status return level and the error bits of the datasheet, and
@@ -19,8 +21,9 @@
 //!   (a symlink at the path it expects, raw mode), refused where a live
 //!   device already is.
 //!
-//! Units: the control table's own (position units of 0.293 deg, speed units,
-//! 0..1023 torque fractions); the simulation converts at its edge.
+//! Units: the control table's own (a DX-117's positions in 0.293 deg, an
+//! MX's in 0.088 deg, speed units, 0..1023 torque fractions); the simulation
+//! converts at its edge.
 
 pub mod device;
 pub mod packet;
@@ -30,4 +33,4 @@ pub mod table;
 pub use device::{Bus, Event, Outcome, Servo};
 pub use packet::{BROADCAST_ID, ErrorBits, Frame, Instruction, InstructionPacket, Parser, StatusPacket};
 pub use port::{BusError, Port};
-pub use table::{DX117, Memory, Register, WriteError};
+pub use table::{DX117, MX28, MX64, MX106, Memory, Register, WriteError};

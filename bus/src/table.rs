@@ -8,6 +8,12 @@
 //! RAM at 24-49, two-byte values little-endian (L then H). Defaults: the
 //! e-manual's; the model number 117 is the DX-117's. The firmware version is
 //! not published for this servo: [`DX117_FIRMWARE`] is a stand-in.
+//!
+//! The MX series on protocol 1.0 ([`MX28`], [`MX64`], [`MX106`]) keeps that
+//! layout with a PID position loop where the compliance was and positions of
+//! 4096 counts a turn. The X series speaks protocol 2.0 (another packet
+//! format, four-byte registers up to address 600+): a table of its own and
+//! another packet layer, not here yet.
 
 /// Which memory a register lives in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -99,6 +105,77 @@ pub const DX117: &[Register] = &[
     reg("punch", 48, 2, M, RW, 32, (0, 1023)),
 ];
 
+/// The MX series' model numbers on protocol 1.0 (ROBOTIS e-manual: MX-28 29,
+/// MX-64 310, MX-106 320).
+pub const MX28_MODEL_NUMBER: u16 = 29;
+pub const MX64_MODEL_NUMBER: u16 = 310;
+pub const MX106_MODEL_NUMBER: u16 = 320;
+/// A stand-in firmware version for the MX series (protocol 1.0 firmware is
+/// 30-41 on servos sold since 2012; which one changes nothing modelled here).
+pub const MX_FIRMWARE: u16 = 41;
+
+/// The MX series' protocol 1.0 table (ROBOTIS e-manual, "MX-28 (Protocol 1.0)",
+/// "MX-64 / MX-106 (Protocol 1.0)"), with the model number of each type
+/// ([`mx28`], [`mx64`], [`mx106`]). The AX / DX layout with its compliance
+/// replaced by a PID position loop: D, I and P gains at 26, 27, 28 (P factory
+/// 32); positions 0..4095 over 360 deg (2048 = the middle), speeds in units of
+/// 0.114 rpm; `goal_acceleration` at 73. The MX-64's and MX-106's current and
+/// torque-control registers (68-71) and the MX-106's drive mode (10) are not
+/// in it: a write there is a range error (torque control is not simulated).
+/// Reserved bytes (10, 19, 23, 29, 45, 50-72) read 0, refuse writes. Two
+/// departures from the e-manual, both loud: the P gain takes 1..=254 (the
+/// e-manual allows 0, a servo without position control, which the servo
+/// model does not have: a range error rather than a silently other servo),
+/// and the multi-turn offset is stored as its two bytes (0..=65535, the
+/// e-manual's signed -24576..=24576; multi-turn is not simulated).
+macro_rules! mx_table {
+    ($model:expr) => {
+        &[
+            reg("model_number", 0, 2, E, R, $model, ($model, $model)),
+            reg("firmware_version", 2, 1, E, R, MX_FIRMWARE, (0, 255)),
+            reg("id", 3, 1, E, RW, 1, (0, 253)),
+            reg("baud_rate", 4, 1, E, RW, 34, (0, 254)),
+            reg("return_delay_time", 5, 1, E, RW, 250, (0, 254)),
+            reg("cw_angle_limit", 6, 2, E, RW, 0, (0, 4095)),
+            reg("ccw_angle_limit", 8, 2, E, RW, 4095, (0, 4095)),
+            reg("highest_limit_temperature", 11, 1, E, RW, 80, (0, 100)),
+            reg("lowest_limit_voltage", 12, 1, E, RW, 60, (50, 160)),
+            reg("highest_limit_voltage", 13, 1, E, RW, 160, (50, 160)),
+            reg("max_torque", 14, 2, E, RW, 1023, (0, 1023)),
+            reg("status_return_level", 16, 1, E, RW, 2, (0, 2)),
+            reg("alarm_led", 17, 1, E, RW, 36, (0, 127)),
+            reg("alarm_shutdown", 18, 1, E, RW, 36, (0, 127)),
+            reg("multi_turn_offset", 20, 2, E, RW, 0, (0, 65535)),
+            reg("resolution_divider", 22, 1, E, RW, 1, (1, 4)),
+            reg("torque_enable", 24, 1, M, RW, 0, (0, 1)),
+            reg("led", 25, 1, M, RW, 0, (0, 1)),
+            reg("d_gain", 26, 1, M, RW, 0, (0, 254)),
+            reg("i_gain", 27, 1, M, RW, 0, (0, 254)),
+            reg("p_gain", 28, 1, M, RW, 32, (1, 254)),
+            reg("goal_position", 30, 2, M, RW, 2048, (0, 4095)),
+            reg("moving_speed", 32, 2, M, RW, 0, (0, 1023)),
+            reg("torque_limit", 34, 2, M, RW, 1023, (0, 1023)),
+            reg("present_position", 36, 2, M, R, 2048, (0, 4095)),
+            reg("present_speed", 38, 2, M, R, 0, (0, 2047)),
+            reg("present_load", 40, 2, M, R, 0, (0, 2047)),
+            reg("present_voltage", 42, 1, M, R, 120, (0, 255)),
+            reg("present_temperature", 43, 1, M, R, 25, (0, 255)),
+            reg("registered_instruction", 44, 1, M, RW, 0, (0, 1)),
+            reg("moving", 46, 1, M, R, 0, (0, 1)),
+            reg("lock", 47, 1, M, RW, 0, (0, 1)),
+            reg("punch", 48, 2, M, RW, 0, (0, 1023)),
+            reg("goal_acceleration", 73, 1, M, RW, 0, (0, 254)),
+        ]
+    };
+}
+
+/// The MX-28's table (protocol 1.0): [`mx_table!`] with model number 29.
+pub const MX28: &[Register] = mx_table!(MX28_MODEL_NUMBER);
+/// The MX-64's (model number 310).
+pub const MX64: &[Register] = mx_table!(MX64_MODEL_NUMBER);
+/// The MX-106's (model number 320).
+pub const MX106: &[Register] = mx_table!(MX106_MODEL_NUMBER);
+
 /// The register at `name` in `table`.
 pub fn register(table: &[Register], name: &str) -> Option<Register> {
     table.iter().copied().find(|r| r.name == name)
@@ -132,6 +209,11 @@ impl Memory {
             m.set(r, r.default);
         }
         m
+    }
+
+    /// The table it is a memory of.
+    pub fn table(&self) -> &'static [Register] {
+        self.table
     }
 
     /// The table's size in bytes.
@@ -224,19 +306,45 @@ impl Memory {
 mod tests {
     use super::*;
 
-    #[test]
-    fn the_table_is_well_formed() {
-        // No two registers overlap, each default is in its range, the areas
-        // split at 24 (EEPROM below, RAM from there), 50 bytes in all.
-        let mut owner = [None; 64];
-        for r in DX117 {
+    /// No two registers overlap, each default is in its range, the areas
+    /// split at 24 (EEPROM below, RAM from there).
+    fn assert_well_formed(table: &[Register]) {
+        let mut owner = [None; 128];
+        for r in table {
             for b in r.address..r.address + r.size {
                 assert!(owner[b as usize].replace(r.name).is_none(), "{} overlaps at {b}", r.name);
             }
             assert!(r.min <= r.default && r.default <= r.max, "{}: default out of range", r.name);
             assert_eq!(r.area == Area::Eeprom, r.address < 24, "{}", r.name);
         }
+    }
+
+    #[test]
+    fn the_table_is_well_formed() {
+        assert_well_formed(DX117);
         assert_eq!(Memory::factory(DX117).len(), 50);
+    }
+
+    #[test]
+    fn the_mx_tables_are_well_formed_and_differ_only_in_the_model_number() {
+        // The e-manual's MX (protocol 1.0) layout: P gain 32 at 28, goal
+        // acceleration at 73 (so 74 bytes), the middle 2048 of 0..4095.
+        for (table, model) in [(MX28, 29), (MX64, 310), (MX106, 320)] {
+            assert_well_formed(table);
+            let m = Memory::factory(table);
+            assert_eq!(m.len(), 74);
+            assert_eq!(m.value("model_number"), Some(model));
+            assert_eq!(m.read(28, 1), Some(vec![32]), "P gain");
+            assert_eq!(m.read(8, 2), Some(vec![0xFF, 0x0F]), "CCW angle limit 4095");
+            assert_eq!(m.value("goal_position"), Some(2048));
+            assert_eq!(m.value("cw_compliance_slope"), None, "no compliance on an MX");
+        }
+        let mut m = Memory::factory(MX28);
+        // goal 4095 lands, 4096 is a range error; a reserved byte (50) refuses
+        m.write(30, &[0xFF, 0x0F]).unwrap();
+        assert!(matches!(m.write(30, &[0x00, 0x10]), Err(WriteError::Range(_))));
+        assert!(matches!(m.write(50, &[0]), Err(WriteError::Range(_))));
+        assert!(matches!(m.write(28, &[0]), Err(WriteError::Range(_))), "P gain 0 is refused here (see mx_table!)");
     }
 
     #[test]

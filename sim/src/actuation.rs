@@ -17,7 +17,7 @@
 
 use rapier3d::dynamics::MultibodyJointHandle;
 
-use crate::servo::stream::{ServoCommand, ServoStream, joint_from_units, motor_sign, units_from_joint};
+use crate::servo::stream::{ServoCommand, ServoStream, joint_from_units, motor_sign};
 use crate::servo::{Dx117, Dx117State, POSITION_MIDDLE_UNITS, POSITION_UNIT_RAD, ServoModel};
 use crate::trajectory::{JointTrajectory, Joints12};
 use crate::{JointDynamics, PdMotor, PhysicsWorld, SimError};
@@ -319,7 +319,11 @@ impl Actuators {
                     line: 0,
                     reason: "the DX-117 model needs a command stream".into(),
                 })?;
-                let state = std::array::from_fn(|i| Dx117State::at(units_from_joint(i, q0[i]).round()));
+                // At rest where it stands, read in its own units.
+                let state = std::array::from_fn(|i| {
+                    let u = servos[i].units();
+                    Dx117State::at(u.internal(u.position(motor_sign(i), q0[i]).round()))
+                });
                 Kind::Dx117(Box::new(Dx117Run {
                     servos: **servos,
                     stream,
@@ -380,6 +384,20 @@ impl Actuators {
         }
     }
 
+    /// New P gains for the MX and X series' servos (`None` entries, and a
+    /// DX-117's, keep theirs), acting from the next step.
+    pub(crate) fn set_p_gains(&mut self, gains: &[Option<u16>; 12]) {
+        if let Kind::Dx117(run) = &mut self.kind {
+            for (servo, g) in run.servos.iter_mut().zip(gains) {
+                if let Some(p) = g
+                    && servo.p_gain.is_some()
+                {
+                    servo.p_gain = Some(*p);
+                }
+            }
+        }
+    }
+
     /// The servos' stall torques (N m; the load's full scale): the DX-117's
     /// `tau_stall(V)`, the ideal servo's clamp.
     pub(crate) fn stall_torques_nm(&self) -> [f64; 12] {
@@ -404,7 +422,7 @@ impl Actuators {
                 {
                     let c = &run.stream.commands[run.next];
                     for i in 0..12 {
-                        run.state[i].command(c.goal_units[i], c.moving_speed[i]);
+                        run.state[i].command(&run.servos[i].units(), c.goal_units[i], c.moving_speed[i]);
                     }
                     run.next += 1;
                 }

@@ -353,7 +353,7 @@ pub use monitors::Criteria;
 pub use physical::simulate_physical;
 pub use robot::{Base, BuildOptions, SimRobot, build_robot};
 pub use servo::stream::{ServoCommand, ServoStream};
-pub use servo::{ControlTable, Dx117, ServoModel};
+pub use servo::{ControlTable, Dx117, ServoModel, ServoUnits};
 pub use simulate::{
     FootState, PerFoot, Phase, SettleReport, SimReport, SimRun, SimSample, rejudge, simulate, simulate_traced,
 };

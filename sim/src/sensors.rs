@@ -5,7 +5,7 @@
 //! |---|---|---|
 //! | sole force sensor, one per foot | the foot frame's origin (the thesis's "force-sensor contact point", rear third of the sole), foot frame | normal force `force_n` (N); with [`FootSensorKind::ForceMoment`] also the tipping moments `moment_x_nm`, `moment_y_nm` (N m) about the origin |
 //! | IMU on the torso | UKKS origin, torso frame | gyro (rad/s), accelerometer: specific force `R^T (a - g)` (m/s^2) |
-//! | each DX-117 (read over the bus) | its joint | present position (0..1023, 0.293 deg), present speed and present load (0..2047, bit 10 = clockwise), the control table's encodings |
+//! | each servo (read over the bus) | its joint | present position (in its own units: a DX-117's 0..1023 of 0.293 deg, an MX's or X's 0..4095 of 0.088 deg), present speed and present load (0..2047, bit 10 = clockwise), the protocol 1.0 control table's encodings |
 //!
 //! **Which force sensor.** The thesis names one strain-gauge force sensor per
 //! sole, at the foot frame's origin, "later to measure the ZMP"; it does not say
@@ -37,8 +37,8 @@ use std::collections::VecDeque;
 use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 
 use crate::SimError;
-use crate::servo::SPEED_UNIT_RAD_S;
-use crate::servo::stream::{motor_sign, units_from_joint};
+use crate::servo::ServoUnits;
+use crate::servo::stream::motor_sign;
 use crate::trace::TraceStep;
 use crate::trajectory::Joints12;
 
@@ -257,9 +257,10 @@ impl FootReading {
 /// One servo's read-back, in the control table's encodings.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct ServoReading {
-    /// Present position (0..=1023, 0.293 deg per unit, 512 = the zero pose).
+    /// Present position in the servo's units ([`ServoUnits`]: a DX-117's
+    /// 0..=1023 of 0.293 deg, 512 = the zero pose; an MX's or X's 0..=4095, 2048).
     pub position: u16,
-    /// Present speed (0..=2047): magnitude in units of 0.111 rpm, bit 10 (1024) set when turning clockwise (position decreasing).
+    /// Present speed (0..=2047): magnitude in the servo's speed units (0.111 rpm on a DX-117, 0.114 on an MX, 0.229 on an X), bit 10 (1024) set when turning clockwise (position decreasing).
     pub speed: u16,
     /// Present load (0..=2047): magnitude in 1/1023 of the stall torque, bit 10 set for a clockwise load.
     pub load: u16,
@@ -314,6 +315,8 @@ pub struct Sensors {
     last_pose: Option<(Isometry3<f64>, Option<Vector3<f64>>)>,
     dt_s: f64,
     stall_nm: [f64; 12],
+    /// Each servo's position and speed units.
+    units: [ServoUnits; 12],
     /// The analogue filters' outputs (`None` before the first step).
     filtered: Option<([FootReading; 2], Vector3<f64>, Vector3<f64>)>,
 }
@@ -346,12 +349,14 @@ const SERVO: u64 = 4;
 
 impl Sensors {
     /// The sensors of a run stepped every `dt_s` under `gravity_in_world`
-    /// (m/s^2), the servos' loads read against their stall torques `stall_nm`.
+    /// (m/s^2), the servos' loads read against their stall torques `stall_nm`,
+    /// their positions and speeds in `units`.
     pub fn new(
         spec: SensorSpec,
         gravity_in_world: Vector3<f64>,
         dt_s: f64,
         stall_nm: [f64; 12],
+        units: [ServoUnits; 12],
     ) -> Result<Self, SimError> {
         spec.validate()?;
         let chans = [spec.foot_force, spec.gyro, spec.accel, spec.servo];
@@ -364,6 +369,7 @@ impl Sensors {
             last_pose: None,
             dt_s,
             stall_nm,
+            units,
             filtered: None,
         })
     }
@@ -419,8 +425,9 @@ impl Sensors {
             }
         };
         self.filtered = Some((feet, gyro, accel));
-        let position_units = std::array::from_fn(|i| units_from_joint(i, step.q_rad[i]));
-        let speed_units = std::array::from_fn(|i| motor_sign(i) * step.qd_rad_per_s[i] / SPEED_UNIT_RAD_S);
+        let position_units = std::array::from_fn(|i| self.units[i].position(motor_sign(i), step.q_rad[i]));
+        let speed_units =
+            std::array::from_fn(|i| motor_sign(i) * step.qd_rad_per_s[i] / self.units[i].speed_unit_rad_s);
         let load_units = std::array::from_fn(|i| motor_sign(i) * torque_nm[i] / self.stall_nm[i] * 1023.0);
         self.history.push_back(Truth { t_s, feet, gyro, accel, position_units, speed_units, load_units });
         while self.history.len() > 2 && self.history[1].t_s < t_s - self.keep_s {
@@ -470,7 +477,7 @@ impl Sensors {
         let servos = std::array::from_fn(|i| {
             let p = s.servo.read(sv.position_units[i], noise(seed, SERVO, ks, i as u64));
             ServoReading {
-                position: p.round().clamp(0.0, 1023.0) as u16,
+                position: p.round().clamp(0.0, f64::from(self.units[i].position_max)) as u16,
                 speed: encode_signed(sv.speed_units[i]),
                 load: encode_signed(sv.load_units[i]),
             }
@@ -516,7 +523,7 @@ mod tests {
     }
 
     fn sensors(spec: SensorSpec) -> Sensors {
-        Sensors::new(spec, Vector3::new(0.0, 0.0, -G), DT, [2.0; 12]).unwrap()
+        Sensors::new(spec, Vector3::new(0.0, 0.0, -G), DT, [2.0; 12], [ServoUnits::DX; 12]).unwrap()
     }
 
     #[test]

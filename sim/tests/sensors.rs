@@ -52,7 +52,7 @@ fn standing(kind: FootSensorKind) -> Vec<(&'static str, Trace)> {
     };
     let mut cut = plan.clone();
     cut.samples.truncate(101);
-    let mut hold = biped_sim::ServoStream::from_plan(&cut, None).unwrap();
+    let mut hold = biped_sim::ServoStream::from_plan(&cut, None, &[biped_sim::ServoUnits::DX; 12]).unwrap();
     let first = hold.commands[0].clone();
     for c in &mut hold.commands {
         c.goal_units = first.goal_units;

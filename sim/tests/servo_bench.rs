@@ -101,7 +101,7 @@ impl Bench {
     }
 
     fn command(&mut self, goal_units: u16, moving_speed: u16) {
-        self.state.command(goal_units, moving_speed);
+        self.state.command(&self.servo.units(), goal_units, moving_speed);
     }
 }
 
@@ -357,7 +357,7 @@ fn goals_change_only_when_a_command_arrives_and_the_set_point_keeps_to_the_movin
         ..SimConfig::fixed_torso()
     };
     let run = simulate(&robot, &p, &cfg).unwrap();
-    let stream = ServoStream::from_plan(&p, Some(period)).unwrap();
+    let stream = ServoStream::from_plan(&p, Some(period), &[biped_sim::ServoUnits::DX; 12]).unwrap();
     let fastest = stream
         .commands
         .iter()

@@ -14,10 +14,13 @@ Lock-step (--clock lockstep, the default): the simulation stops at every command
 plan's sample spacing, or [servo] command_period_ms) and serves the bus until your program's
 next SYNC_WRITE, which is that period's command; the same program gives the same run twice. Between two SYNC_WRITEs it
 may PING, READ_DATA (present position, speed, load, moving), WRITE_DATA, REG_WRITE/ACTION and
-RESET, answered as a DX-117 does (status return level, broadcast, error bits). Goal position
-and moving speed act as a command stream does; compliance margins and slopes, punch and torque
-limit act at once; everything else is stored and read back, not simulated (torque enable: the
-simulated servos stay powered).
+RESET, answered as each joint's servo type does on protocol 1.0 (the scenario's, else the
+robot's own: DX-117, MX-28, MX-64 or MX-106; their model numbers, tables, status return level,
+broadcast, error bits). Goal position and moving speed act as a command stream does, in the
+servo's own units (a DX-117's 0..1023 over 300 deg, an MX's 0..4095 over a turn); a DX-117's
+compliance margins and slopes, punch and torque limit, an MX's P gain and torque limit act at
+once; everything else is stored and read back, not simulated (torque enable: the simulated
+servos stay powered; an MX's D and I gains). X-series servos (protocol 2.0) are refused.
 
 Real clock (--clock real): the port appears once the robot has settled (start your program
 after it exists); the walk starts at your program's first SYNC_WRITE; from then on each
@@ -75,7 +78,7 @@ pub fn bus(cmd: &BusCmd) -> Result<ExitCode> {
         bail!("--controller and --stabiliser: the bus is the controller here (your program on --port)");
     }
     if matches!(cmd.physics.servo.servo, Some(crate::cli::simulate::ServoKind::Ideal)) {
-        bail!("--servo ideal: the idealised PD servo has no bus; the virtual bus serves DX-117s");
+        bail!("--servo ideal: the idealised PD servo has no bus; the virtual bus serves Dynamixels (DX-117, MX)");
     }
     // The servos' IDs: --servo-ids (in joint order, as for --servo-stream), else 1..12.
     let ids: [u8; 12] = match &cmd.physics.servo.servo_ids {
@@ -105,7 +108,7 @@ pub fn bus(cmd: &BusCmd) -> Result<ExitCode> {
         clock_report: Some(clock_path.clone()),
     };
     eprintln!(
-        "bus: DX-117 ids {ids:?} on {} ({})",
+        "bus: servo ids {ids:?} on {} ({}; each joint the scenario's servo type, protocol 1.0)",
         cmd.port.display(),
         match cmd.clock {
             ClockArg::Lockstep => "lock-step; one SYNC_WRITE per command period",

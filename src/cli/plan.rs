@@ -114,6 +114,16 @@ pub fn with_robot(text: &str, origin: &str, robot: Option<&str>) -> Result<Strin
     let mut file = biped::scenario::ScenarioToml::parse(text, origin)?;
     set_robot(&mut file, robot);
     let body = toml::to_string(&file).with_context(|| format!("cannot write {origin} with --robot {robot}"))?;
+    // What is written must read back as what was read: a key the writer
+    // leaves out (the refused old names `physics.dt_ms`, `physics.after_s`)
+    // would otherwise vanish here instead of being refused.
+    let again = biped::scenario::ScenarioToml::parse(&body, origin)?;
+    if again != file {
+        bail!(
+            "{origin}: cannot rewrite it with --robot {robot}: it holds a key that is not written back \
+             (an old name such as physics.dt_ms or physics.after_s); `biped plan {origin}` names it and its new name"
+        );
+    }
     Ok(format!("# {origin} with --robot {robot}\n{body}"))
 }
 
@@ -166,7 +176,7 @@ pub fn run(args: &GaitArgs, opts: &PlanOptions) -> Result<(Scenario, Robot, Plan
     }
     if let Some(path) = opts.export_servo {
         if plan.limits_ok() {
-            plan_out::write_servo_csv(&plan, &robot, &ids, path)?;
+            plan_out::write_servo_csv(&plan, &robot, &ids, &scenario.physics.servo.model.units(), path)?;
         } else {
             // The plan is still written (exit 3): only the replay file is withheld.
             eprintln!(
@@ -202,4 +212,29 @@ fn print_summary(scenario: &Scenario, plan: &Plan, zmp: Option<&[biped_gait::Zmp
     print!("{}", biped::report::summary::text(&biped::report::summary::plan_sections(plan, zmp)));
     let files = if plots { "plan.csv, plan.json, stability.png, feet.png, joints.png" } else { "plan.csv, plan.json" };
     println!("\n  wrote {}/{{{files}}}", out.display());
+}
+
+#[cfg(test)]
+mod tests {
+    use super::with_robot;
+
+    #[test]
+    fn with_robot_puts_the_robot_in_and_keeps_every_other_key() {
+        let text = "[gait]\nstep_length_mm = 40.0\n[physics]\nsim_dt_ms = 0.5\n";
+        let out = with_robot(text, "a.toml", Some("darwin-op")).unwrap();
+        let file = biped::scenario::ScenarioToml::parse(&out, "out").unwrap();
+        assert_eq!(file.robot.as_deref(), Some("darwin-op"));
+        let mut want = biped::scenario::ScenarioToml::parse(text, "a.toml").unwrap();
+        want.robot = Some("darwin-op".into());
+        assert_eq!(file, want);
+    }
+
+    #[test]
+    fn with_robot_refuses_a_key_it_could_not_write_back() {
+        // `physics.dt_ms` is an old name, read (to be refused later, with its
+        // new name) but never written: rewriting would silently drop it.
+        let text = "[physics]\ndt_ms = 1.0\n";
+        let err = with_robot(text, "old.toml", Some("darwin-op")).unwrap_err().to_string();
+        assert!(err.contains("old.toml") && err.contains("physics.dt_ms"), "{err}");
+    }
 }

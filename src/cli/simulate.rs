@@ -83,7 +83,7 @@ pub enum ServoKind {
 /// Servo flags; each overrides the scenario's `[servo]` (all twelve servos).
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct ServoArgs {
-    /// Actuator model [default: the scenario's, else dx117].
+    /// Actuator model, every joint [default: the scenario's, else the robot's own (its robot.toml), else dx117].
     #[arg(long, value_enum)]
     pub servo: Option<ServoKind>,
     /// Compliance slope register, both directions (1..=254, in bins 2, 4, ..., 128) [factory: 32].
@@ -156,8 +156,8 @@ impl ServoArgs {
         }
     }
 
-    /// The replay stream, if `--servo-stream` was given.
-    pub fn stream(&self) -> Result<Option<biped_sim::ServoStream>> {
+    /// The replay stream, if `--servo-stream` was given, for servos of `units`.
+    pub fn stream(&self, units: &[biped_sim::ServoUnits; 12]) -> Result<Option<biped_sim::ServoStream>> {
         let Some(path) = &self.servo_stream else { return Ok(None) };
         let ids: [u8; 12] = match &self.servo_ids {
             None => biped_sim::servo::stream::DEFAULT_SERVO_IDS,
@@ -165,7 +165,7 @@ impl ServoArgs {
                 v.as_slice().try_into().map_err(|_| anyhow::anyhow!("--servo-ids needs 12 ids, got {}", v.len()))?
             }
         };
-        Ok(Some(biped_sim::ServoStream::read_csv(path, &ids)?))
+        Ok(Some(biped_sim::ServoStream::read_csv(path, &ids, units)?))
     }
 }
 
@@ -361,7 +361,7 @@ pub fn simulate(gait: &GaitArgs, physics: &PhysicsArgs, opts: &SimOptions) -> Re
     std::fs::create_dir_all(&opts.out).with_context(|| format!("cannot create {}", opts.out.display()))?;
     let rrd = opts.record.target(&opts.out, "sim.rrd")?;
     let robot = biped::runner::robot_for(&scenario)?;
-    let replay = physics.servo.stream()?;
+    let replay = physics.servo.stream(&scenario.physics.servo.model.units())?;
     let plan = biped_gait::plan(&robot, &scenario.plan).map_err(|e| anyhow::anyhow!("{}: {e}", scenario.source))?;
     let (trace, cfg) = match &opts.judge.rejudge {
         Some(dir) => {

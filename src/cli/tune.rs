@@ -402,7 +402,8 @@ fn write_best(setup: &TuneSetup, winner: &TrialRecord, score: &tune::Score, rech
     let scenario = biped::scenario::Scenario::resolve(t, "best.toml", setup.spec.scenario_dir.as_deref())?;
     let plan = biped_gait::plan(&setup.robot, &scenario.plan)?;
     let ids = biped_sim::servo::stream::DEFAULT_SERVO_IDS;
-    biped::report::plan::write_servo_csv(&plan, &setup.robot, &ids, &out.join("best-servo.csv"))?;
+    let units = scenario.physics.servo.model.units();
+    biped::report::plan::write_servo_csv(&plan, &setup.robot, &ids, &units, &out.join("best-servo.csv"))?;
     // The control table to flash, per servo ID: each series' own registers.
     let csv = match &scenario.physics.servo.model {
         biped_sim::ServoModel::Dx117 { servos, .. } => {

@@ -317,17 +317,26 @@ pub fn summary_json(plan: &Plan, zmp: Option<&[ZmpSample]>, scenario: &Scenario)
 
 /// Writes the servo replay CSV: the command stream a host sends to replay the
 /// plan, [`biped_sim::ServoStream::from_plan`] — at each plan sample, per servo,
-/// the DX-117 goal position of the *next* sample (0..1023 over 0..300 deg,
-/// 150 deg = the zero pose = 512, 5.1.4) and the moving speed that reaches it in
-/// one sample period (units of about 0.111 rpm, at least 1 because 0 means "no
-/// speed control"). `biped simulate` sends the simulated servos exactly this
-/// stream, and `biped simulate --servo-stream FILE` replays such a file.
-/// `ids` are the servo IDs of l_hip_roll..l_ankle_roll, r_hip_roll..r_ankle_roll.
-pub fn write_servo_csv(plan: &Plan, robot: &Robot, ids: &[u8; 12], path: &Path) -> Result<()> {
+/// the goal position of the *next* sample in the servo's own units (`units`:
+/// a DX-117's 0..1023 over 0..300 deg, the zero pose at 512, 5.1.4; an MX's or
+/// X's 0..4095 over a turn, the zero pose at 2048) and the moving speed that
+/// reaches it in one sample period (a DX-117's 0.111 rpm, an MX's 0.114, an
+/// X's 0.229; at least 1 because 0 means "no speed control"). `biped
+/// simulate` sends the simulated servos exactly this stream, and `biped
+/// simulate --servo-stream FILE` replays such a file. `ids` are the servo
+/// IDs of l_hip_roll..l_ankle_roll, r_hip_roll..r_ankle_roll.
+pub fn write_servo_csv(
+    plan: &Plan,
+    robot: &Robot,
+    ids: &[u8; 12],
+    units: &[biped_sim::ServoUnits; 12],
+    path: &Path,
+) -> Result<()> {
     if !plan.limits_ok() {
         bail!("servo export refused: the plan has joint-range violations (see plan.json); a servo cannot replay it");
     }
-    let stream = biped_sim::ServoStream::from_plan(plan, None).map_err(|e| anyhow::anyhow!("servo export: {e}"))?;
+    let stream =
+        biped_sim::ServoStream::from_plan(plan, None, units).map_err(|e| anyhow::anyhow!("servo export: {e}"))?;
     stream.write_csv(robot, ids, path)?;
     Ok(())
 }

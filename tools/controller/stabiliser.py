@@ -121,7 +121,7 @@ class Stabiliser:
         if self.last_plan_goal is not None:
             for i in range(12):
                 err_units = float(self.last_plan_goal[i]) - float(s["servos"][i]["position"])
-                err_rad = robot["motor_sign"][i] * err_units * robot["position_unit_rad"]
+                err_rad = robot["motor_sign"][i] * err_units * robot["position_unit_rad"][i]
                 self.sag_rad[i] = clamp(self.sag_rad[i] + period_s * g["sag_gain_per_s"] * err_rad,
                                         -g["max_correction_rad"], g["max_correction_rad"])
         self.last_plan_goal = list(plan["goal_position"])
@@ -130,11 +130,11 @@ class Stabiliser:
 
         # Bounded, in servo units; the moving speed is the plan's plus what
         # the correction's change since the last period needs.
-        units_per_speed_unit = robot["speed_unit_rad_per_s"] / robot["position_unit_rad"]
         goal_position, moving_speed, correction = [0] * 12, [0] * 12, [0] * 12
         for i in range(12):
             d = clamp(delta[i], -g["max_correction_rad"], g["max_correction_rad"])
-            goal = float(plan["goal_position"][i]) + robot["motor_sign"][i] * d / robot["position_unit_rad"]
+            goal = float(plan["goal_position"][i]) + robot["motor_sign"][i] * d / robot["position_unit_rad"][i]
+            units_per_speed_unit = robot["speed_unit_rad_per_s"][i] / robot["position_unit_rad"][i]
             lo, hi = robot["goal_limits"][i]
             goal_position[i] = int(clamp(rust_round(goal), float(lo), float(hi)))
             correction[i] = goal_position[i] - plan["goal_position"][i]
@@ -181,8 +181,8 @@ def main():
         msg = json.loads(line)
         kind = msg.get("type")
         if kind == "hello":
-            if msg["protocol"] != 1:
-                sys.exit(f"stabiliser.py speaks protocol 1, the simulation {msg['protocol']}")
+            if msg["protocol"] != 2:
+                sys.exit(f"stabiliser.py speaks protocol 2, the simulation {msg['protocol']}")
             ctl.start(msg["robot"])
         elif kind == "period":
             sys.stdout.write(json.dumps(ctl.command(msg)) + "\n")

@@ -1,6 +1,9 @@
 //! The owner's host program over a virtual Dynamixel bus (issue 28): the
 //! simulated servos answer on a pseudo-terminal (`biped-bus`) as the real
-//! DX-117s would, and what the host writes is what the servos do.
+//! ones would on protocol 1.0 — DX-117s with their compliance table, MX-28s,
+//! MX-64s and MX-106s with their P gain and 4096 counts a turn (each joint
+//! its scenario's servo type) — and what the host writes is what the servos
+//! do. The X series (protocol 2.0) is refused: its packet layer is not here.
 //!
 //! Two clocks ([`BusClock`]). A server thread answers the bus at all times
 //! (under lock-step during the settle too, as powered servos do).
@@ -29,7 +32,12 @@
 //! * goal position and moving speed (whatever instruction wrote them), as the
 //!   command stream does, with the bus latency;
 //! * the compliance margins and slopes, the punch and the torque limit
-//!   (each joint's [`ControlTable`]), at once.
+//!   (each joint's [`ControlTable`]) of a DX-117, the P gain and torque limit
+//!   of an MX, at once.
+//!
+//! Stored but not simulated on an MX: the D and I gains (the model is BAM's
+//! P loop; a host that sets them is told so in `bus.log`), the goal
+//! acceleration, the multi-turn offset and resolution divider.
 //!
 //! Stored but not simulated (written and read back like any register): the
 //! ID, baud rate, return delay, angle limits, temperature and voltage limits,
@@ -53,10 +61,27 @@ use biped_bus::{Bus, Event, Frame, Parser, Port};
 
 use super::{BusClock, ControlInput, ControlOutput, Controller, Estimate, RobotInfo};
 use crate::SimError;
-use crate::servo::ControlTable;
+use crate::servo::{ControlTable, Dx117, ServoKind};
 
-/// What one SYNC_WRITE commands: per joint goal, speed and control table.
-type Command = ([u16; 12], [u16; 12], [ControlTable; 12]);
+/// What one SYNC_WRITE commands: per joint goal, speed, control table and P
+/// gain (MX).
+type Command = ([u16; 12], [u16; 12], [ControlTable; 12], [Option<u16>; 12]);
+
+/// The bus table a servo type answers with (protocol 1.0), or why it has none.
+pub fn bus_table(kind: ServoKind) -> Result<&'static [biped_bus::Register], String> {
+    match kind {
+        ServoKind::Dx117 => Ok(biped_bus::DX117),
+        ServoKind::Mx28 => Ok(biped_bus::MX28),
+        ServoKind::Mx64 => Ok(biped_bus::MX64),
+        ServoKind::Mx106 => Ok(biped_bus::MX106),
+        ServoKind::Xm430W350 | ServoKind::Xh540W270 => Err(format!(
+            "the {} speaks Dynamixel protocol 2.0, which the virtual bus does not serve yet (protocol 1.0: \
+             DX-117, MX-28, MX-64, MX-106); simulate its host's stream with --servo-stream, or give the \
+             joints a protocol 1.0 type ([servo] model)",
+            kind.label()
+        )),
+    }
+}
 
 /// A bus controller: the server thread, the queue of SYNC_WRITEs, the tables.
 pub struct BusController {
@@ -69,6 +94,8 @@ pub struct BusController {
     server: Option<std::thread::JoinHandle<()>>,
     /// Servo ID of each joint (left leg then right, thesis order).
     ids: [u8; 12],
+    /// The scenario's control tables: what a register an MX lacks keeps.
+    base: [ControlTable; 12],
     timeout: Duration,
     /// The pty's device, once the port is open.
     device: Arc<Mutex<Option<PathBuf>>>,
@@ -115,41 +142,49 @@ fn hex(bytes: &[u8]) -> String {
     bytes.iter().map(|b| format!("{b:02X}")).collect::<Vec<_>>().join(" ")
 }
 
-/// The command the tables hold now (after a SYNC_WRITE), or why not.
-fn snapshot(bus: &Bus, ids: &[u8; 12]) -> Result<Command, String> {
-    let mut c: Command = ([0; 12], [0; 12], [ControlTable::FACTORY; 12]);
+/// The command the tables hold now (after a SYNC_WRITE), or why not; a
+/// register a servo's table lacks (an MX's compliance) keeps `base`'s value.
+fn snapshot(bus: &Bus, ids: &[u8; 12], base: &[ControlTable; 12]) -> Result<Command, String> {
+    let mut c: Command = ([0; 12], [0; 12], *base, [None; 12]);
     for (j, id) in ids.iter().enumerate() {
         let Some(s) = bus.servo(*id) else {
             return Err(format!("no servo answers as ID {id} any more (joint {j}): its ID was changed or reset"));
         };
-        let v = |name: &str| s.memory.value(name).unwrap_or(0);
+        let m = &s.memory;
+        let v = |name: &str| m.value(name).unwrap_or(0);
         c.0[j] = v("goal_position");
         c.1[j] = v("moving_speed");
-        c.2[j] = ControlTable {
-            cw_margin: v("cw_compliance_margin") as u8,
-            ccw_margin: v("ccw_compliance_margin") as u8,
-            cw_slope: v("cw_compliance_slope") as u8,
-            ccw_slope: v("ccw_compliance_slope") as u8,
-            punch: v("punch"),
-            torque_limit: v("torque_limit"),
-        };
+        let t = &mut c.2[j];
+        let byte = |name: &str, keep: u8| m.value(name).map_or(keep, |x| x as u8);
+        (t.cw_margin, t.ccw_margin) =
+            (byte("cw_compliance_margin", t.cw_margin), byte("ccw_compliance_margin", t.ccw_margin));
+        (t.cw_slope, t.ccw_slope) =
+            (byte("cw_compliance_slope", t.cw_slope), byte("ccw_compliance_slope", t.ccw_slope));
+        t.punch = m.value("punch").unwrap_or(t.punch);
+        t.torque_limit = v("torque_limit");
+        c.3[j] = m.value("p_gain");
     }
     Ok(c)
 }
 
 impl BusController {
-    /// Opens the port at `port` (a symlink to a new pty) for servos with `ids`,
-    /// their tables at `tables` (the scenario's control tables), logging every
-    /// frame to `log`, and starts serving.
+    /// Opens the port at `port` (a symlink to a new pty) for servos with `ids`
+    /// as `servos` (the scenario's: each joint's type, control table and P
+    /// gain), logging every frame to `log`, and starts serving.
     pub fn open(
         port: &Path,
         ids: [u8; 12],
-        tables: [ControlTable; 12],
+        servos: &[Dx117; 12],
         timeout: Duration,
         log: Option<PathBuf>,
         clock: BusClock,
         report_path: Option<PathBuf>,
     ) -> Result<Self, SimError> {
+        // Each servo's table first: a type the bus cannot serve makes no port.
+        let mut tables = Vec::with_capacity(12);
+        for (j, s) in servos.iter().enumerate() {
+            tables.push((ids[j], bus_table(s.kind).map_err(|reason| err(0, f64::NAN, "servo", reason))?));
+        }
         // Lock-step: the port appears at once and answers during the settle.
         // Real clock: it appears when the robot has settled (period 0), as a
         // powered robot's bus is there when its host starts; a host that
@@ -170,14 +205,19 @@ impl BusController {
                 None
             }
         };
-        let mut bus = Bus::dx117(ids);
-        for (servo, t) in bus.servos.iter_mut().zip(tables) {
-            let m = &mut servo.memory;
-            m.set_value("cw_compliance_margin", t.cw_margin.into());
-            m.set_value("ccw_compliance_margin", t.ccw_margin.into());
-            m.set_value("cw_compliance_slope", t.cw_slope.into());
-            m.set_value("ccw_compliance_slope", t.ccw_slope.into());
-            m.set_value("punch", t.punch);
+        let mut bus = Bus::of(tables);
+        let base: [ControlTable; 12] = std::array::from_fn(|j| servos[j].control);
+        for (servo, s) in bus.servos.iter_mut().zip(servos) {
+            let (m, t) = (&mut servo.memory, &s.control);
+            if let Some(p) = s.p_gain {
+                m.set_value("p_gain", p);
+            } else {
+                m.set_value("cw_compliance_margin", t.cw_margin.into());
+                m.set_value("ccw_compliance_margin", t.ccw_margin.into());
+                m.set_value("cw_compliance_slope", t.cw_slope.into());
+                m.set_value("ccw_compliance_slope", t.ccw_slope.into());
+                m.set_value("punch", t.punch);
+            }
             m.set_value("torque_limit", t.torque_limit);
         }
         let mut log = match log {
@@ -229,6 +269,7 @@ impl BusController {
                 }
                 let mut parser = Parser::new();
                 let mut warned_torque = false;
+                let mut warned_gains = false;
                 while !stop.load(Ordering::Relaxed) {
                     // Wait for bytes without the bus locked: the simulation
                     // takes the lock at every period (an unfair mutex held
@@ -261,7 +302,21 @@ impl BusController {
                                                 );
                                             }
                                         }
-                                        let _ = tx.send((Instant::now(), snapshot(&b, &ids)));
+                                        let gains = |s: &biped_bus::Servo| {
+                                            ["d_gain", "i_gain"]
+                                                .iter()
+                                                .any(|r| s.memory.value(r).is_some_and(|v| v > 0))
+                                        };
+                                        if !warned_gains && b.servos.iter().any(gains) {
+                                            warned_gains = true;
+                                            if let Some(l) = log.as_mut() {
+                                                let _ = writeln!(
+                                                    l,
+                                                    "# d_gain or i_gain > 0 on some MX: stored, not simulated (the model is the P loop)"
+                                                );
+                                            }
+                                        }
+                                        let _ = tx.send((Instant::now(), snapshot(&b, &ids, &base)));
                                     }
                                 }
                                 turn
@@ -307,6 +362,7 @@ impl BusController {
             stop,
             server: Some(server),
             ids,
+            base,
             timeout,
             device,
             go: Some(go_tx),
@@ -402,7 +458,7 @@ impl BusController {
             ));
         }
         let bus = self.bus.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-        snapshot(&bus, &self.ids).map_err(|reason| err(period, t_s, "bus", reason))
+        snapshot(&bus, &self.ids, &self.base).map_err(|reason| err(period, t_s, "bus", reason))
     }
 
     /// Writes the real clock's account (new file, then rename).
@@ -456,7 +512,7 @@ impl Controller for BusController {
             }
         }
         self.t_s.store(t_s.to_bits(), Ordering::Relaxed);
-        let (goal_position, moving_speed, tables) = match self.clock {
+        let (goal_position, moving_speed, tables, p_gain) = match self.clock {
             BusClock::Lockstep => self.next_sync_write(period, t_s)?.1,
             BusClock::Real => self.real_clock_command(period, t_s)?,
         };
@@ -466,6 +522,7 @@ impl Controller for BusController {
             moving_speed,
             estimate: Estimate::default(),
             control_table: Some(tables),
+            p_gain: Some(p_gain),
         })
     }
 

@@ -2,15 +2,16 @@
 //! one JSON object per line each way (`docs/controller-protocol.md`).
 //!
 //! * Before the first period the simulation sends `{"type": "hello",
-//!   "protocol": 1, "robot": RobotInfo}`; no reply is expected.
+//!   "protocol": 2, "robot": RobotInfo}`; no reply is expected.
 //! * Every period it sends `{"type": "period", ...ControlInput}` and waits for
 //!   one line back: `{"period": k, "goal_position": [12 ints],
 //!   "moving_speed": [12 ints], "estimate": {...}?}`.
 //! * At the end it sends `{"type": "end"}` and closes the pipe.
 //!
 //! A reply that is late (more than the timeout, wall clock), not JSON, for
-//! another period, with a wrong number of servos or a value out of 0..=1023,
-//! or a controller that exits, ends the run with [`SimError::Controller`],
+//! another period, with a wrong number of servos, a goal outside the servo's
+//! positions (`position_max` of the hello's robot: 1023 on a DX-117, 4095 on
+//! an MX or X) or a speed outside 0..=1023, or a controller that exits, ends the run with [`SimError::Controller`],
 //! naming the period and the field. The child's stderr is the simulation's.
 
 use std::io::{BufRead, BufReader, Write};
@@ -21,8 +22,11 @@ use std::time::Duration;
 use super::{ControlInput, ControlOutput, Controller, Estimate, RobotInfo};
 use crate::SimError;
 
-/// The protocol's version, in the hello message.
-pub const PROTOCOL_VERSION: u32 = 1;
+/// The protocol's version, in the hello message. 2: positions and speeds in
+/// each servo's own units, the robot's `position_unit_rad`,
+/// `speed_unit_rad_per_s` per joint with `position_middle`, `position_max`
+/// and `servo_models` (1: a DX-117's, one scalar each).
+pub const PROTOCOL_VERSION: u32 = 2;
 
 /// A running external controller.
 pub struct External {
@@ -31,6 +35,8 @@ pub struct External {
     stdin: Option<ChildStdin>,
     lines: Receiver<std::io::Result<String>>,
     timeout: Duration,
+    /// Each servo's largest goal position (from [`Controller::start`]).
+    goal_max: [u16; 12],
 }
 
 impl External {
@@ -59,7 +65,7 @@ impl External {
                 }
             }
         });
-        Ok(Self { command: command.to_string(), child, stdin, lines, timeout })
+        Ok(Self { command: command.to_string(), child, stdin, lines, timeout, goal_max: [1023; 12] })
     }
 
     fn send(&mut self, period: u64, t_s: f64, json: &serde_json::Value) -> Result<(), SimError> {
@@ -81,8 +87,9 @@ impl External {
     }
 }
 
-/// Parses and checks one reply line for `period`.
-pub fn parse_reply(line: &str, period: u64, t_s: f64) -> Result<ControlOutput, SimError> {
+/// Parses and checks one reply line for `period`, the goals of servo `i` in
+/// `0..=goal_max[i]`, the speeds in 0..=1023.
+pub fn parse_reply(line: &str, period: u64, t_s: f64, goal_max: &[u16; 12]) -> Result<ControlOutput, SimError> {
     let err = |field: &str, reason: String| SimError::Controller { period, t_s, field: field.into(), reason };
     let v: serde_json::Value =
         serde_json::from_str(line).map_err(|e| err("reply", format!("not a JSON object ({e}): {line:.200}")))?;
@@ -92,7 +99,7 @@ pub fn parse_reply(line: &str, period: u64, t_s: f64) -> Result<ControlOutput, S
         Some(p) => return Err(err("period", format!("answers period {p}, expected {period}"))),
         None => return Err(err("period", "missing or not a non-negative integer".into())),
     }
-    let servos = |field: &str| -> Result<[u16; 12], SimError> {
+    let servos = |field: &str, max: &[u16; 12]| -> Result<[u16; 12], SimError> {
         let a = obj
             .get(field)
             .and_then(serde_json::Value::as_array)
@@ -103,14 +110,16 @@ pub fn parse_reply(line: &str, period: u64, t_s: f64) -> Result<ControlOutput, S
         let mut out = [0u16; 12];
         for (i, x) in a.iter().enumerate() {
             out[i] = match x.as_u64() {
-                Some(u) if u <= 1023 => u as u16,
-                _ => return Err(err(&format!("{field}[{i}]"), format!("{x}: expected an integer in 0..=1023"))),
+                Some(u) if u <= u64::from(max[i]) => u as u16,
+                _ => {
+                    return Err(err(&format!("{field}[{i}]"), format!("{x}: expected an integer in 0..={}", max[i])));
+                }
             };
         }
         Ok(out)
     };
-    let goal_position = servos("goal_position")?;
-    let moving_speed = servos("moving_speed")?;
+    let goal_position = servos("goal_position", goal_max)?;
+    let moving_speed = servos("moving_speed", &[1023; 12])?;
     let estimate = match obj.get("estimate") {
         None | Some(serde_json::Value::Null) => Estimate::default(),
         Some(e) => serde_json::from_value(e.clone()).map_err(|e| err("estimate", e.to_string()))?,
@@ -122,11 +131,12 @@ pub fn parse_reply(line: &str, period: u64, t_s: f64) -> Result<ControlOutput, S
             return Err(err(name, "not a finite number".into()));
         }
     }
-    Ok(ControlOutput { period, goal_position, moving_speed, estimate, control_table: None })
+    Ok(ControlOutput { period, goal_position, moving_speed, estimate, control_table: None, p_gain: None })
 }
 
 impl Controller for External {
     fn start(&mut self, robot: &RobotInfo) -> Result<(), SimError> {
+        self.goal_max = robot.position_max;
         let hello = serde_json::json!({ "type": "hello", "protocol": PROTOCOL_VERSION, "robot": robot });
         self.send(0, f64::NAN, &hello)
     }
@@ -169,7 +179,7 @@ impl Controller for External {
                 });
             }
         };
-        parse_reply(&line, period, t_s)
+        parse_reply(&line, period, t_s, &self.goal_max)
     }
 
     fn finish(&mut self) {
@@ -207,9 +217,18 @@ mod tests {
 
     #[test]
     fn a_well_formed_reply_is_read() {
-        let r = parse_reply(&ok_line(), 3, 0.06).unwrap();
+        let r = parse_reply(&ok_line(), 3, 0.06, &[1023; 12]).unwrap();
         assert_eq!(r.goal_position, [512; 12]);
         assert_eq!(r.estimate, Estimate::default());
+        // An MX's goal of 4000 is in range there, not on a DX-117.
+        let mx = ok_line().replace("[512, 512,", "[4000, 512,");
+        assert_eq!(parse_reply(&mx, 3, 0.06, &[4095; 12]).unwrap().goal_position[0], 4000);
+        match parse_reply(&mx, 3, 0.06, &[1023; 12]) {
+            Err(SimError::Controller { field, reason, .. }) => {
+                assert!(field == "goal_position[0]" && reason.contains("0..=1023"), "{field}: {reason}")
+            }
+            other => panic!("{other:?}"),
+        }
     }
 
     #[test]
@@ -253,7 +272,7 @@ mod tests {
             ),
         ];
         for (line, field) in cases {
-            match parse_reply(&line, 3, 0.06) {
+            match parse_reply(&line, 3, 0.06, &[1023; 12]) {
                 Err(SimError::Controller { period: 3, field: f, .. }) => assert_eq!(f, field, "{line}"),
                 other => panic!("{line}: {other:?}"),
             }

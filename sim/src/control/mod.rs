@@ -1,5 +1,6 @@
 //! A controller at the command period: the sensors in ([`SensorReading`]),
-//! the twelve DX-117s' goal positions and moving speeds out — the same stream
+//! the twelve servos' goal positions and moving speeds out, in each servo's
+//! own units ([`crate::ServoUnits`], [`RobotInfo`]) — the same stream
 //! the servos get open loop ([`crate::ServoStream`]), so the plan replayed
 //! unchanged ([`ControllerSpec::OpenLoop`], the default) is one controller
 //! among others.
@@ -139,9 +140,9 @@ impl ControllerSpec {
 /// What the plan commands at one send time, and what it expects.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PlannedCommand {
-    /// The plan's goal positions (0..=1023).
+    /// The plan's goal positions (each servo's units).
     pub goal_position: [u16; 12],
-    /// The plan's moving speeds (0..=1023, 0 = no limit).
+    /// The plan's moving speeds (each servo's speed units, 0..=1023, 0 = no limit).
     pub moving_speed: [u16; 12],
     /// The planned support at the send time: `both`, `left` or `right`.
     pub support: String,
@@ -157,18 +158,25 @@ pub struct RobotInfo {
     pub joint_names: Vec<String>,
     /// Each joint's axis in UKKS at the zero pose (unit vectors).
     pub joint_axes_in_ukks: [[f64; 3]; 12],
-    /// The sign from joint angle to servo position: `units = 512 + sign q / 0.293 deg`.
+    /// The sign from joint angle to servo position: `units = position_middle + sign q / position_unit_rad`.
     pub motor_sign: [f64; 12],
     /// Each joint's range as goal positions (lower, upper; units, lower <= upper).
     pub goal_limits: [[u16; 2]; 12],
+    /// Each joint's servo type (`dx117`, `mx28`, ..., `xh540-w270`).
+    pub servo_models: Vec<String>,
     /// Each sole's extent in its foot frame (m; left, right; `[[x_min, x_max], [y_min, y_max]]`).
     pub sole_in_foot_m: [[[f64; 2]; 2]; 2],
     /// The command period (s): the time between two send times.
     pub period_s: f64,
-    /// One position unit (rad): 300 deg / 1023.
-    pub position_unit_rad: f64,
-    /// One moving-speed unit (rad/s): 0.111 rpm.
-    pub speed_unit_rad_per_s: f64,
+    /// Each servo's position unit (rad): a DX-117's 300 deg / 1023, an MX's
+    /// or X's 360 deg / 4096.
+    pub position_unit_rad: [f64; 12],
+    /// Each servo's position at the joint's zero (units): 512, 2048.
+    pub position_middle: [u16; 12],
+    /// Each servo's largest position (units): 1023, 4095.
+    pub position_max: [u16; 12],
+    /// Each servo's moving-speed unit (rad/s): 0.111 rpm (DX), 0.114 (MX), 0.229 (X).
+    pub speed_unit_rad_per_s: [f64; 12],
     /// What the sole force sensors resolve: `force-moment` or `force`.
     pub foot_sensor: crate::sensors::FootSensorKind,
     /// The complementary filter's time constant the sensors were specified with (s).
@@ -202,9 +210,9 @@ pub struct Estimate {
 pub struct ControlOutput {
     /// The period it answers.
     pub period: u64,
-    /// Goal positions (0..=1023).
+    /// Goal positions (each servo's units, 0..=`RobotInfo::position_max`).
     pub goal_position: [u16; 12],
-    /// Moving speeds (0..=1023, 0 = no limit).
+    /// Moving speeds (each servo's speed units, 0..=1023, 0 = no limit).
     pub moving_speed: [u16; 12],
     /// What the controller estimated.
     #[serde(default)]
@@ -214,6 +222,10 @@ pub struct ControlOutput {
     /// host wrote).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub control_table: Option<[crate::servo::ControlTable; 12]>,
+    /// New P gains (the MX and X series' position loop; `None` entries and
+    /// DX-117s keep theirs), acting at once; `None` keeps them all.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub p_gain: Option<[Option<u16>; 12]>,
 }
 
 /// A controller the loop asks once per command period.
@@ -241,6 +253,7 @@ impl Controller for OpenLoop {
             moving_speed: input.plan.moving_speed,
             estimate: Estimate::default(),
             control_table: None,
+            p_gain: None,
         })
     }
 }
@@ -251,14 +264,14 @@ pub fn build(spec: &ControllerSpec, servo: &crate::servo::ServoModel) -> Result<
     spec.validate()?;
     Ok(match spec {
         ControllerSpec::Bus { port, ids, timeout_s, log, clock, clock_report } => {
-            let tables = match servo {
-                crate::servo::ServoModel::Dx117 { servos, .. } => std::array::from_fn(|j| servos[j].control),
-                crate::servo::ServoModel::Ideal(_) => [crate::servo::ControlTable::FACTORY; 12],
+            let servos = match servo {
+                crate::servo::ServoModel::Dx117 { servos, .. } => **servos,
+                crate::servo::ServoModel::Ideal(_) => [crate::servo::Dx117::default(); 12],
             };
             Box::new(bus::BusController::open(
                 port,
                 *ids,
-                tables,
+                &servos,
                 std::time::Duration::from_secs_f64(*timeout_s),
                 log.clone(),
                 *clock,

@@ -279,7 +279,7 @@ impl Controller for Stabiliser {
         if let Some(prev) = self.last_plan_goal {
             for i in 0..12 {
                 let err_units = f64::from(prev[i]) - f64::from(s.servos[i].position);
-                let err_rad = robot.motor_sign[i] * err_units * robot.position_unit_rad;
+                let err_rad = robot.motor_sign[i] * err_units * robot.position_unit_rad[i];
                 self.sag_rad[i] = (self.sag_rad[i] + period_s * g.sag_gain_per_s * err_rad)
                     .clamp(-g.max_correction_rad, g.max_correction_rad);
             }
@@ -291,13 +291,13 @@ impl Controller for Stabiliser {
 
         // Bounded, in servo units; the moving speed is the plan's plus what
         // the correction's change since the last period needs.
-        let units_per_speed_unit = robot.speed_unit_rad_per_s / robot.position_unit_rad;
         let mut goal_position = [0u16; 12];
         let mut moving_speed = [0u16; 12];
         let mut correction = [0i32; 12];
         for i in 0..12 {
             let d = delta[i].clamp(-g.max_correction_rad, g.max_correction_rad);
-            let goal = f64::from(input.plan.goal_position[i]) + robot.motor_sign[i] * d / robot.position_unit_rad;
+            let goal = f64::from(input.plan.goal_position[i]) + robot.motor_sign[i] * d / robot.position_unit_rad[i];
+            let units_per_speed_unit = robot.speed_unit_rad_per_s[i] / robot.position_unit_rad[i];
             let [lo, hi] = robot.goal_limits[i];
             goal_position[i] = goal.round().clamp(f64::from(lo), f64::from(hi)) as u16;
             correction[i] = i32::from(goal_position[i]) - i32::from(input.plan.goal_position[i]);
@@ -317,6 +317,7 @@ impl Controller for Stabiliser {
             moving_speed,
             estimate: Estimate { tilt_roll_rad: Some(tilt[0]), tilt_pitch_rad: Some(tilt[1]) },
             control_table: None,
+            p_gain: None,
         })
     }
 }
@@ -335,7 +336,7 @@ mod tests {
         let robot = Robot::thesis();
         let plan = biped_gait::plan(&robot, &biped_gait::PlanConfig::thesis()).unwrap();
         let info = crate::engine::robot_info(&robot, &plan, &crate::SimConfig::default());
-        let stream = crate::ServoStream::from_plan(&plan, None).unwrap();
+        let stream = crate::ServoStream::from_plan(&plan, None, &[crate::ServoUnits::DX; 12]).unwrap();
         let planned: PlannedCommand = crate::engine::planned_command(&robot, &plan, &stream.commands[0]);
         let input = ControlInput {
             period: 0,
@@ -466,7 +467,7 @@ mod tests {
         let i = ANKLE_ROLL;
         let moved = f64::from((i32::from(out.goal_position[i]) - i32::from(first.goal_position[i])).unsigned_abs());
         assert!(moved > 0.0);
-        let covered = f64::from(out.moving_speed[i]) * info.speed_unit_rad_per_s / info.position_unit_rad * 0.02;
+        let covered = f64::from(out.moving_speed[i]) * info.speed_unit_rad_per_s[i] / info.position_unit_rad[i] * 0.02;
         assert!(
             covered >= moved,
             "speed {} covers {covered} units in a period, the goal moved {moved}",

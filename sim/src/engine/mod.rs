@@ -42,7 +42,7 @@ use crate::robot::{Base, lowest_sole_corner_in_ukks};
 use crate::sensors::Sensors;
 use crate::servo::ServoModel;
 use crate::servo::stream::ServoStream;
-use crate::servo::stream::{ServoCommand, joint_from_units, motor_sign, units_from_joint};
+use crate::servo::stream::{ServoCommand, motor_sign};
 use crate::sole_contact::SoleContactState;
 use crate::trace::{Trace, TraceMeta, TraceStep, plan_fingerprint, setup_fingerprint};
 use crate::trajectory::JointTrajectory;
@@ -153,7 +153,9 @@ pub fn command_stream(
     Ok(match (&cfg.physical.servo, stream) {
         (ServoModel::Ideal(_), _) => None,
         (ServoModel::Dx117 { .. }, Some(s)) => Some(s.clone()),
-        (ServoModel::Dx117 { command_period_s, .. }, None) => Some(ServoStream::from_plan(plan, *command_period_s)?),
+        (ServoModel::Dx117 { command_period_s, .. }, None) => {
+            Some(ServoStream::from_plan(plan, *command_period_s, &cfg.physical.servo.units())?)
+        }
     })
 }
 
@@ -219,14 +221,20 @@ pub fn run<E: Engine>(
     // Sensors and the controller, at the DX-117's command periods.
     let mut sensors = match cfg.physical.servo {
         ServoModel::Dx117 { .. } => {
-            let mut s =
-                Sensors::new(cfg.physical.sensors.clone(), world.gravity_m_per_s2, dt, actuators.stall_torques_nm())?;
+            let mut s = Sensors::new(
+                cfg.physical.sensors.clone(),
+                world.gravity_m_per_s2,
+                dt,
+                actuators.stall_torques_nm(),
+                cfg.physical.servo.units(),
+            )?;
             s.record(time_of(0), &first, &first.torque_nm);
             Some(s)
         }
         ServoModel::Ideal(_) => None,
     };
     let mut controller = control::build(&cfg.controller, &cfg.physical.servo)?;
+    let units = cfg.physical.servo.units();
     let mut controller_error = None;
     if sensors.is_some()
         && let Err(e) = controller.start(&robot_info(robot, plan, cfg))
@@ -253,8 +261,9 @@ pub fn run<E: Engine>(
                 match controller.command(&input) {
                     Ok(out) => {
                         let correction_rad = std::array::from_fn(|i| {
-                            joint_from_units(i, f64::from(out.goal_position[i]))
-                                - joint_from_units(i, f64::from(input.plan.goal_position[i]))
+                            let (u, sign) = (&units[i], motor_sign(i));
+                            u.joint_rad(sign, f64::from(out.goal_position[i]))
+                                - u.joint_rad(sign, f64::from(input.plan.goal_position[i]))
                         });
                         last_control = Some(Arc::new(ControlSample {
                             t_s: input.t_s,
@@ -265,6 +274,9 @@ pub fn run<E: Engine>(
                         actuators.answer(index, out.goal_position, out.moving_speed);
                         if let Some(tables) = out.control_table {
                             actuators.set_control_tables(&tables);
+                        }
+                        if let Some(gains) = out.p_gain {
+                            actuators.set_p_gains(&gains);
                         }
                     }
                     Err(e) => {
@@ -350,6 +362,7 @@ pub fn run<E: Engine>(
 pub fn robot_info(robot: &Robot, plan: &Plan, cfg: &SimConfig) -> RobotInfo {
     let mut axes = [[0.0; 3]; 12];
     let mut goal_limits = [[0u16; 2]; 12];
+    let units = cfg.physical.servo.units();
     let mut joint_names = Vec::with_capacity(12);
     for (s, side) in Side::BOTH.into_iter().enumerate() {
         let leg = robot.leg(side);
@@ -359,9 +372,9 @@ pub fn robot_info(robot: &Robot, plan: &Plan, cfg: &SimConfig) -> RobotInfo {
             let a = leg.ukks_from_bbks.rotation * frames.axis_in_bbks(leg, k);
             axes[i] = [a.x, a.y, a.z];
             let (lo, hi) = leg.limits()[k];
-            let (u0, u1) = (units_from_joint(i, lo), units_from_joint(i, hi));
-            goal_limits[i] =
-                [u0.min(u1).ceil().clamp(0.0, 1023.0) as u16, u0.max(u1).floor().clamp(0.0, 1023.0) as u16];
+            let (u0, u1) = (units[i].position(motor_sign(i), lo), units[i].position(motor_sign(i), hi));
+            let max = f64::from(units[i].position_max);
+            goal_limits[i] = [u0.min(u1).ceil().clamp(0.0, max) as u16, u0.max(u1).floor().clamp(0.0, max) as u16];
             joint_names.push(leg.joints[k].name.clone());
         }
     }
@@ -383,8 +396,14 @@ pub fn robot_info(robot: &Robot, plan: &Plan, cfg: &SimConfig) -> RobotInfo {
         goal_limits,
         sole_in_foot_m,
         period_s,
-        position_unit_rad: crate::servo::POSITION_UNIT_RAD,
-        speed_unit_rad_per_s: crate::servo::SPEED_UNIT_RAD_S,
+        position_unit_rad: units.map(|u| u.position_unit_rad),
+        position_middle: units.map(|u| u.position_middle),
+        position_max: units.map(|u| u.position_max),
+        speed_unit_rad_per_s: units.map(|u| u.speed_unit_rad_s),
+        servo_models: match &cfg.physical.servo {
+            ServoModel::Dx117 { servos, .. } => servos.iter().map(|s| s.kind.key().to_string()).collect(),
+            ServoModel::Ideal(_) => vec!["ideal".to_string(); 12],
+        },
         foot_sensor: cfg.physical.sensors.foot_kind,
         tilt_filter_s: cfg.physical.sensors.tilt_filter_s,
     }

@@ -263,6 +263,99 @@ pub enum ServoSeries {
     X,
 }
 
+impl ServoSeries {
+    /// Its position and speed units ([`ServoUnits`]).
+    pub fn units(self) -> ServoUnits {
+        match self {
+            ServoSeries::Dx => ServoUnits::DX,
+            ServoSeries::Mx => ServoUnits::MX,
+            ServoSeries::X => ServoUnits::X,
+        }
+    }
+}
+
+/// What one unit of a servo's position and speed registers is, per series:
+/// the goal and present positions, the moving speed and the present speed of
+/// the command stream, the controller interface and the virtual bus are in
+/// these (the robot's own servos' units), the servo model inside in rad.
+///
+/// | series | position | middle (joint zero) | range | speed unit | source |
+/// |---|---|---|---|---|---|
+/// | DX | 300 deg / 1023 | 512 | 0..=1023 | 0.111 rpm | DX-117 e-manual (5.1.4's scale) |
+/// | MX (protocol 1.0) | 360 deg / 4096 | 2048 | 0..=4095 | 0.114 rpm | MX-28 / MX-64 / MX-106 e-manual |
+/// | X (protocol 2.0) | 360 deg / 4096 | 2048 | 0..=4095 | 0.229 rpm (profile velocity) | XM430 / XH540 e-manual |
+///
+/// Speeds stay within 0..=1023 for every series (the X series' profile
+/// velocity reaches 32767; 1023 x 0.229 rpm = 234 rpm is above every joint's
+/// need), present speed and load in the protocol 1.0 encoding (magnitude in
+/// bits 0-9, bit 10 for clockwise) for every series.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ServoUnits {
+    /// One position unit (rad).
+    pub position_unit_rad: f64,
+    /// The position of the joint's zero angle (units).
+    pub position_middle: u16,
+    /// The largest position (units); the smallest is 0.
+    pub position_max: u16,
+    /// The motor angle of the middle position (rad from the range's start):
+    /// a DX-117's 150 deg (5.1.4's, 512 units), an MX's or X's 180 deg.
+    pub middle_motor_rad: f64,
+    /// One moving-speed unit (rad/s).
+    pub speed_unit_rad_s: f64,
+}
+
+impl ServoUnits {
+    /// The DX series' (and AX / RX): 1023 over 300 deg, 0.111 rpm.
+    pub const DX: Self = Self {
+        position_unit_rad: POSITION_UNIT_RAD,
+        position_middle: 512,
+        position_max: 1023,
+        middle_motor_rad: 5.0 / 6.0 * PI,
+        speed_unit_rad_s: SPEED_UNIT_RAD_S,
+    };
+    /// The MX series' on protocol 1.0: 4096 counts a turn, 0.114 rpm.
+    pub const MX: Self = Self {
+        position_unit_rad: MX_RESOLUTION_RAD,
+        position_middle: 2048,
+        position_max: 4095,
+        middle_motor_rad: PI,
+        speed_unit_rad_s: 0.114 * std::f64::consts::TAU / 60.0,
+    };
+    /// The X series' on protocol 2.0: 4096 counts a turn, profile velocity in 0.229 rpm.
+    pub const X: Self = Self {
+        position_unit_rad: MX_RESOLUTION_RAD,
+        position_middle: 2048,
+        position_max: 4095,
+        middle_motor_rad: PI,
+        speed_unit_rad_s: 0.229 * std::f64::consts::TAU / 60.0,
+    };
+
+    /// The servo position (units, unrounded) of a joint angle, `sign` the
+    /// sign from joint to motor angle (5.1.4's sigma).
+    pub fn position(&self, sign: f64, q_rad: f64) -> f64 {
+        f64::from(self.position_middle) + sign * q_rad / self.position_unit_rad
+    }
+
+    /// The joint angle (rad) of a servo position (units).
+    pub fn joint_rad(&self, sign: f64, position: f64) -> f64 {
+        sign * (position - f64::from(self.position_middle)) * self.position_unit_rad
+    }
+
+    /// The motor angle (rad from the range's start) of a position: the
+    /// CSV's `chi` (5.1.4's for a DX-117: 150 deg at 512).
+    pub fn motor_rad(&self, position: f64) -> f64 {
+        self.middle_motor_rad + (position - f64::from(self.position_middle)) * self.position_unit_rad
+    }
+
+    /// A position in the servo model's internal scale ([`POSITION_UNIT_RAD`]
+    /// about [`POSITION_MIDDLE_UNITS`]), which the DX series' own is.
+    pub fn internal(&self, position: f64) -> f64 {
+        // The ratio first: exactly 1 for the DX series, whose positions pass unchanged.
+        let ratio = self.position_unit_rad / POSITION_UNIT_RAD;
+        POSITION_MIDDLE_UNITS + (position - f64::from(self.position_middle)) * ratio
+    }
+}
+
 fn is_dx117(k: &ServoKind) -> bool {
     *k == ServoKind::Dx117
 }
@@ -476,6 +569,11 @@ impl Dx117 {
         }
     }
 
+    /// Its position and speed units ([`ServoUnits`], by series).
+    pub fn units(&self) -> ServoUnits {
+        self.kind.series().units()
+    }
+
     /// The P loop's PWM duty per radian of position error: the MX series'
     /// `0.158 P` (BAM), the X series' `(P / 128) (4096 / 2 pi) / 885` (the
     /// e-manual's gain conversion, [`X_P_GAIN_DIVISOR`]); `None` for the DX
@@ -618,10 +716,11 @@ impl Dx117State {
         Self { goal_units: units, moving_speed_rad_s: None, set_point_units: units }
     }
 
-    /// A command arrives: goal (units) and moving speed register (0 = no limit).
-    pub fn command(&mut self, goal_units: u16, moving_speed: u16) {
-        self.goal_units = f64::from(goal_units);
-        self.moving_speed_rad_s = (moving_speed > 0).then(|| f64::from(moving_speed) * SPEED_UNIT_RAD_S);
+    /// A command arrives: goal and moving speed register (0 = no limit) in
+    /// the servo's own `units`, kept in the model's internal scale.
+    pub fn command(&mut self, units: &ServoUnits, goal: u16, moving_speed: u16) {
+        self.goal_units = units.internal(f64::from(goal));
+        self.moving_speed_rad_s = (moving_speed > 0).then(|| f64::from(moving_speed) * units.speed_unit_rad_s);
     }
 
     /// Moves the set point towards the goal for `dt_s`, no faster than the
@@ -678,6 +777,15 @@ impl ServoModel {
     /// The idealised PD servo with the default gains.
     pub fn ideal() -> Self {
         ServoModel::Ideal(crate::MotorGains::default())
+    }
+
+    /// Each joint's position and speed units ([`ServoUnits`]; the ideal
+    /// servo, which has no command stream, the DX-117's).
+    pub fn units(&self) -> [ServoUnits; 12] {
+        match self {
+            ServoModel::Ideal(_) => [ServoUnits::DX; 12],
+            ServoModel::Dx117 { servos, .. } => std::array::from_fn(|i| servos[i].kind.series().units()),
+        }
     }
 
     /// Checks every value; the error names the field.
@@ -813,7 +921,7 @@ mod tests {
     #[test]
     fn the_set_point_never_outruns_the_moving_speed() {
         let mut st = Dx117State::at(512.0);
-        st.command(612, 100);
+        st.command(&ServoUnits::DX, 612, 100);
         let v = 100.0 * SPEED_UNIT_RAD_S;
         let dt = 1e-3;
         let mut last = st.set_point_units;
@@ -830,7 +938,7 @@ mod tests {
         let expected = 100.0 * POSITION_UNIT_RAD / v / dt;
         assert!((steps as f64 - expected).abs() <= 1.0, "{steps} vs {expected}");
         // Moving speed 0: no limit.
-        st.command(400, 0);
+        st.command(&ServoUnits::DX, 400, 0);
         assert!(!st.advance(dt));
         assert_eq!(st.set_point_units, 400.0);
     }
@@ -907,6 +1015,36 @@ mod x_tests {
     }
 
     #[test]
+    fn each_series_units_are_its_datasheets() {
+        // The e-manuals: DX 0..1023 over 0..300 deg, MX and X 0..4095 over a
+        // turn, the joint's zero at the middle (512, 2048).
+        let span = |u: &ServoUnits| f64::from(u.position_max) * u.position_unit_rad;
+        assert!((span(&ServoUnits::DX).to_degrees() - 300.0).abs() < 1e-9);
+        assert!((span(&ServoUnits::MX).to_degrees() - 360.0 * 4095.0 / 4096.0).abs() < 1e-9);
+        for u in [ServoUnits::DX, ServoUnits::MX, ServoUnits::X] {
+            assert_eq!(u.joint_rad(-1.0, f64::from(u.position_middle)), 0.0);
+            let q = 0.3;
+            assert!((u.joint_rad(-1.0, u.position(-1.0, q)) - q).abs() < 1e-12);
+        }
+        // A quarter turn from the middle of an MX is 90 deg on the internal
+        // (DX) scale too; a DX position passes unchanged, to the bit.
+        let quarter = ServoUnits::MX.internal(2048.0 + 1024.0);
+        assert!(((quarter - 512.0) * POSITION_UNIT_RAD - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        for x in [0.0, 1.0, 511.5, 512.0, 777.25, 1023.0] {
+            assert_eq!(ServoUnits::DX.internal(x), x);
+        }
+        // Moving speed: 1023 units are 113.6 rpm on a DX, 116.6 on an MX, 234.3 on an X.
+        let rpm = |u: &ServoUnits| 1023.0 * u.speed_unit_rad_s * 60.0 / std::f64::consts::TAU;
+        assert!((rpm(&ServoUnits::DX) - 113.553).abs() < 1e-3);
+        assert!((rpm(&ServoUnits::MX) - 116.622).abs() < 1e-3);
+        assert!((rpm(&ServoUnits::X) - 234.267).abs() < 1e-3);
+        // A command in MX units moves the internal set point by the angle it means.
+        let mut st = Dx117State::at(512.0);
+        st.command(&ServoUnits::MX, 2048 + 114, 0);
+        assert!(((st.goal_units - 512.0) * POSITION_UNIT_RAD - 114.0 * MX_RESOLUTION_RAD).abs() < 1e-12);
+    }
+
+    #[test]
     fn x_series_stiffness_is_menageries_kp() {
         // An independent figure: MuJoCo Menagerie's OP3 (robotis_op3/op3.xml)
         // drives its XM430-W350s by position actuators of kp 21.1 N m/rad. Ours
@@ -917,10 +1055,13 @@ mod x_tests {
         let s = ServoKind::Xm430W350.servo();
         let kp = s.stall_torque_nm() * s.duty_per_rad().expect("a P loop");
         assert!((kp / 21.1 - 1.0).abs() < 0.15, "{kp} N m/rad vs Menagerie's 21.1");
-        // Menagerie's joint damping (1.084 N m s/rad) is all the speed-proportional
-        // torque here; the datasheet's 4.1 N m and 46 rpm at 12 V give the back-EMF share.
-        assert!((s.damping_nm_s_per_rad() - 1.084).abs() < 1e-12);
-        assert!((s.back_emf_nm_s_per_rad() - 4.1 / (46.0 * std::f64::consts::TAU / 60.0)).abs() < 1e-12);
+        // Two sources that could disagree: the datasheet's 4.1 N m and 46 rpm
+        // at 12 V give a back-EMF damping (stall torque / no-load speed) that
+        // must fit inside Menagerie's fitted joint damping of 1.084 N m s/rad,
+        // leaving a viscous share >= 0 (we take Menagerie's as the sum).
+        let back_emf = 4.1 / (46.0 * std::f64::consts::TAU / 60.0);
+        assert!((s.back_emf_nm_s_per_rad() - back_emf).abs() < 1e-12);
+        assert!(back_emf <= 1.084 && s.viscous_friction_nm_s_per_rad >= 0.0, "back-EMF {back_emf} N m s/rad");
     }
 
     #[test]

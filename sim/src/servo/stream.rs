@@ -12,15 +12,20 @@
 //! mean "no speed control"). The last command holds the plan's last pose.
 //! Before the first command the servos hold the plan's first pose.
 //!
-//! Positions are motor positions: `units = 512 + (chi - 150 deg) / 0.293 deg`
-//! with the motor angle `chi` of the joint angle by 5.1.4
-//! ([`biped_model::thesis::motor_from_joint`]).
+//! Positions and speeds are in each servo's own units ([`ServoUnits`]: a
+//! DX-117's 1023 over 300 deg and 0.111 rpm, an MX's 4096 counts a turn and
+//! 0.114 rpm, an X's 4096 and 0.229 rpm), the joint's zero at the middle
+//! (512, 2048): `units = middle + sigma q / unit`, with 5.1.4's sign sigma
+//! between joint and motor angle ([`motor_sign`]; on the thesis robot this is
+//! 5.1.4's `chi = 150 deg + sigma delta`, [`biped_model::thesis::motor_from_joint`]).
+//! A robot other than the thesis's is mounted the same way: the sign of
+//! 5.1.4, the zero pose at the middle.
 //!
 //! **CSV** ([`ServoStream::write_csv`], [`ServoStream::read_csv`]): one row per
 //! send time and servo, `t_ms, servo_id, joint, chi_deg, goal_position,
-//! moving_speed` (`chi_deg` is the goal's exact motor angle before rounding,
-//! for people; the reader needs `t_ms`, `servo_id`, `goal_position` and
-//! `moving_speed` only).
+//! moving_speed` (`chi_deg` is the goal's exact motor angle from position 0
+//! before rounding, for people; the reader needs `t_ms`, `servo_id`,
+//! `goal_position` and `moving_speed` only).
 
 use std::path::Path;
 
@@ -28,7 +33,7 @@ use biped_gait::Plan;
 use biped_model::{Robot, Side, thesis};
 
 use crate::SimError;
-use crate::servo::{POSITION_MIDDLE_UNITS, POSITION_UNIT_RAD, SPEED_UNIT_RAD_S};
+use crate::servo::ServoUnits;
 use crate::trajectory::JointTrajectory;
 
 /// One send time: a goal and a moving speed for each of the twelve servos
@@ -37,9 +42,9 @@ use crate::trajectory::JointTrajectory;
 pub struct ServoCommand {
     /// Send time (walk time, s).
     pub t_s: f64,
-    /// Goal positions (units, 0..=1023).
+    /// Goal positions (each servo's units, 0..=its maximum).
     pub goal_units: [u16; 12],
-    /// Moving speeds (units of about 0.111 rpm, 0..=1023; 0 = no limit).
+    /// Moving speeds (each servo's speed units, 0..=1023; 0 = no limit).
     pub moving_speed: [u16; 12],
     /// The goals' exact motor angles before rounding (rad), for the CSV.
     pub goal_chi_rad: [f64; 12],
@@ -59,18 +64,15 @@ fn side_of(i: usize) -> (Side, usize) {
     if i < 6 { (Side::Left, i) } else { (Side::Right, i - 6) }
 }
 
-/// Servo position (units, unrounded) of joint `i` (0..12) at angle `q_rad`.
+/// The servo model's internal position (units of 0.293 deg about 512, the
+/// DX-117's own, unrounded) of joint `i` (0..12) at angle `q_rad`.
 pub fn units_from_joint(i: usize, q_rad: f64) -> f64 {
-    let (side, k) = side_of(i);
-    let chi = thesis::motor_from_joint(side, k, q_rad);
-    POSITION_MIDDLE_UNITS + (chi - thesis::MOTOR_MIDDLE) / POSITION_UNIT_RAD
+    ServoUnits::DX.position(motor_sign(i), q_rad)
 }
 
-/// Joint angle (rad) of joint `i` at a servo position (units).
+/// Joint angle (rad) of joint `i` at an internal position ([`units_from_joint`]).
 pub fn joint_from_units(i: usize, units: f64) -> f64 {
-    let (side, k) = side_of(i);
-    let chi = thesis::MOTOR_MIDDLE + (units - POSITION_MIDDLE_UNITS) * POSITION_UNIT_RAD;
-    thesis::joint_from_motor(side, k, chi)
+    ServoUnits::DX.joint_rad(motor_sign(i), units)
 }
 
 /// The sign between joint and motor angle of joint `i` (5.1.4's sigma):
@@ -81,10 +83,10 @@ pub fn motor_sign(i: usize) -> f64 {
 }
 
 impl ServoStream {
-    /// The stream a host sends to replay `plan` (see the module docs), a
-    /// command every `period_s` (`None` = at every plan sample). An error if a
-    /// goal falls outside the servo's 0..300 deg.
-    pub fn from_plan(plan: &Plan, period_s: Option<f64>) -> Result<Self, SimError> {
+    /// The stream a host sends to replay `plan` (see the module docs) to
+    /// servos of `units`, a command every `period_s` (`None` = at every plan
+    /// sample). An error if a goal falls outside a servo's range.
+    pub fn from_plan(plan: &Plan, period_s: Option<f64>, units: &[ServoUnits; 12]) -> Result<Self, SimError> {
         let traj = JointTrajectory::from_plan(plan)?;
         let times: Vec<f64> = match period_s {
             None => plan.samples.iter().map(|s| s.t_s).collect(),
@@ -102,25 +104,30 @@ impl ServoStream {
             let mut moving_speed = [0u16; 12];
             let mut goal_chi_rad = [0.0; 12];
             for i in 0..12 {
-                let (side, k) = side_of(i);
-                let chi = thesis::motor_from_joint(side, k, q_goal[i]);
-                if !(0.0..=thesis::MOTOR_RANGE).contains(&chi) {
+                let u = &units[i];
+                let position = u.position(motor_sign(i), q_goal[i]);
+                let max = f64::from(u.position_max);
+                if !(0.0..=max).contains(&position) {
                     return Err(SimError::InvalidServoStream {
                         file: "plan".into(),
                         line: 0,
                         reason: format!(
-                            "joint {i} at t = {t} s needs motor angle {:.2} deg, outside the DX-117's 0..300 deg",
-                            chi.to_degrees()
+                            "joint {i} at t = {t} s needs motor angle {:.2} deg, outside the servo's 0..{:.1} deg \
+                             (positions 0..={}, the zero pose at {})",
+                            u.motor_rad(position).to_degrees(),
+                            u.motor_rad(max).to_degrees(),
+                            u.position_max,
+                            u.position_middle
                         ),
                     });
                 }
-                goal_chi_rad[i] = chi;
-                goal_units[i] = units_from_joint(i, q_goal[i]).round().clamp(0.0, 1023.0) as u16;
+                goal_chi_rad[i] = u.motor_rad(position);
+                goal_units[i] = position.round().clamp(0.0, max) as u16;
                 let speed_rad_s = match next_t {
                     Some(nt) => (q_goal[i] - q_now[i]).abs() / (nt - t),
                     None => 0.0,
                 };
-                moving_speed[i] = (speed_rad_s / SPEED_UNIT_RAD_S).round().clamp(1.0, 1023.0) as u16;
+                moving_speed[i] = (speed_rad_s / u.speed_unit_rad_s).round().clamp(1.0, 1023.0) as u16;
             }
             commands.push(ServoCommand { t_s: t, goal_units, moving_speed, goal_chi_rad });
         }
@@ -159,10 +166,10 @@ impl ServoStream {
     }
 
     /// Reads a stream written by [`Self::write_csv`], hand-edited or logged
-    /// from the robot: rows grouped by `t_ms` (strictly increasing), each
-    /// group with exactly one row per servo of `ids`. Errors name the line,
-    /// the column and the value.
-    pub fn read_csv(path: &Path, ids: &[u8; 12]) -> Result<Self, SimError> {
+    /// from the robot, for servos of `units`: rows grouped by `t_ms`
+    /// (strictly increasing), each group with exactly one row per servo of
+    /// `ids`. Errors name the line, the column and the value.
+    pub fn read_csv(path: &Path, ids: &[u8; 12], units: &[ServoUnits; 12]) -> Result<Self, SimError> {
         let file = path.display().to_string();
         let bad = |line: u64, reason: String| SimError::InvalidServoStream { file: file.clone(), line, reason };
         let mut r = csv::ReaderBuilder::new()
@@ -206,11 +213,10 @@ impl ServoStream {
                 return Err(bad(line, format!("servo_id = {id} is not one of the robot's servo ids {ids:?}")));
             };
             let goal_text = field(c_goal, "goal_position")?;
-            let goal: u16 = goal_text
-                .parse()
-                .ok()
-                .filter(|g| *g <= 1023)
-                .ok_or_else(|| bad(line, format!("goal_position = `{goal_text}`: expected 0..=1023")))?;
+            let max = units[i].position_max;
+            let goal: u16 = goal_text.parse().ok().filter(|g| *g <= max).ok_or_else(|| {
+                bad(line, format!("goal_position = `{goal_text}`: expected 0..={max} (servo_id {id}'s positions)"))
+            })?;
             let speed_text = field(c_speed, "moving_speed")?;
             let speed: u16 = speed_text
                 .parse()
@@ -245,7 +251,7 @@ impl ServoStream {
             seen[i] = true;
             c.goal_units[i] = goal;
             c.moving_speed[i] = speed;
-            c.goal_chi_rad[i] = thesis::MOTOR_MIDDLE + (f64::from(goal) - POSITION_MIDDLE_UNITS) * POSITION_UNIT_RAD;
+            c.goal_chi_rad[i] = units[i].motor_rad(f64::from(goal));
         }
         match commands.last() {
             None => return Err(bad(0, "no commands".into())),
@@ -271,9 +277,46 @@ mod tests {
     }
 
     #[test]
+    fn the_dx_positions_are_5_1_4s_motor_angles() {
+        // Independent of ServoUnits: 5.1.4's chi = 150 deg + sigma delta, 150
+        // deg at 512, 1023 units over 300 deg.
+        for (i, (side, k)) in (0..12).map(|i| (i, side_of(i))) {
+            for q in [-0.7, 0.0, 0.4] {
+                let chi = thesis::motor_from_joint(side, k, q);
+                let want = 512.0 + (chi - 150f64.to_radians()) / (300f64.to_radians() / 1023.0);
+                assert!((units_from_joint(i, q) - want).abs() < 1e-9, "joint {i} at {q} rad");
+                assert!((ServoUnits::DX.motor_rad(want) - chi).abs() < 1e-12, "the CSV's chi is 5.1.4's");
+            }
+        }
+    }
+
+    #[test]
+    fn an_mx_stream_commands_the_same_angles_in_its_own_finer_units() {
+        let p = plan(&Robot::thesis(), &PlanConfig::thesis()).unwrap();
+        let dx = ServoStream::from_plan(&p, None, &[ServoUnits::DX; 12]).unwrap();
+        let mx = ServoStream::from_plan(&p, None, &[ServoUnits::MX; 12]).unwrap();
+        let u = ServoUnits::MX;
+        for ((a, b), next) in dx.commands.iter().zip(&mx.commands).zip(p.samples.iter().skip(1)) {
+            for i in 0..12 {
+                let q = if i < 6 { next.legs[0].q[i] } else { next.legs[1].q[i - 6] };
+                // Each within half of its own unit of the planned angle.
+                let mx_err = (u.joint_rad(motor_sign(i), f64::from(b.goal_units[i])) - q).abs();
+                assert!(mx_err <= 0.5 * u.position_unit_rad + 1e-12, "joint {i}: {mx_err} rad");
+                let dx_err = (joint_from_units(i, f64::from(a.goal_units[i])) - q).abs();
+                assert!(dx_err <= 0.5 * ServoUnits::DX.position_unit_rad + 1e-12);
+                // The same speed in rad/s, in units 0.111 / 0.114 rpm apart.
+                let (va, vb) = (f64::from(a.moving_speed[i]) * 0.111, f64::from(b.moving_speed[i]) * 0.114);
+                assert!((va - vb).abs() <= 0.5 * 0.114 + 0.5 * 0.111 + 1e-9, "joint {i}: {va} vs {vb} rpm");
+            }
+        }
+        // The zero pose is at the middle of each: 2048 on an MX.
+        assert!((u.position(-1.0, 0.0) - 2048.0).abs() < 1e-12);
+    }
+
+    #[test]
     fn a_plan_stream_reaches_each_next_sample_in_one_period() {
         let p = plan(&Robot::thesis(), &PlanConfig::thesis()).unwrap();
-        let s = ServoStream::from_plan(&p, None).unwrap();
+        let s = ServoStream::from_plan(&p, None, &[ServoUnits::DX; 12]).unwrap();
         assert_eq!(s.commands.len(), p.samples.len());
         for (c, next) in s.commands.iter().zip(p.samples.iter().skip(1)) {
             for i in 0..12 {
@@ -288,12 +331,12 @@ mod tests {
     #[test]
     fn csv_round_trip_and_errors_name_the_line() {
         let p = plan(&Robot::thesis(), &PlanConfig::thesis()).unwrap();
-        let s = ServoStream::from_plan(&p, None).unwrap();
+        let s = ServoStream::from_plan(&p, None, &[ServoUnits::DX; 12]).unwrap();
         let dir = std::env::temp_dir().join(format!("biped-servo-stream-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("servo.csv");
         s.write_csv(&Robot::thesis(), &DEFAULT_SERVO_IDS, &path).unwrap();
-        let back = ServoStream::read_csv(&path, &DEFAULT_SERVO_IDS).unwrap();
+        let back = ServoStream::read_csv(&path, &DEFAULT_SERVO_IDS, &[ServoUnits::DX; 12]).unwrap();
         assert_eq!(back.commands.len(), s.commands.len());
         for (a, b) in back.commands.iter().zip(&s.commands) {
             assert_eq!(a.goal_units, b.goal_units);
@@ -307,13 +350,13 @@ mod tests {
         cols[4] = "2000".into();
         lines[4] = cols.join(",");
         std::fs::write(&path, lines.join("\n")).unwrap();
-        let err = ServoStream::read_csv(&path, &DEFAULT_SERVO_IDS).unwrap_err().to_string();
+        let err = ServoStream::read_csv(&path, &DEFAULT_SERVO_IDS, &[ServoUnits::DX; 12]).unwrap_err().to_string();
         assert!(err.contains("line 5") && err.contains("goal_position") && err.contains("2000"), "{err}");
         // A missing servo at the last send time.
         lines[4] = text.lines().nth(4).unwrap().to_string();
         lines.pop();
         std::fs::write(&path, lines.join("\n")).unwrap();
-        let err = ServoStream::read_csv(&path, &DEFAULT_SERVO_IDS).unwrap_err().to_string();
+        let err = ServoStream::read_csv(&path, &DEFAULT_SERVO_IDS, &[ServoUnits::DX; 12]).unwrap_err().to_string();
         assert!(err.contains("servo_id 12"), "{err}");
         std::fs::remove_dir_all(&dir).ok();
     }
