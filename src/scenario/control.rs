@@ -55,7 +55,7 @@ pub struct SensorsToml {
     pub servo_rate_hz: Option<f64>,
     /// Servo read-back: latency, ms.
     pub servo_latency_ms: Option<f64>,
-    /// Servo read-back: position noise, units (0.293 deg).
+    /// Servo read-back: position noise, in the servo's position units (a DX-117's 0.293 deg, an MX's or X's 0.088 deg).
     pub servo_noise_units: Option<f64>,
     /// Servo read-back: position bias, units.
     pub servo_bias_units: Option<f64>,
