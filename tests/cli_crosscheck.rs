@@ -122,7 +122,8 @@ fn ideal_servo_walk_falls_in_both_engines_under_the_stated_contact_law() {
     let c = &v["comparison"];
     // Independent reference (issue 21, not run in CI): Drake's continuous plant
     // with an error-controlled integrator (RK3, accuracy 1e-4) and compliant
-    // point contact at the sole corners lets this walk fall at 1.89 s, sideways
+    // point contact at the sole corners lets this walk fall at 1.89 s (the
+    // project's own Drake plant, tools/drake, at 2.04 s), sideways
     // over the stance sole's outer edge. Expected before the run: with one stated
     // contact law both engines fall too, within the 0.25 s fall-time window of
     // each other. (On their native contacts rapier walked and MuJoCo fell.)
@@ -322,5 +323,41 @@ fn drake_missing_is_exit_7_with_its_install_line() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(7), "{err}");
     assert!(err.contains("install-drake.sh") && err.contains("/nonexistent/python"), "{err}");
+    std::fs::remove_dir_all(&out).ok();
+}
+
+#[cfg(feature = "mujoco")]
+#[test]
+fn gait_physics_and_servo_flags_reach_both_engines_without_a_scenario_file() {
+    // Issue 23: a variant is cross-checked from flags, as `biped simulate` takes
+    // them; without a scenario the thesis walk. Expected: both engines' reports
+    // show the ideal servo, the 0.4 ms step, the plan of 2 steps of 20 mm
+    // ((steps - 1) l = 20 mm planned), and the flags turn the [expect] off.
+    let out = temp("flags");
+    let o = biped(&[
+        "crosscheck",
+        "--servo",
+        "ideal",
+        "--steps",
+        "2",
+        "--step-length-mm",
+        "20",
+        "--sim-dt-ms",
+        "0.4",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(matches!(o.status.code(), Some(0 | 4)), "{err}");
+    assert!(err.contains("[expect] block is not checked"), "{err}");
+    for engine in ["rapier", "mujoco"] {
+        let r = read_json(&out.join(engine).join("report.json"));
+        assert_eq!(r["servo"]["model"], "ideal", "{engine}");
+        assert!((num(&r["dt_s"]) - 4e-4).abs() < 1e-12, "{engine}: dt {}", r["dt_s"]);
+        let planned = num(&r["predicted_distance_mm"]);
+        assert!((planned - 20.0).abs() < 1.5, "{engine}: planned {planned} mm");
+        assert_eq!(r["expectations"].as_array().map(Vec::len), Some(0), "{engine}: {}", r["expectations"]);
+    }
     std::fs::remove_dir_all(&out).ok();
 }

@@ -10,12 +10,17 @@ use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use crate::cli::simulate::{EXIT_EXPECTATION, EXIT_NUMERICAL};
+use crate::cli::exit::{EXIT_EXPECTATION, EXIT_NUMERICAL};
 
 /// The text after `biped crosscheck --help`.
 pub const AFTER_HELP: &str = "\
 Both engines run the same Rust loop (servo law, protocol, pushes, measurements, monitors);
 MuJoCo only steps and answers the geometry queries.
+
+Without a scenario: the thesis walk. The gait, physics and servo flags are `biped simulate`'s and
+override the scenario's, so a variant needs no file of its own, e.g.
+  biped crosscheck --compliance-slope 4 --step-duration-s 2.5
+(a scenario's [expect] is not checked when a flag changes it).
 
 Files in --out: rapier/report.json and sim.csv; mujoco/model.xml (the MJCF generated from the
 robot, as MuJoCo loaded it), mujoco/trace.csv (every step, the format of `simulate --trace`),
@@ -49,11 +54,12 @@ Exit codes: 0 the engines agree by the criteria of docs/crosscheck.md; 2 bad inp
 /// `biped crosscheck`.
 #[derive(clap::Args, Debug)]
 pub struct CrosscheckCmd {
-    /// Scenario file (TOML).
-    pub scenario: PathBuf,
-    /// The robot instead of the scenario's: a built-in one (thesis, darwin-op, wolfgang-op), a robot.toml or a URDF file.
-    #[arg(long, value_name = "NAME|FILE")]
-    pub robot: Option<String>,
+    /// The scenario (positional) and gait flags, as `biped simulate` takes them.
+    #[command(flatten)]
+    pub gait: crate::cli::plan::GaitArgs,
+    /// Physics, servo and controller flags, as `biped simulate` takes them.
+    #[command(flatten)]
+    pub physics: crate::cli::simulate::PhysicsArgs,
     /// Output folder [default: out/crosscheck/<scenario name>].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -138,12 +144,7 @@ fn write_report(scenario: &biped::scenario::Scenario, plan: &biped_gait::Plan, r
 
 /// Runs `biped crosscheck`.
 pub fn crosscheck(cmd: &CrosscheckCmd) -> Result<ExitCode> {
-    let gait = crate::cli::plan::GaitArgs {
-        scenario: Some(cmd.scenario.clone()),
-        robot: cmd.robot.clone(),
-        ..Default::default()
-    };
-    let scenario = crate::cli::simulate::scenario(&gait, &crate::cli::simulate::PhysicsArgs::default())?;
+    let scenario = crate::cli::simulate::scenario(&cmd.gait, &cmd.physics)?;
     crate::cli::simulate::check_walk_duration(&scenario)?;
     let experiment = crosscheck::parse_experiment(&cmd.mujoco_set).map_err(|e| anyhow::anyhow!(e))?;
     // MuJoCo (and Drake, if asked for) first: without them nothing else is worth computing.
@@ -180,8 +181,12 @@ pub fn crosscheck(cmd: &CrosscheckCmd) -> Result<ExitCode> {
         None | Some(0) => None,
         Some(n) => {
             // The scenario file's own [perturbation] stays under the probe's error.
-            let text = std::fs::read_to_string(&cmd.scenario)
-                .with_context(|| format!("cannot read {}", cmd.scenario.display()))?;
+            let text = match &cmd.gait.scenario {
+                Some(path) => {
+                    std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?
+                }
+                None => crate::cli::simulate::THESIS_WALK_TOML.to_string(),
+            };
             let toml = biped::scenario::ScenarioToml::parse(&text, &scenario.source)?;
             let own = toml.perturbation.as_ref();
             let mut engines = Vec::new();
