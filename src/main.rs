@@ -12,42 +12,13 @@
 mod cli;
 
 use biped_model::{Knee, Side};
-use clap::builder::TypedValueParser as _;
 use clap::{Parser, Subcommand};
+use cli::exit::{
+    EXIT_BAD_INPUT, EXIT_BROKEN_PIPE, EXIT_CODES_HELP, EXIT_ENGINE_MISSING, EXIT_ENVIRONMENT, EXIT_INTERRUPTED,
+};
 use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
-
-/// Exit code: bad input (arguments, files, parameters).
-pub const EXIT_BAD_INPUT: u8 = 2;
-/// Exit code: computed, but infeasible (no IK solution; a plan with violations).
-pub const EXIT_INFEASIBLE: u8 = 3;
-/// Exit code: an I/O or environment failure (permission, disk full, read-only
-/// folder, an output folder locked by another run), not the input's fault.
-pub const EXIT_ENVIRONMENT: u8 = 6;
-/// Exit code: `crosscheck` needs the optional MuJoCo engine (the Python package
-/// `mujoco`), which is not installed; the message gives the pinned pip line.
-pub const EXIT_MUJOCO_MISSING: u8 = 7;
-/// Exit code: a sweep stopped by Ctrl-C between rows (128 + SIGINT, as shells report it).
-pub const EXIT_INTERRUPTED: u8 = 130;
-/// Exit code: stdout or stderr was closed by its reader (128 + SIGPIPE, as a Unix
-/// tool killed by the signal reports it); the program stops quietly.
-pub const EXIT_BROKEN_PIPE: u8 = 141;
-
-/// The text of `biped --help`'s exit-code list (and docs/commands.md's table).
-const EXIT_CODES_HELP: &str = "Exit codes:\n  \
-      0    done\n  \
-      2    bad input: arguments, files, parameters, grids (the message names the file, field and value)\n  \
-      3    computed but infeasible: no IK solution (ik), a plan with violations (plan)\n  \
-      4    simulate: an [expect] of the scenario did not hold\n  \
-      5    simulate: the simulation blew up (numerical failure)\n  \
-      6    I/O or environment: a file or folder the system refuses (permission, disk full, read-only),\n       \
-           an output folder locked by another sweep or robustness run, --spawn without a Rerun viewer (after writing the file)\n  \
-      7    crosscheck, --engine mujoco|both: this build has no MuJoCo (build with --features mujoco, docs/crosscheck.md)\n  \
-      8    simulate: the run's controller failed (late, malformed or out-of-range reply, or it exited); files kept up to there\n  \
-      130  sweep, robustness: interrupted by Ctrl-C between rows (run the same command again to resume)\n  \
-      141  stdout or stderr closed by its reader (broken pipe, e.g. `biped urdf | head -1`)\n\n\
-      Without a command, `biped` simulates the thesis walk (scenarios/thesis-walk.toml) and prints the summary.";
 
 #[derive(Parser, Debug)]
 #[command(
@@ -90,7 +61,7 @@ enum Command {
     /// Forward kinematics of one leg: foot pose in BBKS (mm, deg) and every joint frame origin.
     Fk {
         /// Which leg.
-        #[arg(long, value_parser = leg_parser())]
+        #[arg(long, value_parser = cli::leg_parser())]
         leg: Side,
         /// Joint angles delta1..delta6 in degrees, comma-separated (hip roll .. ankle roll).
         #[arg(long, allow_hyphen_values = true, value_name = "Q1,..,Q6")]
@@ -101,7 +72,7 @@ enum Command {
     /// Inverse kinematics of one foot pose given in BBKS (mm, deg).
     Ik {
         /// Which leg.
-        #[arg(long, value_parser = leg_parser())]
+        #[arg(long, value_parser = cli::leg_parser())]
         leg: Side,
         /// Target foot pose x,y,z (mm), roll,pitch,yaw (deg), in the leg's BBKS.
         #[arg(long, allow_hyphen_values = true, value_name = "X,Y,Z,R,P,Y")]
@@ -110,7 +81,7 @@ enum Command {
         #[arg(long, allow_hyphen_values = true, value_name = "Q1,..,Q6")]
         seed_deg: Option<String>,
         /// Knee branch: backward (bird-like, the thesis's original pattern) or forward (human-like).
-        #[arg(long, default_value = "backward", value_parser = knee_parser())]
+        #[arg(long, default_value = "backward", value_parser = cli::knee_parser())]
         knee: Knee,
         #[command(flatten)]
         robot: RobotArgs,
@@ -128,8 +99,8 @@ enum Command {
         #[arg(long, value_name = "FILE")]
         export_servo: Option<PathBuf>,
         /// Servo IDs of l_hip_roll..l_ankle_roll, r_hip_roll..r_ankle_roll for --export-servo.
-        #[arg(long, default_value = "1,2,3,4,5,6,7,8,9,10,11,12", value_name = "ID,..")]
-        servo_ids: String,
+        #[arg(long, default_value = "1,2,3,4,5,6,7,8,9,10,11,12", value_name = "ID,..", value_parser = cli::plan::servo_ids_arg)]
+        servo_ids: [u8; 12],
         /// Skip the PNG plots.
         #[arg(long)]
         no_plots: bool,
@@ -185,18 +156,6 @@ enum Command {
     Servo(cli::servo::ServoCmd),
 }
 
-/// `--leg`: `left` or `right` (`l`, `r` too), parsed into the model's [`Side`].
-fn leg_parser() -> impl clap::builder::TypedValueParser<Value = Side> {
-    clap::builder::PossibleValuesParser::new(["left", "right", "l", "r"])
-        .map(|s| s.parse::<Side>().expect("one of the listed values"))
-}
-
-/// `--knee`: `backward` or `forward`, parsed into the model's [`Knee`].
-fn knee_parser() -> impl clap::builder::TypedValueParser<Value = Knee> {
-    clap::builder::PossibleValuesParser::new(["backward", "forward"])
-        .map(|s| s.parse::<Knee>().expect("one of the listed values"))
-}
-
 fn main() -> ExitCode {
     quiet_on_broken_pipe();
     let cli = Cli::parse();
@@ -242,7 +201,7 @@ fn exit_code(e: &anyhow::Error) -> u8 {
                 biped::crosscheck::CrosscheckError::MujocoMissing { .. }
                     | biped::crosscheck::CrosscheckError::DrakeMissing { .. }
             ) {
-                return EXIT_MUJOCO_MISSING;
+                return EXIT_ENGINE_MISSING;
             }
             if c.is_environment() {
                 return EXIT_ENVIRONMENT;
@@ -320,7 +279,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             &cli::plan::PlanOptions {
                 out: &out,
                 export_servo: export_servo.as_deref(),
-                servo_ids: &servo_ids,
+                servo_ids,
                 json,
                 plots: !no_plots,
                 record: &record,

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use anyhow::{Result, bail};
 
-use crate::cli::plan::{GaitArgs, parse_ids};
+use crate::cli::plan::GaitArgs;
 use crate::cli::simulate::{JudgeArgs, PhysicsArgs, SimOptions, simulate};
 
 pub const AFTER_HELP: &str = "\
@@ -85,10 +85,7 @@ pub fn bus(cmd: &BusCmd) -> Result<ExitCode> {
         bail!("--servo ideal: the idealised PD servo has no bus; the virtual bus serves Dynamixels (DX-117, MX)");
     }
     // The servos' IDs: --servo-ids (in joint order, as for --servo-stream), else 1..12.
-    let ids: [u8; 12] = match &cmd.physics.servo.servo_ids {
-        Some(v) => parse_ids(&v.iter().map(u8::to_string).collect::<Vec<_>>().join(","))?,
-        None => std::array::from_fn(|j| j as u8 + 1),
-    };
+    let ids = cmd.physics.servo.servo_ids.unwrap_or(biped_sim::servo::stream::DEFAULT_SERVO_IDS);
     if !(cmd.timeout_ms.is_finite() && cmd.timeout_ms > 0.0) {
         bail!("--timeout-ms {}: expected a time > 0 ms", cmd.timeout_ms);
     }

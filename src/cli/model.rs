@@ -1,7 +1,8 @@
 //! `biped model`, `biped fk`, `biped ik`: the kinematic model at the command line.
 //! Millimetres and degrees here only; the model works in SI.
 
-use crate::{EXIT_INFEASIBLE, RobotArgs};
+use crate::RobotArgs;
+use crate::cli::exit::EXIT_INFEASIBLE;
 use anyhow::{Context, Result, bail};
 use biped_model::{FootPose, IkConfig, Knee, LegJoints, Robot, Side, thesis};
 use nalgebra::Point3;

@@ -1,6 +1,6 @@
 //! `biped plan`: the analytic planner and its static stability check.
 
-use crate::EXIT_INFEASIBLE;
+use crate::cli::exit::EXIT_INFEASIBLE;
 use anyhow::{Context, Result, bail};
 use biped::report::plan as plan_out;
 use biped::report::plots;
@@ -40,7 +40,7 @@ pub struct GaitArgs {
     #[arg(long, value_name = "DT", allow_hyphen_values = true)]
     pub dt_ms: Option<f64>,
     /// Knee branch: backward (the thesis's original pattern) or forward (its modified pattern) [default: backward].
-    #[arg(long)]
+    #[arg(long, value_parser = crate::cli::knee_parser())]
     pub knee: Option<biped_model::Knee>,
     /// The robot: a built-in one (thesis, darwin-op), a robot.toml or a URDF file [default: the scenario's, or thesis].
     #[arg(long, value_name = "NAME|FILE")]
@@ -127,21 +127,24 @@ pub fn with_robot(text: &str, origin: &str, robot: Option<&str>) -> Result<Strin
     Ok(format!("# {origin} with --robot {robot}\n{body}"))
 }
 
-pub fn parse_ids(text: &str) -> Result<[u8; 12]> {
+/// `--servo-ids` of every command (`plan`, `simulate`, `bus`, ...): twelve
+/// distinct Dynamixel IDs, comma-separated, in joint order (l_hip_roll..l_ankle_roll,
+/// r_hip_roll..r_ankle_roll). clap's value parser: its message names the flag.
+pub fn servo_ids_arg(text: &str) -> std::result::Result<[u8; 12], String> {
     let ids: Vec<u8> = text
         .split(',')
-        .map(|s| s.trim().parse::<u8>().with_context(|| format!("--servo-ids: `{s}` is not a servo ID (0..253)")))
-        .collect::<Result<_>>()?;
+        .map(|s| s.trim().parse::<u8>().map_err(|_| format!("`{s}` is not a servo ID (0..253)")))
+        .collect::<std::result::Result<_, _>>()?;
     let Ok(ids) = <[u8; 12]>::try_from(ids.clone()) else {
-        bail!("--servo-ids: expected 12 IDs (l_hip_roll..l_ankle_roll, r_hip_roll..r_ankle_roll), got {}", ids.len());
+        return Err(format!("expected 12 IDs (l_hip_roll..l_ankle_roll, r_hip_roll..r_ankle_roll), got {}", ids.len()));
     };
     if let Some(bad) = ids.iter().find(|&&i| i > 253) {
-        bail!("--servo-ids: {bad} is not a Dynamixel ID (0..253; 254 is broadcast)");
+        return Err(format!("{bad} is not a Dynamixel ID (0..253; 254 is broadcast)"));
     }
     let mut sorted = ids;
     sorted.sort_unstable();
     if sorted.windows(2).any(|w| w[0] == w[1]) {
-        bail!("--servo-ids: every servo needs its own ID, got `{text}`");
+        return Err(format!("every servo needs its own ID, got `{text}`"));
     }
     Ok(ids)
 }
@@ -149,7 +152,7 @@ pub fn parse_ids(text: &str) -> Result<[u8; 12]> {
 pub struct PlanOptions<'a> {
     pub out: &'a Path,
     pub export_servo: Option<&'a Path>,
-    pub servo_ids: &'a str,
+    pub servo_ids: [u8; 12],
     pub json: bool,
     pub plots: bool,
     /// The Rerun recording to write, if any.
@@ -158,7 +161,7 @@ pub struct PlanOptions<'a> {
 
 /// Runs the planner and writes its outputs; returns the plan for callers that go on.
 pub fn run(args: &GaitArgs, opts: &PlanOptions) -> Result<(Scenario, Robot, Plan)> {
-    let ids = parse_ids(opts.servo_ids)?;
+    let ids = opts.servo_ids;
     let scenario = args.scenario()?;
     let robot = biped::runner::robot_for(&scenario)?;
     let plan = biped_gait::plan(&robot, &scenario.plan).map_err(|e| anyhow::anyhow!("{}: {e}", scenario.source))?;

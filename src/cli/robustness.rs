@@ -145,7 +145,7 @@ fn run(args: &RunArgs) -> Result<ExitCode> {
         Ok(s) => s,
         Err(infeasible) => {
             eprintln!("error: {infeasible}");
-            return Ok(ExitCode::from(crate::EXIT_INFEASIBLE));
+            return Ok(ExitCode::from(crate::cli::exit::EXIT_INFEASIBLE));
         }
     };
     crate::cli::simulate::check_walk_duration(&setup.scenario)?;

@@ -1,5 +1,6 @@
 //! `biped simulate`: the planned walk in physics, compared with the static prediction.
 
+use crate::cli::exit::{EXIT_CONTROLLER, EXIT_EXPECTATION, EXIT_NUMERICAL};
 use crate::cli::plan::GaitArgs;
 use anyhow::{Context, Result};
 use biped::report::summary;
@@ -10,13 +11,6 @@ use biped_gait::Plan;
 use biped_sim::SimReport;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-
-/// Exit code: an `[expect]` of the scenario did not hold.
-pub const EXIT_EXPECTATION: u8 = 4;
-/// Exit code: the simulation blew up (numerical failure).
-pub const EXIT_NUMERICAL: u8 = 5;
-/// Exit code: the run's controller failed (late, malformed or out-of-range reply, or it exited).
-pub const EXIT_CONTROLLER: u8 = 8;
 
 /// The built-in main scenario: `biped` without arguments simulates it.
 pub const THESIS_WALK_TOML: &str = include_str!("../../scenarios/thesis-walk.toml");
@@ -125,8 +119,8 @@ pub struct ServoArgs {
     pub servo_stream: Option<PathBuf>,
     /// Servo IDs of the stream's rows, l_hip_roll..l_ankle_roll then r_hip_roll..r_ankle_roll, comma-separated
     /// [default: 1,2,...,12].
-    #[arg(long, value_name = "ID,..", value_delimiter = ',')]
-    pub servo_ids: Option<Vec<u8>>,
+    #[arg(long, value_name = "ID,..", value_parser = crate::cli::plan::servo_ids_arg)]
+    pub servo_ids: Option<[u8; 12]>,
 }
 
 impl ServoArgs {
@@ -159,12 +153,7 @@ impl ServoArgs {
     /// The replay stream, if `--servo-stream` was given, for servos of `units`.
     pub fn stream(&self, units: &[biped_sim::ServoUnits; 12]) -> Result<Option<biped_sim::ServoStream>> {
         let Some(path) = &self.servo_stream else { return Ok(None) };
-        let ids: [u8; 12] = match &self.servo_ids {
-            None => biped_sim::servo::stream::DEFAULT_SERVO_IDS,
-            Some(v) => {
-                v.as_slice().try_into().map_err(|_| anyhow::anyhow!("--servo-ids needs 12 ids, got {}", v.len()))?
-            }
-        };
+        let ids = self.servo_ids.unwrap_or(biped_sim::servo::stream::DEFAULT_SERVO_IDS);
         Ok(Some(biped_sim::ServoStream::read_csv(path, &ids, units)?))
     }
 }
@@ -268,8 +257,8 @@ impl JudgeArgs {
     pub fn apply(&self, mut criteria: biped_sim::Criteria) -> Result<biped_sim::Criteria> {
         let bad = |flag: &str, v: f64, expected: &str| anyhow::anyhow!("--{flag} {v}: expected {expected}");
         if let Some(d) = self.fall_tilt_deg {
-            if !(d > 0.0 && d <= 90.0) {
-                return Err(bad("fall-tilt-deg", d, "an angle in (0, 90] deg"));
+            if !biped_sim::Criteria::fall_tilt_valid(d.to_radians()) {
+                return Err(bad("fall-tilt-deg", d, biped_sim::monitors::FALL_TILT_EXPECTED));
             }
             criteria.fall_tilt_rad = d.to_radians();
         }
