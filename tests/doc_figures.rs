@@ -15,7 +15,8 @@
 //! cannot drift from the code again.
 //!
 //! The path is dotted keys into the file's JSON, numbers for array indices
-//! (`crosscheck thesis-walk.max_slip_mm.rapier.0`).
+//! (`crosscheck thesis-walk.max_slip_mm.rapier.0`); a third word `percent`
+//! quotes a fraction as a percentage (`<!-- fig scenarios ice.prediction_held_share.fraction percent -->`).
 
 use std::path::{Path, PathBuf};
 
@@ -30,6 +31,8 @@ struct Mark {
     quoted: String,
     file: String,
     path: String,
+    /// The quoted number is the value times this (100 for `percent`).
+    scale: f64,
 }
 
 /// The pages that may quote figures: the README and every page of `docs/`.
@@ -82,12 +85,14 @@ fn marks() -> Vec<Mark> {
                     continue;
                 }
                 let words: Vec<&str> = line[begin + "<!-- fig ".len()..close].split_whitespace().collect();
-                let [file, path] = words[..] else {
-                    panic!("{name}:{}: expected `<!-- fig FILE PATH -->`, found {words:?}", n + 1)
+                let (file, path, scale) = match words[..] {
+                    [file, path] => (file, path, 1.0),
+                    [file, path, "percent"] => (file, path, 100.0),
+                    _ => panic!("{name}:{}: expected `<!-- fig FILE PATH [percent] -->`, found {words:?}", n + 1),
                 };
                 let quoted = number_before(line, begin)
                     .unwrap_or_else(|| panic!("{name}:{}: no number before the mark `{file} {path}`", n + 1));
-                out.push(Mark { at: format!("{name}:{}", n + 1), quoted, file: file.into(), path: path.into() });
+                out.push(Mark { at: format!("{name}:{}", n + 1), quoted, file: file.into(), path: path.into(), scale });
                 from = close;
             }
         }
@@ -128,7 +133,7 @@ fn every_marked_figure_is_the_pinned_one_to_its_digits() {
             wrong.push(format!("{}: unknown file `{}` (scenarios, crosscheck, plans)", m.at, m.file));
             continue;
         };
-        match lookup(json, &m.path).and_then(Value::as_f64) {
+        match lookup(json, &m.path).and_then(Value::as_f64).map(|v| v * m.scale) {
             None => wrong.push(format!("{}: `{} {}` is no number in the file", m.at, m.file, m.path)),
             Some(v) if !agrees(&m.quoted, v) => {
                 wrong.push(format!("{}: quotes {} where {} {} is {v}", m.at, m.quoted, m.file, m.path))

@@ -436,6 +436,9 @@ fn absurd_parameters_run_and_report_honestly_or_are_refused() {
         ("friction-10", &["--friction", "10"], 0),
         ("torso-10x", &["--torso-mass-scale", "10"], 0),
         ("push-100", &[push.to_str().unwrap()], 0),
+        // One bound for the flag, the scenario key and the criteria: (0, 90] deg.
+        ("fall-tilt-90", &["--fall-tilt-deg", "90"], 0),
+        ("fall-tilt-95", &["--fall-tilt-deg", "95"], 2),
     ];
     std::thread::scope(|s| {
         for (name, extra, want) in cases {

@@ -185,7 +185,9 @@
 //! world by its planted feet ([`simulate::planned_ukks_origins`]: a foot the
 //! plan has down at a sample and the one before stays where it is), anchored
 //! at the torso's position after the settle. Its forward travel is the
-//! report's `predicted_distance_mm` ((steps - 1) l = 90 mm for the thesis set).
+//! report's `predicted_distance_mm` ((steps - 1) l = 90 mm for the thesis set;
+//! on a sample grid that misses the support points' times, off by the plan's
+//! own foot-to-foot slide in double support: docs/plan.md).
 //!
 //! # Falls, disagreements, blow-ups
 //!
@@ -355,7 +357,8 @@ pub use robot::{Base, BuildOptions, SimRobot, build_robot};
 pub use servo::stream::{ServoCommand, ServoStream};
 pub use servo::{ControlTable, Dx117, ServoModel, ServoUnits};
 pub use simulate::{
-    FootState, PerFoot, Phase, SettleReport, SimReport, SimRun, SimSample, rejudge, simulate, simulate_traced,
+    FootState, HeldShare, PerFoot, Phase, PhaseHeld, SettleReport, SimReport, SimRun, SimSample, rejudge, simulate,
+    simulate_traced,
 };
 pub use sole_contact::{SoleContact, SoleContactLaw, SoleContactState};
 pub use trace::Trace;

@@ -161,6 +161,29 @@ pub struct SettleReport {
     pub drift_mm: f64,
 }
 
+/// The planned walk's time in one support phase, and how much of it the static
+/// prediction held ([`SimReport::prediction_held_share`]).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct PhaseHeld {
+    /// The plan's time in the phase (s).
+    pub planned_s: f64,
+    /// Of it, the time the simulated support was the plan's (s).
+    pub held_s: f64,
+}
+
+/// [`SimReport::prediction_held_share`]: the whole walk and each support phase.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct HeldShare {
+    /// Held time over the plan's walk time (0..=1).
+    pub fraction: f64,
+    /// Double support.
+    pub double_support: PhaseHeld,
+    /// Single support on the left foot.
+    pub left_support: PhaseHeld,
+    /// Single support on the right foot.
+    pub right_support: PhaseHeld,
+}
+
 /// The outcome of a run. Every field but `wall_time_s`, `steps_per_wall_s` and
 /// `realtime_factor` is deterministic.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -192,7 +215,10 @@ pub struct SimReport {
     /// Torso forward (world x) travel from t = 0 to the end of the walk, or to
     /// the fall (mm); 0 after a numerical failure (as the drifts).
     pub distance_mm: f64,
-    /// The plan's forward travel, planted feet not slipping (mm).
+    /// The plan's forward travel, planted feet not slipping (mm): (steps - 1) l
+    /// when the plan's sample grid hits every support point's time, else off by
+    /// the plan's own foot-to-foot slide in double support (91.3 mm for the
+    /// thesis set at 0.5 s per step on 20 ms; docs/plan.md).
     pub predicted_distance_mm: f64,
     /// Torso sideways (world y) travel over the same interval (mm).
     pub lateral_drift_mm: f64,
@@ -237,6 +263,12 @@ pub struct SimReport {
     pub tip_time_s: f64,
     /// Total duration of scuffing episodes longer than the debounce (s).
     pub scuff_time_s: f64,
+    /// How much of the planned walk the static prediction held, by support
+    /// phase: the time both feet's contact was the plan's (mismatches shorter
+    /// than the debounce forgiven), before any fall or blow-up, of the plan's
+    /// walk time. Where `prediction_held` is the strict verdict, this says for
+    /// how much and where it held. `None` with a fixed torso (no ground).
+    pub prediction_held_share: Option<HeldShare>,
     /// Largest distance between the simulated and the predicted COG during the walk (mm).
     pub max_cog_error_mm: f64,
     /// Largest distance between the whole-robot centre of pressure and the

@@ -12,7 +12,7 @@ use crate::servo::stream::ServoStream;
 use crate::step::step_rapier;
 use crate::trace::Trace;
 
-pub use crate::report::{FootState, PerFoot, Phase, SettleReport, SimReport, SimRun, SimSample};
+pub use crate::report::{FootState, HeldShare, PerFoot, Phase, PhaseHeld, SettleReport, SimReport, SimRun, SimSample};
 
 /// The world pose of UKKS the plan implies, if planted feet never slip (moved
 /// to the gait crate, where the planned ZMP needs it too).

@@ -256,6 +256,7 @@ pub fn sim_sections(r: &SimReport, checks: &[Check]) -> Vec<Section> {
             format!("{} (min margin {:.1} mm)", yes(r.predicted_statically_stable), r.predicted_min_margin_mm),
         ),
         verdict("prediction held", yes(r.prediction_held)),
+        field("support as planned", held_share_line(r.prediction_held_share.as_ref())),
         verdict("fell", format!("{}{}", yes(r.fell), r.fall_time_s.map_or(String::new(), |t| format!(" at {t:.3} s")))),
         field("fall cause", r.fall_cause.clone().unwrap_or_else(|| "-".into())),
         verdict(
@@ -438,6 +439,22 @@ pub fn markdown(sections: &[Section]) -> String {
         }
     }
     md
+}
+
+/// The share of the walk the static prediction held, and per phase:
+/// "62 % of the walk: double support 80 %, left 41 %, right 45 %".
+pub fn held_share_line(share: Option<&biped_sim::HeldShare>) -> String {
+    let Some(h) = share else { return "- (no ground: fixed torso)".into() };
+    let pct = |p: &biped_sim::PhaseHeld| {
+        if p.planned_s > 0.0 { format!("{:.0} %", 100.0 * p.held_s / p.planned_s) } else { "-".into() }
+    };
+    format!(
+        "{:.0} % of the walk: double support {}, left {}, right {}",
+        100.0 * h.fraction,
+        pct(&h.double_support),
+        pct(&h.left_support),
+        pct(&h.right_support)
+    )
 }
 
 #[cfg(test)]

@@ -148,8 +148,8 @@ impl PhysicsToml {
             fall_tilt_rad: opt(
                 "fall_tilt_deg",
                 self.fall_tilt_deg,
-                &|x| x > 0.0 && x <= 90.0,
-                "an angle in (0, 90] deg",
+                &|x| biped_sim::Criteria::fall_tilt_valid(x.to_radians()),
+                biped_sim::monitors::FALL_TILT_EXPECTED,
             )?
             .map(f64::to_radians),
             link_touch_n: opt(

@@ -71,12 +71,22 @@ impl Default for Criteria {
     }
 }
 
+/// What a fall tilt must be, as a scenario's `fall_tilt_deg`, `--fall-tilt-deg`
+/// and [`Criteria::validate`] check it (one bound): more than 0, at most 90 deg
+/// (a torso tilted beyond 90 deg lies on the ground: no larger tilt is a later fall).
+pub const FALL_TILT_EXPECTED: &str = "an angle in (0, 90] deg";
+
 impl Criteria {
+    /// Whether `rad` is a fall tilt ([`FALL_TILT_EXPECTED`]).
+    pub fn fall_tilt_valid(rad: f64) -> bool {
+        rad > 0.0 && rad <= 90f64.to_radians()
+    }
+
     /// Checks every value's range.
     pub fn validate(&self) -> Result<(), SimError> {
         let tilt = self.fall_tilt_rad;
-        if !(tilt.is_finite() && tilt > 0.0 && tilt <= std::f64::consts::PI) {
-            return Err(SimError::InvalidConfig { field: "fall_tilt_rad", value: tilt, expected: "0 < tilt <= pi" });
+        if !Self::fall_tilt_valid(tilt) {
+            return Err(SimError::InvalidConfig { field: "fall_tilt_rad", value: tilt, expected: FALL_TILT_EXPECTED });
         }
         crate::config::finite_non_negative("link_touch_n", self.link_touch_n)?;
         crate::config::finite_non_negative("contact_threshold_n", self.contact_threshold_n)?;
@@ -213,6 +223,19 @@ pub fn judge(robot: &Robot, plan: &Plan, trace: &Trace, criteria: &Criteria) -> 
         first_scuff_s: support.first_scuff_s,
         tip_time_s: support.tip_time_s,
         scuff_time_s: support.scuff_time_s,
+        prediction_held_share: (!fixed).then(|| {
+            let phase = |i: usize| crate::report::PhaseHeld {
+                planned_s: support.phase_planned_s[i],
+                held_s: support.phase_held_s[i],
+            };
+            let planned: f64 = support.phase_planned_s.iter().sum();
+            crate::report::HeldShare {
+                fraction: support.phase_held_s.iter().sum::<f64>() / planned.max(f64::MIN_POSITIVE),
+                double_support: phase(0),
+                left_support: phase(1),
+                right_support: phase(2),
+            }
+        }),
         max_cog_error_mm: to_mm(prediction.max_cog_error_m),
         max_cop_offset_mm: to_mm(prediction.max_cop_offset_m),
         max_tracking_error_deg: to_deg(tracking.max_error_rad),
@@ -238,12 +261,22 @@ pub fn judge(robot: &Robot, plan: &Plan, trace: &Trace, criteria: &Criteria) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+
     use crate::trace::{FootMeasure, TraceMeta, TraceStep, plan_fingerprint};
     use approx::assert_relative_eq;
     use biped_gait::{PlanConfig, Support};
     use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
     const DT: f64 = 0.001;
+
+    #[test]
+    fn a_fall_tilt_is_more_than_0_and_at_most_90_deg() {
+        let with = |deg: f64| Criteria { fall_tilt_rad: deg.to_radians(), ..Criteria::default() }.validate();
+        assert!(with(90.0).is_ok() && with(0.5).is_ok());
+        for bad in [0.0, -10.0, 90.5, 180.0, f64::NAN] {
+            assert!(with(bad).is_err(), "{bad} deg accepted");
+        }
+    }
 
     fn thesis() -> (Robot, Plan) {
         let robot = Robot::thesis();
@@ -354,6 +387,33 @@ mod tests {
             let strict = Criteria { support_debounce_s: 0.030, ..Criteria::default() };
             assert!(judge(&robot, &plan, &trace, &strict).unwrap().report.first_tip_s.is_some());
         }
+    }
+
+    #[test]
+    fn the_held_share_is_the_walk_time_with_the_planned_support() {
+        // A robot that stands through the thesis plan: in double support its
+        // support is the plan's, but for a 60 ms lift of the left sole (tipping);
+        // in every single support the swing foot stays down (scuffing from the
+        // phase's first step, confirmed after the debounce, so the whole phase
+        // is not held). Expected: double support held = planned - 60 ms, single
+        // support 0, the fraction their ratio to the walk.
+        let (robot, plan) = thesis();
+        let trace = standing(&plan, |_, t, s| {
+            if (0.05 - 1e-9..0.11 - 1e-9).contains(&t) {
+                s.feet[0].normal_force_n = 0.0;
+                s.feet[0].cop_in_world = None;
+            }
+        });
+        let r = judge(&robot, &plan, &trace, &Criteria::default()).unwrap().report;
+        let h = r.prediction_held_share.expect("a walk on the ground");
+        let walk = plan.samples[plan.samples.len() - 1].t_s - plan.samples[0].t_s;
+        let planned = h.double_support.planned_s + h.left_support.planned_s + h.right_support.planned_s;
+        assert_relative_eq!(planned, walk, epsilon = 1e-9);
+        assert!(h.left_support.planned_s > 1.0 && h.right_support.planned_s > 1.0, "{h:?}");
+        assert_relative_eq!(h.double_support.held_s, h.double_support.planned_s - 0.06, epsilon = 1.5 * DT);
+        assert_eq!((h.left_support.held_s, h.right_support.held_s), (0.0, 0.0), "{h:?}");
+        assert_relative_eq!(h.fraction, h.double_support.held_s / walk, epsilon = 1e-12);
+        assert!(!r.prediction_held);
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! Support mismatches: a foot whose contact differs from the plan's for longer
 //! than the debounce — a planned stance foot off the ground (tipping) or a
-//! planned swing foot on it (scuffing).
+//! planned swing foot on it (scuffing) — and, from them, how much of the
+//! planned walk the static prediction held, by support phase.
 
 /// A support mismatch episode of one foot.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -69,6 +70,21 @@ pub struct SupportVerdict {
     pub tip_time_s: f64,
     /// Total time of confirmed scuffing (s).
     pub scuff_time_s: f64,
+    /// The plan's time in each support phase (double, left, right; s), from
+    /// the walk's start to the plan's end.
+    pub phase_planned_s: [f64; 3],
+    /// Of it, the time the simulated support was the plan's: no foot in a
+    /// confirmed mismatch episode, and before any fall or blow-up (s).
+    pub phase_held_s: [f64; 3],
+}
+
+/// Index of a support phase in [`SupportVerdict::phase_planned_s`].
+fn phase_index(s: biped_gait::Support) -> usize {
+    match s {
+        biped_gait::Support::Both => 0,
+        biped_gait::Support::Left => 1,
+        biped_gait::Support::Right => 2,
+    }
 }
 
 impl SupportVerdict {
@@ -91,6 +107,8 @@ pub fn support(plan: &biped_gait::Plan, span: &super::span::Span) -> SupportVerd
     }
     let criteria = span.criteria;
     let mut trackers = [MismatchTracker::default(), MismatchTracker::default()];
+    // Every confirmed episode as a time interval, for the per-phase account.
+    let mut intervals: Vec<(f64, f64)> = Vec::new();
     for step in span.steps().filter(|s| s.in_walk) {
         let support = plan.support_points.support_at(step.t_s);
         let planned = [support.left_down(), support.right_down()];
@@ -109,6 +127,7 @@ pub fn support(plan: &biped_gait::Plan, span: &super::span::Span) -> SupportVerd
             }
             if let Some((m, duration_s)) = ended {
                 out.count(m, duration_s);
+                intervals.push((m.start_s, m.start_s + duration_s));
             }
         }
     }
@@ -116,7 +135,22 @@ pub fn support(plan: &biped_gait::Plan, span: &super::span::Span) -> SupportVerd
     for t in &trackers {
         if let Some((m, duration_s)) = t.finish(t_stop) {
             out.count(m, duration_s);
+            intervals.push((m.start_s, m.start_s + duration_s));
         }
+    }
+    // The planned walk on the trace's step grid: each step (t - dt, t] belongs
+    // to the phase the plan has at t, and is held when the run reached it
+    // (before a fall or a blow-up) with both feet as planned. The step a
+    // mismatch episode began at is not held (its end state is mismatched).
+    let dt = span.trace.meta.dt_s;
+    let held = |t: f64| !intervals.iter().any(|&(a, b)| t >= a - 0.5 * dt && t < b - 0.5 * dt);
+    let n_walk = ((span.t_end_s - span.t0_s) / dt).round() as usize;
+    for j in 1..=n_walk {
+        let t = span.t0_s + j as f64 * dt;
+        out.phase_planned_s[phase_index(plan.support_points.support_at(t))] += dt;
+    }
+    for step in span.steps().filter(|s| s.in_plan && span.reaches(s.k) && held(s.t_s)) {
+        out.phase_held_s[phase_index(plan.support_points.support_at(step.t_s))] += dt;
     }
     out
 }
