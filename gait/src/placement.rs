@@ -101,6 +101,33 @@ mod tests {
     }
 
     #[test]
+    fn the_travel_is_steps_minus_1_l_on_any_grid_that_hits_the_support_points() {
+        // Independent: (steps - 1) l = 90 mm, whatever the step duration, when
+        // the sample grid has the support points' times (0.5 s per step on
+        // 5 ms, 3 s per step on 10 ms). On a grid that misses them the plan's
+        // own foot-to-foot slide in double support (1.4-2.2 mm, docs/plan.md)
+        // moves the mean of the planted feet: characterisation, measured 24 Dec
+        // (`biped simulate --servo ideal --step-duration-s 0.5 --json`):
+        // 91.33 mm at 0.5 s per step on 20 ms, 90.47 mm at 3 s on 20 ms.
+        let robot = Robot::thesis();
+        let travel = |step_s: f64, dt_s: f64| {
+            let cfg = PlanConfig {
+                params: crate::GaitParams { step_duration_s: step_s, ..crate::GaitParams::thesis() },
+                dt_s,
+                ..PlanConfig::thesis()
+            };
+            let p = crate::plan(&robot, &cfg).unwrap();
+            let o = planned_ukks_origins(&robot, &p, Point3::origin());
+            o[o.len() - 1].x - o[0].x
+        };
+        for (step_s, dt_s) in [(0.5, 0.005), (2.0, 0.020), (2.0, 0.005), (3.0, 0.010)] {
+            assert_relative_eq!(travel(step_s, dt_s), 0.090, epsilon = 1e-8);
+        }
+        assert_relative_eq!(travel(0.5, 0.020), 0.09133, epsilon = 1e-5);
+        assert_relative_eq!(travel(3.0, 0.020), 0.09047, epsilon = 1e-5);
+    }
+
+    #[test]
     fn a_foot_is_planted_when_it_was_down_before_too() {
         use Support::{Both, Left, Right};
         // [left, right], by the rule: down now and at the sample before.
