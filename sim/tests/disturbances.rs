@@ -38,7 +38,8 @@ fn report(cfg: &SimConfig) -> SimReport {
 #[test]
 fn a_sideways_push_in_single_support_topples_the_robot() {
     // 1 N s to the left at t = 1 s, mid single support on the left foot: the
-    // COG is ~27 mm inside the left sole's outer edge and 0.33 m/s of extra
+    // COG is ~17.5 mm inside the left sole's outer edge (the static margin,
+    // thesis 5.3-5.5) and 0.33 m/s of extra
     // sideways speed carries it over. A fall, with its time and cause.
     let cfg = SimConfig {
         protocol: biped_sim::Protocol {

@@ -67,7 +67,8 @@ fn thesis_walk_static_prediction_fails_by_rocking_not_by_falling() {
     // not start at rest: the spline's first joint velocities move the body
     // sideways at 0.13 m/s from t = 0, and the robot rocks onto its right foot
     // at once (the left sole lifts within 10 ms). In every weight shift the
-    // spline then puts the unloading foot up to 3.3 mm below ground height; its
+    // spline then puts the unloading foot up to 3.3 mm below ground height (and
+    // the foot that has just landed as much: docs/plan.md); its
     // leg pushes the robot onto the stance sole's outer edge and the other foot
     // lifts before the plan lifts it. It does not fall. This guards that
     // finding: should it change, the crate docs' account of the thesis walk is

@@ -251,6 +251,17 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_sweep_guide_lists_every_grid_key() {
+        // docs/sweeps.md once listed the gait and physics keys only (issue 23).
+        let guide = include_str!("../../docs/sweeps.md");
+        let keys_paragraph =
+            guide.split("Keys:").nth(1).and_then(|t| t.split("\n\n").next()).expect("a Keys: paragraph");
+        for (key, _) in KEYS {
+            assert!(keys_paragraph.contains(&format!("`{key}`")), "docs/sweeps.md's Keys: paragraph lacks `{key}`");
+        }
+    }
+
+    #[test]
     fn ranges_include_the_stop_and_lose_binary_noise() {
         let a = parse_axis("step_length_mm=10:30:10").unwrap();
         assert_eq!(a.values, vec![10.0, 20.0, 30.0]);
