@@ -4,17 +4,24 @@
 //!
 //! * The drive law has two implementations (Rust's [`Drive::torque_nm`],
 //!   Drake's PidController + Saturation as `tools/drake/engine.py` builds
-//!   them): they give the same torque at 10^4 random joint states, to rounding.
+//!   them for the continuous plant): they give the same torque at 10^4 random
+//!   joint states, to rounding. (The discrete plant's is SAP's implicit PD,
+//!   solved inside the step; the walk below is its check.)
 //! * Standing, Drake's corners carry the robot by the stated law's normal part
 //!   (its own point contact): the mean corner sink is `m g / (8 k)`, as in
 //!   rapier and MuJoCo (`ladder_contact.rs`).
-//! * The thesis walk on the ideal servo, Drake's discrete plant at 0.125 ms
+//! * The thesis walk on the ideal servo, Drake's discrete plant at 62.5 us
 //!   against rapier at its default 0.5 ms (converged there: 1.97 / 1.94 / 1.96
 //!   s at 0.5 / 0.25 / 0.125 ms): it falls, within 0.25 s (the agreement window).
 //!   Measured before this test was written down: Drake's discrete plant is not
-//!   converged at the loop's 0.5 ms (falls at 2.74 s, 2.71 s at 0.25 ms, 2.16 s
-//!   at 0.125 ms; `biped crosscheck SCENARIO --drake discrete` with
-//!   `sim_dt_ms`); its continuous plant is the reference (docs/crosscheck.md).
+//!   converged at the loop's 0.5 ms; its continuous plant is the reference
+//!   (2.04 s, docs/crosscheck.md). With the drive an explicit PidController the
+//!   discrete plant fell at 2.74 / 2.71 / 2.16 s at 0.5 / 0.25 / 0.125 ms and
+//!   this test ran at 0.125 ms; since 24 Dec the drive is SAP's implicit PD (the
+//!   `Drive` law's own discretisation, as in rapier and MuJoCo), and it falls at
+//!   3.13 / 2.79 / 2.69 / 2.17 s at 0.5 / 0.25 / 0.125 / 0.0625 ms: the step
+//!   moved to 62.5 us, where it converges (the cause: its contact takes 0.008
+//!   more of the rocking per impact at 0.5 ms, `ladder_rocking.rs`).
 
 #![cfg(feature = "drake")]
 
@@ -130,7 +137,7 @@ fn the_ideal_servo_thesis_walk_falls_in_drake_as_in_rapier() {
     let robot = Robot::thesis();
     let p = plan(&robot, &PlanConfig::thesis()).unwrap();
     let sim = SimConfig::ideal();
-    let fine = SimConfig { solver: biped_sim::SolverOptions { dt_s: 1.25e-4, ..sim.solver.clone() }, ..sim.clone() };
+    let fine = SimConfig { solver: biped_sim::SolverOptions { dt_s: 6.25e-5, ..sim.solver.clone() }, ..sim.clone() };
     let settings = DrakeSettings { plant: DrakePlant::Discrete, ..DrakeSettings::default() };
     let (drake, wall) = step_drake(&robot, &p, &fine, &settings).unwrap();
     let rapier = step_rapier(&robot, &p, &sim, None).unwrap();

@@ -224,7 +224,7 @@ fn a_block_rocking_on_the_stated_law_loses_the_same_share_per_impact_in_every_en
 /// force; friction Drake's regularised Coulomb), `tools/drake/rocking.py`:
 /// its tilt every 1 ms.
 #[cfg(feature = "drake")]
-fn drake_rocking(plant: &str, dt: f64) -> Vec<f64> {
+fn drake_rocking(plant: &str, dt: f64, near_rigid_threshold: f64) -> Vec<f64> {
     use std::io::Write as _;
     let law = SoleContactLaw::default();
     let start = tilted(0.5 * alpha());
@@ -242,6 +242,7 @@ fn drake_rocking(plant: &str, dt: f64) -> Vec<f64> {
         "plant": plant,
         "dt_s": dt,
         "accuracy": 1e-6,
+        "sap_near_rigid_threshold": near_rigid_threshold,
     });
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/../tools/drake/rocking.py");
     let mut child = std::process::Command::new(biped_sim::engine::drake::drake_python())
@@ -266,11 +267,26 @@ fn a_block_rocking_on_drakes_hunt_crossley_keeps_the_laws_share_per_impact() {
     // friction differs, regularised Coulomb against the stick spring, and the
     // block does not slide).
     let (reference, _) = ratio_from(&law_rocking(Stepper::Reference, 1e-5), 6);
-    let (continuous, ratios) = ratio_from(&drake_rocking("continuous", 5e-4), 6);
-    let (discrete, _) = ratio_from(&drake_rocking("discrete", 5e-4), 6);
+    let (continuous, ratios) = ratio_from(&drake_rocking("continuous", 5e-4, 0.0), 6);
+    // The discrete plant (SAP, "similar" Hunt-Crossley) at 0.5 ms down to
+    // 62.5 us. Measured first (24 Dec), the bar set after and labelled so: its
+    // error converges to first order in the step (0.9676 / 0.9718 / 0.9738 /
+    // 0.9749 against 0.9757), so each halving must shrink the error by 1.5x at
+    // least, the finest within 0.002. At 0.5 ms it takes 0.008 more per impact
+    // than the law, where rapier keeps 0.004 more: the rung that names why
+    // Drake's discrete walks fall later and converge only at small steps.
+    let steps = [5e-4, 2.5e-4, 1.25e-4, 6.25e-5];
+    let discrete: Vec<f64> = steps.iter().map(|&dt| ratio_from(&drake_rocking("discrete", dt, 0.0), 6).0).collect();
+    let (near_rigid, _) = ratio_from(&drake_rocking("discrete", 5e-4, 1.0), 6);
     println!(
         "rocking block on the law's Hunt-Crossley, r per impact: reference {reference:.4}; Drake continuous \
-         {continuous:.4} ({ratios:.4?}), discrete at 0.5 ms {discrete:.4}"
+         {continuous:.4} ({ratios:.4?}); discrete (SAP near-rigid threshold 0) at 0.5 / 0.25 / 0.125 / 0.0625 ms \
+         {discrete:.4?}; at 0.5 ms with Drake's default threshold 1: {near_rigid:.4}"
+    );
+    let errors: Vec<f64> = discrete.iter().map(|r| (r - reference).abs()).collect();
+    assert!(
+        errors.windows(2).all(|w| w[1] < w[0] / 1.5) && errors[3] < 0.002,
+        "Drake discrete r {discrete:.4?} does not converge to first order on the reference {reference:.4}"
     );
     assert!(ratios.len() >= 4, "Drake: too few impacts to measure: {ratios:?}");
     assert!(

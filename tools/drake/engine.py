@@ -16,12 +16,15 @@ S = {"q": [12], "qd": [12], "torso": [x y z qw qx qy qz], "com": [3],
      "feet": [[x y z qw qx qy qz] x 2], "contacts": [[[px py pz fx fy fz] ...] x 2]}
 (world frame; the foot frame is the sole's; contact forces act on the foot).
 
-The drive law over a step is the clamped PD of sim/src/actuation.rs (`Drive`),
-evaluated on the state continuously: tau = clamp(kp (target - q) + kd
-(velocity - qd), -max, max), built from Drake's PidController and Saturation
-(C++, so no Python runs inside the integrator; the gains, constant for the
-ideal servo, come with the build); `check_law` evaluates it at given states for
-the test that it is the Rust law (sim/tests/drake.rs, 10^4 random states). The sole contact is Drake's compliant
+The drive law over a step is the clamped PD of sim/src/actuation.rs (`Drive`).
+Continuous plant: evaluated on the state continuously, tau = clamp(kp (target -
+q) + kd (velocity - qd), -max, max), built from Drake's PidController and
+Saturation (C++, so no Python runs inside the integrator; the gains, constant
+for the ideal servo, come with the build); `check_law` evaluates it at given
+states for the test that it is the Rust law (sim/tests/drake.rs, 10^4 random
+states). Discrete plant: Drake's PD-controlled joint actuators (effort limit
+max), which SAP solves implicitly at the step's end, as rapier's motor and
+MuJoCo's realisation of the same law are. The sole contact is Drake's compliant
 point contact at the four sole corners -- Hunt-Crossley f_n = k x (1 + d xdot),
 the stated law's normal part exactly -- with Drake's regularised (Stribeck)
 friction in place of the law's stick spring (stiction tolerance 1e-4 m/s).
@@ -47,6 +50,7 @@ from pydrake.all import (
     FixedOffsetFrame,
     HalfSpace,
     MultibodyPlantConfig,
+    PdControllerGains,
     ProximityProperties,
     Quaternion,
     RevoluteJoint,
@@ -92,6 +96,8 @@ class Robot:
         )
         if not continuous:
             config.discrete_contact_approximation = "similar"  # Hunt-Crossley, as the law
+            # SAP's near-rigid regime: 0 (issue 21) keeps the law's stiffness at any step.
+            config.sap_near_rigid_threshold = spec["sap_near_rigid_threshold"]
         plant, _scene = AddMultibodyPlant(config, builder)
         self.plant = plant
         plant.mutable_gravity_field().set_gravity_vector(np.array(spec["gravity_m_per_s2"]))
@@ -144,32 +150,51 @@ class Robot:
             properties=floor,
         )
         plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform(), HalfSpace(), "floor", floor)
+        # The drive law. Continuous plant: in Drake's own (C++) systems, so no
+        # Python runs inside the integrator: PD on the joints' (q, qd) towards the
+        # step's (target, velocity), saturated at +-max, mapped onto the joints'
+        # velocities (the integrator's error control resolves it). Discrete plant:
+        # Drake's PD-controlled joint actuators, which SAP solves implicitly at the
+        # step's end (u = kp (target - q_next) + kd (velocity - v_next), clamped at
+        # the effort limit; q_next = q + h v_next), the discretisation of rapier's
+        # implicit motor and of MuJoCo's realisation of the same `Drive` (issue 21:
+        # an explicit PD held over a discrete step was a different discretisation).
+        gains = np.array(spec["gains"])  # 12 x [kp, kd, max]
+        self.gains = gains
+        self.clamp = None
+        if not continuous:
+            for joint, (kp, kd, mx) in zip(self.joints, gains):
+                actuator = plant.AddJointActuator(joint.name() + "_pd", joint, effort_limit=mx)
+                actuator.set_controller_gains(PdControllerGains(p=kp, d=kd))
         plant.Finalize()
-        # The drive law in Drake's own (C++) systems, so no Python runs inside
-        # the integrator: PD on the joints' (q, qd) towards the step's (target,
-        # velocity), saturated at +-max, mapped onto the joints' velocities.
         nq, nv = plant.num_positions(), plant.num_velocities()
         self.q_idx = [j.position_start() for j in self.joints]
         self.v_idx = [j.velocity_start() for j in self.joints]
-        gains = np.array(spec["gains"])  # 12 x [kp, kd, max]
-        self.gains = gains
-        project = np.zeros((24, nq + nv))
-        for i in range(12):
-            project[i, self.q_idx[i]] = 1.0
-            project[12 + i, nq + self.v_idx[i]] = 1.0
         self.desired = builder.AddSystem(ConstantVectorSource(np.zeros(24)))
-        pid = builder.AddSystem(PidController(project, gains[:, 0], np.zeros(12), gains[:, 1]))
-        clamp = builder.AddSystem(Saturation(-gains[:, 2], gains[:, 2]))
-        to_v = np.zeros((nv, 12))
-        for i in range(12):
-            to_v[self.v_idx[i], i] = 1.0
-        spread = builder.AddSystem(MatrixGain(to_v))
-        builder.Connect(plant.get_state_output_port(), pid.get_input_port_estimated_state())
-        builder.Connect(self.desired.get_output_port(0), pid.get_input_port_desired_state())
-        builder.Connect(pid.get_output_port_control(), clamp.get_input_port())
-        builder.Connect(clamp.get_output_port(), spread.get_input_port())
-        builder.Connect(spread.get_output_port(), plant.get_applied_generalized_force_input_port())
-        self.clamp = clamp
+        if continuous:
+            project = np.zeros((24, nq + nv))
+            for i in range(12):
+                project[i, self.q_idx[i]] = 1.0
+                project[12 + i, nq + self.v_idx[i]] = 1.0
+            pid = builder.AddSystem(PidController(project, gains[:, 0], np.zeros(12), gains[:, 1]))
+            clamp = builder.AddSystem(Saturation(-gains[:, 2], gains[:, 2]))
+            to_v = np.zeros((nv, 12))
+            for i in range(12):
+                to_v[self.v_idx[i], i] = 1.0
+            spread = builder.AddSystem(MatrixGain(to_v))
+            builder.Connect(plant.get_state_output_port(), pid.get_input_port_estimated_state())
+            builder.Connect(self.desired.get_output_port(0), pid.get_input_port_desired_state())
+            builder.Connect(pid.get_output_port_control(), clamp.get_input_port())
+            builder.Connect(clamp.get_output_port(), spread.get_input_port())
+            builder.Connect(spread.get_output_port(), plant.get_applied_generalized_force_input_port())
+            self.clamp = clamp
+        else:
+            # Desired state in actuator order (= the joints' role order, as added):
+            # 12 targets then 12 velocities; no feed-forward torque.
+            instance = self.torso.model_instance()
+            builder.Connect(self.desired.get_output_port(0), plant.get_desired_state_input_port(instance))
+            zero = builder.AddSystem(ConstantVectorSource(np.zeros(12)))
+            builder.Connect(zero.get_output_port(0), plant.get_actuation_input_port())
         self.torso_com = t["com"]
         # The push: a value fixed on the plant's (unconnected) spatial force port per step.
         self.diagram = builder.Build()
@@ -187,7 +212,7 @@ class Robot:
         self.context = self.simulator.get_mutable_context()
         self.pc = plant.GetMyMutableContextFromRoot(self.context)
         self.dc = self.desired.GetMyMutableContextFromRoot(self.context)
-        self.clampc = self.clamp.GetMyContextFromRoot(self.context)
+        self.clampc = self.clamp.GetMyContextFromRoot(self.context) if self.clamp else None
         self.set_push([0.0, 0.0, 0.0])
         self.fc = plant.GetMyContextFromRoot(self.context)
         s = spec["start"]
@@ -247,6 +272,8 @@ class Robot:
 
     def applied(self, targets, velocities, q, qd):
         """The drive torques the diagram applies at joint state (q, qd) towards (targets, velocities)."""
+        if self.clamp is None:
+            raise ValueError("check_law: the discrete plant's PD is SAP's, solved inside the step; build the continuous plant")
         self.desired.get_mutable_source_value(self.dc).set_value(np.concatenate([targets, velocities]))
         for joint, a, w in zip(self.joints, q, qd):
             joint.set_angle(self.pc, a)

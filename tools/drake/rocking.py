@@ -39,6 +39,9 @@ def main():
     )
     if not continuous:
         config.discrete_contact_approximation = "similar"
+        # SAP's near-rigid regime off (issue 21): the contact is the law's stiffness, not a
+        # stiffness SAP picks from the step.
+        config.sap_near_rigid_threshold = spec["sap_near_rigid_threshold"]
     plant, _ = AddMultibodyPlant(config, builder)
     a, b, c = spec["half_m"]
     m = spec["mass_kg"]

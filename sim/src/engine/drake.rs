@@ -74,13 +74,17 @@ pub struct DrakeSettings {
     pub plant: DrakePlant,
     /// The continuous integrator's accuracy (Drake's `SimulatorConfig::accuracy`).
     pub accuracy: f64,
+    /// The discrete plant's SAP near-rigid threshold (Drake's
+    /// `MultibodyPlantConfig::sap_near_rigid_threshold`, default there 1): 0 keeps
+    /// every contact at the law's stiffness, however stiff for the step (issue 21).
+    pub sap_near_rigid_threshold: f64,
     /// The Python interpreter with pydrake ([`drake_python`]).
     pub python: String,
 }
 
 impl Default for DrakeSettings {
     fn default() -> Self {
-        Self { plant: DrakePlant::Continuous, accuracy: 1e-4, python: drake_python() }
+        Self { plant: DrakePlant::Continuous, accuracy: 1e-4, sap_near_rigid_threshold: 0.0, python: drake_python() }
     }
 }
 
@@ -227,6 +231,7 @@ impl DrakeEngine {
             "dt_s": cfg.solver.dt_s,
             "plant": settings.plant.key(),
             "accuracy": settings.accuracy,
+            "sap_near_rigid_threshold": settings.sap_near_rigid_threshold,
             "gravity_m_per_s2": [g.x, g.y, g.z],
             "joint_limits": cfg.physical.joint_limits,
             "law": law,
