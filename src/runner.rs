@@ -1,12 +1,11 @@
 //! Running a scenario: the plan, the physics, and the outcome its `[expect]` is checked against.
 
 use crate::scenario::expect::{Outcome, SimOutcome};
-use crate::scenario::{DisturbanceSpec, PhysicsSpec, Scenario};
+use crate::scenario::{PhysicsSpec, Scenario};
 use anyhow::Result;
 use biped_gait::Plan;
 use biped_model::Robot;
-use biped_sim::{Disturbance, GroundRegion, ServoStream, SimConfig, SimReport, SimRun};
-use nalgebra::Vector3;
+use biped_sim::{GroundRegion, ServoStream, SimConfig, SimReport, SimRun};
 
 /// Loads the scenario's robot: a built-in one by name, a robot.toml or URDF
 /// file, or the thesis robot.
@@ -60,18 +59,7 @@ pub fn sim_config(p: &PhysicsSpec) -> SimConfig {
         .iter()
         .map(|&(x_min_m, x_max_m, friction)| GroundRegion { x_min_m, x_max_m, friction })
         .collect();
-    c.protocol.disturbances = p
-        .disturbances
-        .iter()
-        .map(|d| match *d {
-            DisturbanceSpec::Impulse { t_s, impulse_n_s } => {
-                Disturbance::Impulse { t_s, impulse_n_s: Vector3::from(impulse_n_s) }
-            }
-            DisturbanceSpec::Force { t_s, duration_s, force_n } => {
-                Disturbance::Force { t_s, duration_s, force_n: Vector3::from(force_n) }
-            }
-        })
-        .collect();
+    c.protocol.disturbances = p.disturbances.clone();
     c
 }
 

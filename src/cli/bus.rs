@@ -81,7 +81,7 @@ pub fn bus(cmd: &BusCmd) -> Result<ExitCode> {
     if cmd.physics.controller.is_some() || cmd.physics.stabiliser {
         bail!("--controller and --stabiliser: the bus is the controller here (your program on --port)");
     }
-    if matches!(cmd.physics.servo.servo, Some(crate::cli::simulate::ServoKind::Ideal)) {
+    if cmd.physics.servo.servo.as_deref() == Some("ideal") {
         bail!("--servo ideal: the idealised PD servo has no bus; the virtual bus serves Dynamixels (DX-117, MX)");
     }
     // The servos' IDs: --servo-ids (in joint order, as for --servo-stream), else 1..12.

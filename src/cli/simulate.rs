@@ -65,21 +65,24 @@ impl PhysicsArgs {
     }
 }
 
-/// The actuator model.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ServoKind {
-    /// Twelve Dynamixel DX-117s commanded by goal position and moving speed (the default).
-    Dx117,
-    /// The idealised PD servo (352 N m/rad on the tracking error, velocity fed forward, 3.6 N m clamp).
-    Ideal,
+/// `--servo`: the names `[servo] model` takes, from the sim crate's one list
+/// (`ideal` and every [`biped_sim::servo::ServoKind`]), kept as the name the
+/// scenario table resolves.
+fn servo_model_parser() -> clap::builder::PossibleValuesParser {
+    let mut names = vec![
+        clap::builder::PossibleValue::new("ideal")
+            .help("the idealised PD servo (352 N m/rad on the tracking error, velocity fed forward, 3.6 N m clamp)"),
+    ];
+    names.extend(biped_sim::servo::ServoKind::ALL.iter().map(|k| clap::builder::PossibleValue::new(k.key())));
+    clap::builder::PossibleValuesParser::new(names)
 }
 
 /// Servo flags; each overrides the scenario's `[servo]` (all twelve servos).
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct ServoArgs {
     /// Actuator model, every joint [default: the scenario's, else the robot's own (its robot.toml), else dx117].
-    #[arg(long, value_enum)]
-    pub servo: Option<ServoKind>,
+    #[arg(long, value_parser = servo_model_parser())]
+    pub servo: Option<String>,
     /// Compliance slope register, both directions (1..=254, in bins 2, 4, ..., 128) [factory: 32].
     #[arg(long, value_name = "S", allow_hyphen_values = true)]
     pub compliance_slope: Option<i64>,
@@ -128,10 +131,7 @@ impl ServoArgs {
     pub fn overrides(&self) -> biped::scenario::servo::ServoToml {
         use biped::scenario::servo::{ServoParamsToml, ServoToml};
         ServoToml {
-            model: self.servo.map(|k| match k {
-                ServoKind::Dx117 => "dx117".to_string(),
-                ServoKind::Ideal => "ideal".to_string(),
-            }),
+            model: self.servo.clone(),
             all: ServoParamsToml {
                 supply_v: self.supply_v,
                 compliance_slope: self.compliance_slope,

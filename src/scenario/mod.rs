@@ -47,7 +47,7 @@ pub mod servo;
 pub mod uncertainty;
 
 pub use file::{ContactToml, DisturbanceToml, ExpectToml, FrictionRegionToml, GaitToml, PhysicsToml, ScenarioToml};
-pub use physics::{DisturbanceSpec, PhysicsSpec};
+pub use physics::PhysicsSpec;
 pub use resolve::Scenario;
 
 use thiserror::Error;

@@ -4,28 +4,8 @@
 //! `[servo]` and `[perturbation]` are filled in by [`Scenario::resolve`](crate::scenario::Scenario::resolve).
 
 use super::{ContactToml, DisturbanceToml, PhysicsToml, ScenarioError, check};
-use biped_sim::{SoleContact, SoleContactLaw};
-
-/// A push on the torso, SI, world frame.
-#[derive(Debug, Clone, PartialEq)]
-pub enum DisturbanceSpec {
-    /// Impulse (N s) at walk time `t_s`.
-    Impulse {
-        /// When, s.
-        t_s: f64,
-        /// N s, world.
-        impulse_n_s: [f64; 3],
-    },
-    /// Constant force (N) from `t_s` for `duration_s`.
-    Force {
-        /// Start, s.
-        t_s: f64,
-        /// Duration, s.
-        duration_s: f64,
-        /// N, world.
-        force_n: [f64; 3],
-    },
-}
+use biped_sim::{Disturbance, SoleContact, SoleContactLaw};
+use nalgebra::Vector3;
 
 /// The `[physics]` table validated, SI; `None` = the sim crate's default.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -56,7 +36,7 @@ pub struct PhysicsSpec {
     /// Ground patches (x_min_m, x_max_m, friction).
     pub friction_regions: Vec<(f64, f64, f64)>,
     /// Pushes on the torso.
-    pub disturbances: Vec<DisturbanceSpec>,
+    pub disturbances: Vec<Disturbance>,
     /// The joint actuators (`[servo]`).
     pub servo: crate::scenario::servo::ServoSpec,
     /// How the soles touch the ground (`[contact]`).
@@ -122,13 +102,13 @@ impl PhysicsToml {
                 DisturbanceToml::Impulse { t_s, impulse_n_s } => {
                     check(origin, &f("t_s"), *t_s, |x| x >= 0.0, "a time >= 0 (s after the walk starts)")?;
                     finite3("impulse_n_s", impulse_n_s)?;
-                    DisturbanceSpec::Impulse { t_s: *t_s, impulse_n_s: *impulse_n_s }
+                    Disturbance::Impulse { t_s: *t_s, impulse_n_s: Vector3::from(*impulse_n_s) }
                 }
                 DisturbanceToml::Force { t_s, duration_s, force_n } => {
                     check(origin, &f("t_s"), *t_s, |x| x >= 0.0, "a time >= 0 (s after the walk starts)")?;
                     check(origin, &f("duration_s"), *duration_s, |x| x > 0.0, "a duration > 0 (s)")?;
                     finite3("force_n", force_n)?;
-                    DisturbanceSpec::Force { t_s: *t_s, duration_s: *duration_s, force_n: *force_n }
+                    Disturbance::Force { t_s: *t_s, duration_s: *duration_s, force_n: Vector3::from(*force_n) }
                 }
             });
         }
