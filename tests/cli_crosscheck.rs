@@ -164,6 +164,8 @@ fn a_second_robot_walks_in_both_engines_and_falls_in_both_on_factory_servos() {
         out.to_str().unwrap(),
         "--json",
     ]);
+    // 0 or 4 is the engines' agreement on this robot, not what this test is
+    // about (the robot reaching both engines); a refusal (2) or a blow-up (5) fails.
     assert!(matches!(o.status.code(), Some(0 | 4)), "{}", String::from_utf8_lossy(&o.stderr));
     for engine in ["rapier", "mujoco"] {
         let m = read_json(&out.join(format!("{engine}/report.json")))["mass_kg"].as_f64().unwrap();
@@ -349,6 +351,7 @@ fn gait_physics_and_servo_flags_reach_both_engines_without_a_scenario_file() {
         out.to_str().unwrap(),
     ]);
     let err = String::from_utf8_lossy(&o.stderr);
+    // 0 or 4 is the engines' agreement on this variant, not what is tested here.
     assert!(matches!(o.status.code(), Some(0 | 4)), "{err}");
     assert!(err.contains("[expect] block is not checked"), "{err}");
     for engine in ["rapier", "mujoco"] {

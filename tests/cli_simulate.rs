@@ -187,6 +187,8 @@ fn a_stored_run_is_rejudged_without_stepping() {
     assert_eq!(std::fs::read(out.join("sim.csv")).unwrap(), std::fs::read(again.join("sim.csv")).unwrap());
     // A debounce of 0 ms counts every touch-down timing as a support mismatch:
     // more mismatch time than the 50 ms default (which drops episodes shorter than it).
+    // (Exit 0 or 4: the re-judged [expect] may hold or not at debounce 0; what
+    // is tested is the mismatch time below, and that the flag is no bad input.)
     let o = run(args(&["--support-debounce-ms", "0"]));
     assert!(o.status.code() == Some(0) || o.status.code() == Some(4), "{}", text(&o));
     let strict = report(&again);

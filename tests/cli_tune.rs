@@ -96,7 +96,9 @@ fn a_study_hands_out_a_replayable_winner_and_is_the_same_for_any_jobs_and_resume
     // The control table has the twelve servos, IDs 1-12.
     let table = std::fs::read_to_string(a.join("best-control-table.csv")).unwrap();
     assert_eq!(table.lines().count(), 13, "{table}");
-    // best.toml is a plain scenario: it replays.
+    // best.toml is a plain scenario: it replays. Exit 0 or 4 both mean it
+    // parsed and ran (4: one of its [expect] failed); which one is the two-trial
+    // study's walk, not what this test is about; 2 (refused) or 5 would fail.
     let o = biped(&["simulate", a.join("best.toml").to_str().unwrap(), "--out", dir("replay").to_str().unwrap()]);
     assert!(o.status.code() == Some(0) || o.status.code() == Some(4), "{}", text(&o));
 
