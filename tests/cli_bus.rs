@@ -15,6 +15,18 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+/// The real-clock test runs alone (a write lock), every other test of this
+/// file beside the others (read locks): a CI run of the tests in parallel in
+/// a debug build let the paced host fall 118 ms behind and the walk fall 1 s
+/// later than the replay (24 Dec); alone it lags 19-66 ms and falls within
+/// 0.05 s of it. What the test asks is the clock's slack, not the machine's load.
+static REAL_CLOCK_ALONE: std::sync::RwLock<()> = std::sync::RwLock::new(());
+
+/// A read lock for the tests that may run beside each other.
+fn beside_others() -> std::sync::RwLockReadGuard<'static, ()> {
+    REAL_CLOCK_ALONE.read().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 fn biped() -> Command {
@@ -129,6 +141,7 @@ fn plan_and_replay(work: &Path) -> (PathBuf, serde_json::Value) {
 
 #[test]
 fn the_host_program_streams_the_thesis_walk_over_the_bus_as_the_servo_stream_replays_it() {
+    let _beside = beside_others();
     ensure_sdk();
     let work = dir("walk");
     let (stream, replay) = plan_and_replay(&work);
@@ -172,6 +185,7 @@ fn the_host_program_streams_the_thesis_walk_over_the_bus_as_the_servo_stream_rep
 /// cross-check would call it — not the landing spot of a run.
 #[test]
 fn under_the_real_clock_the_paced_host_walks_the_robot_as_the_replay_within_the_clocks_slack() {
+    let _alone = REAL_CLOCK_ALONE.write().unwrap_or_else(std::sync::PoisonError::into_inner);
     ensure_sdk();
     let work = dir("real");
     let (stream, replay) = plan_and_replay(&work);
@@ -199,6 +213,7 @@ fn under_the_real_clock_the_paced_host_walks_the_robot_as_the_replay_within_the_
 
 #[test]
 fn bad_bus_input_is_refused_with_what_was_expected() {
+    let _beside = beside_others();
     let work = dir("bad");
     let port = work.join("tty");
     let run = |args: &[&str]| {
@@ -241,6 +256,7 @@ fn bad_bus_input_is_refused_with_what_was_expected() {
 
 #[test]
 fn a_host_that_sends_nothing_ends_the_run_with_the_controller_exit_code() {
+    let _beside = beside_others();
     let work = dir("silent");
     let out = biped()
         .args(["bus", "--timeout-ms", "300", "--port"])
@@ -262,6 +278,7 @@ fn a_host_that_sends_nothing_ends_the_run_with_the_controller_exit_code() {
 /// the dead pty is replaced) and ends as a silent-host run does (exit 8).
 #[test]
 fn a_second_run_on_the_output_is_refused_and_a_killed_run_leaves_its_log_and_its_port_reusable() {
+    let _beside = beside_others();
     let work = dir("kill");
     let (port, out) = (work.join("tty"), work.join("o"));
     let mut first = biped()
@@ -362,6 +379,7 @@ fn robot_bus_matches_replay(name: &str, scenario: &str, model: u16) -> (String, 
 /// all of it.
 #[test]
 fn darwin_answers_as_mx28s_in_their_units_and_walks_as_its_servo_stream_replays() {
+    let _beside = beside_others();
     let scenario = format!("{ROOT}/scenarios/darwin-op-mx28-factory.toml");
     let (export, line, _) = robot_bus_matches_replay("darwin", &scenario, 29);
     // The export in MX units: the standing pose's goals near 2048, none of them
@@ -382,6 +400,7 @@ fn darwin_answers_as_mx28s_in_their_units_and_walks_as_its_servo_stream_replays(
 /// before the run: all of it.
 #[test]
 fn wolfgang_answers_on_both_protocols_and_walks_as_its_servo_stream_replays() {
+    let _beside = beside_others();
     let scenario = format!("{ROOT}/scenarios/wolfgang-op-own-servos.toml");
     let (_, line, log) = robot_bus_matches_replay("wolfgang", &scenario, 320);
     assert!(line.contains("models [1100] P gains [800]"), "the knees on protocol 2.0: {line}");
