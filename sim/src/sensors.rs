@@ -64,9 +64,7 @@ pub struct Channel {
 impl Channel {
     /// `fields`: the settings' names in errors (rate, latency, resolution, noise, bias, bandwidth).
     fn validate(&self, fields: [&'static str; 6]) -> Result<(), SimError> {
-        let check = |ok: bool, field: &'static str, value: f64, expected: &'static str| {
-            if ok { Ok(()) } else { Err(SimError::InvalidConfig { field, value, expected }) }
-        };
+        use crate::config::check;
         check(
             self.rate_hz.is_finite() && self.rate_hz > 0.0 && self.rate_hz <= 1e5,
             fields[0],

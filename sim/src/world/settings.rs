@@ -221,9 +221,7 @@ impl Default for WorldConfig {
 impl WorldConfig {
     /// Checks every value's range.
     pub fn validate(&self) -> Result<(), SimError> {
-        let check = |ok: bool, field, value: f64, expected| {
-            if ok { Ok(()) } else { Err(SimError::InvalidConfig { field, value, expected }) }
-        };
+        use crate::config::check;
         check(self.dt_s.is_finite() && self.dt_s > 0.0 && self.dt_s <= 0.1, "dt_s", self.dt_s, "0 < dt_s <= 0.1 s")?;
         check(
             (1..=1000).contains(&self.solver_iterations),
