@@ -57,7 +57,7 @@ fn dx117_uncertain() -> PathBuf {
              compliance_slope = {{ dist = \"choice\", values = [2, 32] }}\n\
              backlash_deg = {{ min = 0.1, max = 0.6 }}\n\
              armature_kg_m2 = {{ min = 0.006, max = 0.018 }}\n\
-             friction_nm = {{ min = 0.045, max = 0.135 }}\n\
+             gear_friction_nm = {{ min = 0.045, max = 0.135 }}\n\
              latency_ms = {{ min = 0, max = 4 }}\n\
              floor_tilt_deg = {{ min = 0, max = 0.5 }}\n\
              start_pose_error_deg = {{ min = -0.6, max = 0.6 }}\n\
@@ -178,7 +178,7 @@ fn zero_width_bounds_reproduce_the_nominal_run_exactly() {
         compliance_slope = { dist = \"choice\", values = [32] }\n\
         backlash_deg = { min = 0.33, max = 0.33 }\n\
         armature_kg_m2 = { min = 0.012, max = 0.012 }\n\
-        friction_nm = { min = 0.09, max = 0.09 }\n\
+        gear_friction_nm = { min = 0.09, max = 0.09 }\n\
         latency_ms = { min = 0, max = 0 }\n\
         floor_tilt_deg = { min = 0, max = 0 }\n\
         start_pose_error_deg = { min = 0, max = 0 }\n";

@@ -140,7 +140,7 @@ impl ServoArgs {
                 torque_limit: self.torque_limit,
                 backlash_deg: self.backlash_deg,
                 armature_kg_m2: self.armature_kg_m2,
-                friction_nm: self.gear_friction_nm,
+                gear_friction_nm: self.gear_friction_nm,
                 ..Default::default()
             },
             moving_speed: self.moving_speed,

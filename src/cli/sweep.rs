@@ -18,7 +18,7 @@ pub const AFTER_HELP: &str = "\
 Grid keys: step_height_mm, step_length_mm, lateral_shift_mm, lowering_mm, step_duration_s, steps,
 friction, torso_mass_scale, kp_nm_per_rad, kd_nm_s_per_rad (ideal servo only), sim_dt_ms (the physics
 step, as --sim-dt-ms); servo (all twelve, the [servo] keys): compliance_slope, compliance_margin, punch,
-torque_limit, p_gain (MX / X series), moving_speed (whole numbers), supply_v, backlash_deg, armature_kg_m2, friction_nm (gear),
+torque_limit, p_gain (MX / X series), moving_speed (whole numbers), supply_v, backlash_deg, armature_kg_m2, gear_friction_nm,
 command_period_ms, latency_ms.
   --grid step_length_mm=20:80:10     START:STOP:STEP, STOP included
   --grid friction=0.1,0.3,0.8        a list

@@ -19,7 +19,7 @@
 //! moving_speed = 0           # replaces the stream's speeds (0 = as fast as the motor goes); unset = the stream's
 //! backlash_deg = 0.33
 //! armature_kg_m2 = 0.012
-//! friction_nm = 0.09
+//! gear_friction_nm = 0.09
 //! viscous_friction_nm_s_per_rad = 0.012
 //! resolution_deg = 0.2933
 //! command_period_ms = 20     # unset = one goal per plan sample
@@ -69,7 +69,7 @@ pub const SERVO_KEYS: [&str; 26] = [
     "torque_limit",
     "backlash_deg",
     "armature_kg_m2",
-    "friction_nm",
+    "gear_friction_nm",
     "viscous_friction_nm_s_per_rad",
     "resolution_deg",
 ];
@@ -106,8 +106,12 @@ pub struct ServoParamsToml {
     pub backlash_deg: Option<f64>,
     /// Reflected rotor inertia, kg m^2.
     pub armature_kg_m2: Option<f64>,
-    /// Coulomb gear friction, N m.
-    pub friction_nm: Option<f64>,
+    /// Coulomb gear friction, N m (`--gear-friction-nm`, the grid's and
+    /// `[uncertainty]`'s key of the same name).
+    pub gear_friction_nm: Option<f64>,
+    /// The old name of `gear_friction_nm`: refused with a message naming the new one.
+    #[serde(default, skip_serializing)]
+    pub friction_nm: Option<toml::Value>,
     /// Viscous gear friction, N m s/rad.
     pub viscous_friction_nm_s_per_rad: Option<f64>,
     /// Position resolution, deg (0 = continuous).
@@ -169,12 +173,15 @@ impl ServoParamsToml {
             torque_limit,
             backlash_deg,
             armature_kg_m2,
-            friction_nm,
+            gear_friction_nm,
             viscous_friction_nm_s_per_rad,
             resolution_deg,
             p_gain,
             pwm_limit
         );
+        if other.friction_nm.is_some() {
+            self.friction_nm.clone_from(&other.friction_nm);
+        }
         if other.model.is_some() {
             self.model.clone_from(&other.model);
         }
@@ -206,6 +213,13 @@ impl ServoParamsToml {
                 other => Ok(other),
             }
         };
+        if let Some(v) = &self.friction_nm {
+            return Err(bad(
+                "friction_nm",
+                v.to_string(),
+                "the new key `gear_friction_nm` (Coulomb gear friction, N m): `friction_nm` was renamed",
+            ));
+        }
         let mut s = base;
         let compliance = [
             ("compliance_slope", self.compliance_slope),
@@ -311,7 +325,7 @@ impl ServoParamsToml {
             s.armature_kg_m2 = v;
         }
         if let Some(v) =
-            real("friction_nm", self.friction_nm, &|x| (0.0..=10.0).contains(&x), "a torque in [0, 10] N m")?
+            real("gear_friction_nm", self.gear_friction_nm, &|x| (0.0..=10.0).contains(&x), "a torque in [0, 10] N m")?
         {
             s.coulomb_friction_nm = v;
         }
@@ -516,6 +530,15 @@ mod tests {
     }
 
     #[test]
+    fn the_old_gear_friction_key_is_refused_naming_the_new_one() {
+        let file = crate::scenario::ScenarioToml::parse("[servo]\nfriction_nm = 0.1\n", "t.toml").unwrap();
+        let e = crate::scenario::Scenario::resolve(file, "t.toml", None).unwrap_err().to_string();
+        assert!(e.contains("servo.friction_nm") && e.contains("gear_friction_nm"), "{e}");
+        let file = crate::scenario::ScenarioToml::parse("[servo]\ngear_friction_nm = 0.1\n", "t.toml").unwrap();
+        assert!(crate::scenario::Scenario::resolve(file, "t.toml", None).is_ok());
+    }
+
+    #[test]
     fn a_typo_in_servo_names_every_valid_key() {
         // Every key of the list is one `[servo]` takes (no "unknown field")...
         for k in SERVO_KEYS {
@@ -545,7 +568,9 @@ mod tests {
             torque_limit: Some(1),
             backlash_deg: Some(1.0),
             armature_kg_m2: Some(1.0),
-            friction_nm: Some(1.0),
+            gear_friction_nm: Some(1.0),
+            // The refused old name: never written back.
+            friction_nm: None,
             viscous_friction_nm_s_per_rad: Some(1.0),
             resolution_deg: Some(1.0),
             p_gain: Some(1),

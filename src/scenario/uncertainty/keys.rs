@@ -166,7 +166,7 @@ pub const KEYS: &[Key] = &[
         to_si: 1.0,
     },
     Key {
-        name: "friction_nm",
+        name: "gear_friction_nm",
         shape: Shape::Joints,
         ok: |x| (0.0..=3.6).contains(&x),
         expected: "a gear friction in [0, 3.6] N m",

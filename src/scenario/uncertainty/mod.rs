@@ -34,7 +34,7 @@
 //! | `compliance_slope` | 12 servos | register (both directions), whole 1..=254 |
 //! | `backlash_deg` | 12 servos | full width, deg, [0, 10] |
 //! | `armature_kg_m2` | 12 servos | reflected rotor inertia, kg m^2, [0, 1] |
-//! | `friction_nm` | 12 servos | Coulomb gear friction, N m, [0, 3.6] |
+//! | `gear_friction_nm` | 12 servos | Coulomb gear friction, N m, [0, 3.6] |
 //! | `latency_ms` | 1 | bus latency, ms, [0, 1000] |
 //! | `floor_tilt_deg` | 1 | floor slope, deg, [0, 28] |
 //! | `floor_tilt_direction_deg` | 1 | where the floor falls to (yaw from +x), deg; uniform 0-360 when only the tilt is given |

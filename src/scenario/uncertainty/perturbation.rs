@@ -163,7 +163,7 @@ impl Perturbation {
                 if let Some(v) = self.get("armature_kg_m2") {
                     s.armature_kg_m2 = v[j];
                 }
-                if let Some(v) = self.get("friction_nm") {
+                if let Some(v) = self.get("gear_friction_nm") {
                     s.coulomb_friction_nm = v[j];
                 }
             }
