@@ -443,7 +443,7 @@ pub fn markdown(sections: &[Section]) -> String {
 
 /// The share of the walk the static prediction held, and per phase:
 /// "62 % of the walk: double support 80 %, left 41 %, right 45 %".
-pub fn held_share_line(share: Option<&biped_sim::HeldShare>) -> String {
+fn held_share_line(share: Option<&biped_sim::HeldShare>) -> String {
     let Some(h) = share else { return "- (no ground: fixed torso)".into() };
     let pct = |p: &biped_sim::PhaseHeld| {
         if p.planned_s > 0.0 { format!("{:.0} %", 100.0 * p.held_s / p.planned_s) } else { "-".into() }
