@@ -4,7 +4,8 @@
 //! (within 1 %, and each within 1 % of the closed form). The MuJoCo side is
 //! `mujoco_support` (through the engine's bindings), with the walk's settings (1 ms, implicitfast,
 //! elliptic cones, default solref/solimp); the rapier side the sim crate's
-//! `PhysicsWorld` with the walk's world settings. Run with `--nocapture` to see
+//! `PhysicsWorld` with the walk's world settings (`WorldConfig::default`, the
+//! law's 0.5 ms step; 1 ms with 4 substeps before 24 Dec). Run with `--nocapture` to see
 //! the numbers. Needs the `mujoco` feature.
 
 #![cfg(feature = "mujoco")]
@@ -29,7 +30,7 @@ fn a_dropped_box_rests_at_the_same_height_in_both_engines() {
     .unwrap();
     let body = world.insert_body("box", RigidBodyBuilder::dynamic().translation(Vector::new(0.0, 0.0, 0.045)));
     world.attach_collider(ColliderBuilder::cuboid(0.05, 0.05, 0.025).mass(1.0), body);
-    for _ in 0..1000 {
+    for _ in 0..(1.0 / world.dt_s()).round() as usize {
         world.step().unwrap();
     }
     let rapier_z = world.body_pose(body).unwrap().translation.z;
@@ -59,7 +60,7 @@ fn a_pendulum_swings_with_the_same_period_in_both_engines() {
     let joint = world.insert_revolute(base, link, &spec).unwrap();
     world.set_joint_angles(&[(joint, amplitude)]).unwrap();
     let mut samples = vec![(0.0, amplitude)];
-    for _ in 0..6000 {
+    for _ in 0..(6.0 / world.dt_s()).round() as usize {
         world.step().unwrap();
         samples.push((world.time_s(), world.joint_angle_rad(joint).unwrap()));
     }
@@ -75,7 +76,7 @@ fn a_pendulum_swings_with_the_same_period_in_both_engines() {
     let t0 = 2.0 * PI * (i_pivot / (mass * GRAVITY_M_PER_S2 * d)).sqrt();
     let closed = t0 * (1.0 + amplitude.powi(2) / 16.0 + 11.0 * amplitude.powi(4) / 3072.0);
     println!("pendulum period: rapier {rapier_t:.6} s, MuJoCo {mujoco_t:.6} s, closed form {closed:.6} s");
-    // 1 %: the bar; at dt = 1 ms both integrators are far closer.
+    // 1 %: the bar; at these steps both integrators are far closer.
     assert!(((rapier_t - mujoco_t) / closed).abs() < 0.01, "rapier {rapier_t} s vs MuJoCo {mujoco_t} s");
     for (engine, t) in [("rapier", rapier_t), ("MuJoCo", mujoco_t)] {
         assert!(((t - closed) / closed).abs() < 0.01, "{engine}: period {t} s, closed form {closed} s");

@@ -81,25 +81,68 @@ impl Disturbance {
     }
 }
 
-/// How the physics is integrated (rapier's settings, as MuJoCo's `mjOption`).
+/// How the physics is integrated (rapier's settings, as MuJoCo's `mjOption`):
+/// the one set of solver settings, for a whole walk ([`SimConfig::solver`]) and
+/// for a bare [`crate::PhysicsWorld`] ([`crate::WorldConfig::solver`]), with one
+/// default (the stated contact law's, [`SimConfig`]'s table says why).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SolverOptions {
-    /// Physics time step (s).
+    /// Physics time step (s). Default 0.5 ms.
     pub dt_s: f64,
-    /// rapier solver iterations per step (each one a substep of `dt_s / solver_iterations`).
+    /// Solver iterations per step (rapier's `num_solver_iterations`; in 0.36
+    /// each one is a substep of `dt_s / solver_iterations`). Default 1.
     pub solver_iterations: usize,
-    /// PGS iterations per solver iteration (rapier's `num_internal_pgs_iterations`).
+    /// PGS iterations inside each solver iteration (rapier's
+    /// `num_internal_pgs_iterations`): more constraint convergence without
+    /// more substeps (the multibody's mass matrix is rebuilt per substep, not
+    /// per PGS iteration). Default 4.
     pub pgs_iterations: usize,
-    /// Friction in the solver's penetration-recovery pass too (rapier's `friction_in_bias_pass`).
+    /// Whether friction also acts in the solver's biased (penetration-recovery)
+    /// pass (rapier's `friction_in_bias_pass`). Default off.
     pub friction_in_bias_pass: bool,
-    /// Unbiased relax passes per substep (rapier's `num_internal_stabilization_iterations`).
+    /// Unbiased "relax" passes per substep (rapier's
+    /// `num_internal_stabilization_iterations`; 0 = none). Default 1.
     pub stabilization_iterations: usize,
-    /// Continuous collision detection (nothing here moves fast enough to need it).
+    /// Continuous collision detection (rapier's `max_ccd_substeps` 1, or 0 =
+    /// off for the whole world). Default off: nothing here moves fast enough
+    /// to need it.
     pub ccd: bool,
-    /// rapier's `length_unit` (m): scales contact tolerances.
+    /// rapier's `length_unit` (m): the size of a typical object. It scales the
+    /// contact prediction distance, the largest penetration-recovery speed and
+    /// other tolerances. Default 0.1 m, the size of a foot (rapier's default,
+    /// 1 m, is made for human-sized objects).
     pub length_unit_m: f64,
-    /// What counts as a numerical blow-up.
+    /// What [`crate::PhysicsWorld::step`] reports as a blow-up.
     pub limits: BlowUpLimits,
+}
+
+impl SolverOptions {
+    /// Checks every value's range; the error names the field.
+    pub fn validate(&self) -> Result<(), SimError> {
+        check(self.dt_s.is_finite() && self.dt_s > 0.0 && self.dt_s <= 0.01, "dt_s", self.dt_s, "0 < dt_s <= 10 ms")?;
+        check(
+            (1..=100).contains(&self.solver_iterations),
+            "solver_iterations",
+            self.solver_iterations as f64,
+            "1..=100",
+        )?;
+        check((1..=100).contains(&self.pgs_iterations), "pgs_iterations", self.pgs_iterations as f64, "1..=100")?;
+        check(
+            self.length_unit_m.is_finite() && self.length_unit_m > 0.0,
+            "length_unit_m",
+            self.length_unit_m,
+            "a positive length in metres",
+        )?;
+        let limits = &self.limits;
+        for (field, value) in [
+            ("limits.max_speed_m_per_s", limits.max_speed_m_per_s),
+            ("limits.max_angular_speed_rad_per_s", limits.max_angular_speed_rad_per_s),
+            ("limits.max_distance_m", limits.max_distance_m),
+        ] {
+            check(value > 0.0, field, value, "a positive limit")?;
+        }
+        Ok(())
+    }
 }
 
 impl Default for SolverOptions {
@@ -317,24 +360,7 @@ impl SimConfig {
 
     /// Checks every value's range; the error names the field.
     pub fn validate(&self) -> Result<(), SimError> {
-        check(
-            self.solver.dt_s.is_finite() && self.solver.dt_s > 0.0 && self.solver.dt_s <= 0.01,
-            "dt_s",
-            self.solver.dt_s,
-            "0 < dt_s <= 10 ms",
-        )?;
-        check(
-            (1..=100).contains(&self.solver.solver_iterations),
-            "solver_iterations",
-            self.solver.solver_iterations as f64,
-            "1..=100",
-        )?;
-        check(
-            self.solver.length_unit_m.is_finite() && self.solver.length_unit_m > 0.0,
-            "length_unit_m",
-            self.solver.length_unit_m,
-            "> 0 m",
-        )?;
+        self.solver.validate()?;
         finite_non_negative("friction", self.physical.friction)?;
         for mu in self.physical.sole_friction.iter().flatten() {
             finite_non_negative("sole_friction", *mu)?;
@@ -434,13 +460,7 @@ impl SimConfig {
     /// The physics world these settings stand for.
     pub fn world_config(&self) -> crate::WorldConfig {
         crate::WorldConfig {
-            dt_s: self.solver.dt_s,
-            solver_iterations: self.solver.solver_iterations,
-            pgs_iterations: self.solver.pgs_iterations,
-            friction_in_bias_pass: self.solver.friction_in_bias_pass,
-            stabilization_iterations: self.solver.stabilization_iterations,
-            ccd: self.solver.ccd,
-            length_unit_m: self.solver.length_unit_m,
+            solver: self.solver.clone(),
             contact_recycling: false,
             static_contact_hz: crate::WorldConfig::default().static_contact_hz,
             ground: match self.physical.base {
@@ -451,7 +471,6 @@ impl SimConfig {
                 }),
                 Base::FixedInAir { .. } => None,
             },
-            limits: self.solver.limits.clone(),
             gravity_m_per_s2: crate::world::gravity_for_floor_tilt(
                 self.physical.floor_tilt_rad,
                 self.physical.floor_tilt_direction_rad,

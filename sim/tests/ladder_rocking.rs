@@ -107,8 +107,11 @@ fn rapier_rocking(static_contact_hz: f64, substeps: usize) -> Vec<f64> {
     let world_cfg = WorldConfig {
         ground: Some(GroundConfig { friction: FRICTION, ..GroundConfig::default() }),
         static_contact_hz,
-        solver_iterations: substeps,
-        pgs_iterations: if substeps == 1 { 4 } else { 1 },
+        solver: biped_sim::SolverOptions {
+            solver_iterations: substeps,
+            pgs_iterations: if substeps == 1 { 4 } else { 1 },
+            ..SimConfig::default().solver
+        },
         ..SimConfig::default().world_config()
     };
     let mut world = PhysicsWorld::new(world_cfg).unwrap();

@@ -682,7 +682,7 @@ fn joint_frames_follow_the_urdf_convention() {
     let t = 0.2;
     run_for(&mut world, t, |_| {});
     let fall = start - total_com(&world);
-    let h = world.dt_s() / world.config().solver_iterations as f64;
+    let h = world.dt_s() / world.config().solver.solver_iterations as f64;
     let expected = 0.5 * G * t * (t + h);
     println!(
         "free-floating chain: COM fell {:.4} mm in {t} s (0.5 g t (t + h) = {:.4} mm, 0.5 g t^2 = {:.4} mm)",

@@ -269,7 +269,8 @@ fn backlash_lets_the_link_swing_through_b_and_no_further() {
     let mut motor_range = (f64::INFINITY, f64::NEG_INFINITY);
     let mut rest = Vec::new();
     for torque in [0.05, -0.05, 0.05] {
-        for _ in 0..300 {
+        // 0.3 s each way.
+        for _ in 0..(0.3 / b.world.dt_s()).round() as usize {
             b.world
                 .set_drive(b.hinge.motor, &Drive { kp_nm_per_rad: 1e4, max_torque_nm: 100.0, ..Drive::OFF })
                 .unwrap();

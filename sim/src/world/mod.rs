@@ -109,7 +109,7 @@ impl PhysicsWorld {
 
     /// The time step (s).
     pub fn dt_s(&self) -> f64 {
-        self.config.dt_s
+        self.config.solver.dt_s
     }
 
     /// Number of steps taken so far.
@@ -119,7 +119,7 @@ impl PhysicsWorld {
 
     /// Simulated time so far (s): steps times `dt_s`, without accumulated rounding.
     pub fn time_s(&self) -> f64 {
-        self.step_count as f64 * self.config.dt_s
+        self.step_count as f64 * self.config.solver.dt_s
     }
 
     /// The ground's handles, if there is a ground.
@@ -250,7 +250,7 @@ impl PhysicsWorld {
                 time_s,
             });
         }
-        let limits = &self.config.limits;
+        let limits = &self.config.solver.limits;
         for (handle, rb) in self.rapier.bodies.iter() {
             if !rb.is_dynamic() || !rb.is_enabled() {
                 continue;

@@ -9,7 +9,7 @@ use nalgebra::{Isometry3, Vector3};
 use rapier3d::dynamics::{FrictionModel, IntegrationParameters, SpringCoefficients};
 use rapier3d::geometry::{Group, InteractionGroups, InteractionTestMode};
 
-use crate::SimError;
+use crate::{SimError, SolverOptions};
 
 /// Magnitude of gravity (m/s^2), the model crate's (one value for the plan's
 /// ZMP and the world). The world is Z-up: gravity is `(0, 0, -9.81)`.
@@ -143,30 +143,9 @@ impl Default for BlowUpLimits {
 /// Settings of a [`PhysicsWorld`](super::PhysicsWorld).
 #[derive(Clone, Debug, PartialEq)]
 pub struct WorldConfig {
-    /// Time step (s). Default 1 ms.
-    pub dt_s: f64,
-    /// Solver iterations per step (rapier's `num_solver_iterations`; in 0.36
-    /// each one is a substep of `dt_s / solver_iterations`). Default 4.
-    pub solver_iterations: usize,
-    /// PGS iterations inside each solver iteration (rapier's
-    /// `num_internal_pgs_iterations`, default 1): more constraint convergence
-    /// without more substeps (the multibody's mass matrix is rebuilt per
-    /// substep, not per PGS iteration).
-    pub pgs_iterations: usize,
-    /// Whether friction also acts in the solver's biased (penetration-recovery)
-    /// pass (rapier's `friction_in_bias_pass`, default off).
-    pub friction_in_bias_pass: bool,
-    /// Unbiased "relax" passes per substep (rapier's
-    /// `num_internal_stabilization_iterations`, default 1; 0 = none).
-    pub stabilization_iterations: usize,
-    /// Continuous collision detection (rapier's `max_ccd_substeps` 1, its
-    /// default, or 0 = off for the whole world).
-    pub ccd: bool,
-    /// rapier's `length_unit` (m): the size of a typical object. It scales the
-    /// contact prediction distance, the largest penetration-recovery speed and
-    /// other tolerances. Default 0.1 m, the size of a foot (rapier's default,
-    /// 1 m, is made for human-sized objects).
-    pub length_unit_m: f64,
+    /// Time step, solver iterations, rapier's tolerances and the blow-up
+    /// limits: the walk's own ([`SolverOptions`], one default for both).
+    pub solver: SolverOptions,
     /// Whether rapier may skip contact generation for pairs that moved little
     /// since the last update ("contact recycling", on by default in rapier,
     /// with a drift bound of `0.05 * length_unit_m`). Off by default here:
@@ -180,8 +159,6 @@ pub struct WorldConfig {
     pub static_contact_hz: f64,
     /// The ground, or `None` for none.
     pub ground: Option<GroundConfig>,
-    /// What [`PhysicsWorld::step`](super::PhysicsWorld::step) reports as a blow-up.
-    pub limits: BlowUpLimits,
     /// Gravity in the world frame (m/s^2). Default [`gravity_in_world`]; a
     /// tilted floor is modelled as gravity tilted against the flat z = 0 ground
     /// ([`gravity_for_floor_tilt`]).
@@ -202,17 +179,10 @@ pub fn gravity_for_floor_tilt(tilt_rad: f64, direction_rad: f64) -> Vector3<f64>
 impl Default for WorldConfig {
     fn default() -> Self {
         Self {
-            dt_s: 1e-3,
-            solver_iterations: 4,
-            pgs_iterations: 1,
-            friction_in_bias_pass: false,
-            stabilization_iterations: 1,
-            ccd: true,
-            length_unit_m: 0.1,
+            solver: SolverOptions::default(),
             contact_recycling: false,
             static_contact_hz: 60.0,
             ground: Some(GroundConfig::default()),
-            limits: BlowUpLimits::default(),
             gravity_m_per_s2: gravity_in_world(),
         }
     }
@@ -222,25 +192,12 @@ impl WorldConfig {
     /// Checks every value's range.
     pub fn validate(&self) -> Result<(), SimError> {
         use crate::config::check;
-        check(self.dt_s.is_finite() && self.dt_s > 0.0 && self.dt_s <= 0.1, "dt_s", self.dt_s, "0 < dt_s <= 0.1 s")?;
-        check(
-            (1..=1000).contains(&self.solver_iterations),
-            "solver_iterations",
-            self.solver_iterations as f64,
-            "1..=1000",
-        )?;
-        check((1..=100).contains(&self.pgs_iterations), "pgs_iterations", self.pgs_iterations as f64, "1..=100")?;
+        self.solver.validate()?;
         check(
             self.static_contact_hz.is_finite() && self.static_contact_hz > 0.0,
             "static_contact_hz",
             self.static_contact_hz,
             "a positive frequency in Hz",
-        )?;
-        check(
-            self.length_unit_m.is_finite() && self.length_unit_m > 0.0,
-            "length_unit_m",
-            self.length_unit_m,
-            "a positive length in metres",
         )?;
         if let Some(ground) = &self.ground {
             check(
@@ -288,14 +245,6 @@ impl WorldConfig {
                 "a finite pose",
             )?;
         }
-        let limits = &self.limits;
-        for (field, value) in [
-            ("limits.max_speed_m_per_s", limits.max_speed_m_per_s),
-            ("limits.max_angular_speed_rad_per_s", limits.max_angular_speed_rad_per_s),
-            ("limits.max_distance_m", limits.max_distance_m),
-        ] {
-            check(value > 0.0, field, value, "a positive limit")?;
-        }
         Ok(())
     }
 
@@ -307,13 +256,13 @@ impl WorldConfig {
     /// Coulomb friction in rapier, whatever this says.
     pub fn integration_parameters(&self) -> IntegrationParameters {
         IntegrationParameters {
-            dt: self.dt_s as f32,
-            num_solver_iterations: self.solver_iterations,
-            num_internal_pgs_iterations: self.pgs_iterations,
-            friction_in_bias_pass: self.friction_in_bias_pass,
-            num_internal_stabilization_iterations: self.stabilization_iterations,
-            max_ccd_substeps: usize::from(self.ccd),
-            length_unit: self.length_unit_m as f32,
+            dt: self.solver.dt_s as f32,
+            num_solver_iterations: self.solver.solver_iterations,
+            num_internal_pgs_iterations: self.solver.pgs_iterations,
+            friction_in_bias_pass: self.solver.friction_in_bias_pass,
+            num_internal_stabilization_iterations: self.solver.stabilization_iterations,
+            max_ccd_substeps: usize::from(self.solver.ccd),
+            length_unit: self.solver.length_unit_m as f32,
             contact_recycling: self.contact_recycling,
             friction_model: FrictionModel::Coulomb,
             static_contact_softness: SpringCoefficients::new(self.static_contact_hz as f32, 10.0),
@@ -335,13 +284,14 @@ mod tests {
         let world = PhysicsWorld::new(config).unwrap();
         let g = na_from_vector(world.rapier().gravity);
         assert_eq!(g, Vector3::new(0.0, 0.0, -9.81_f32 as f64));
-        assert_eq!(world.rapier().integration_parameters.dt, 1e-3);
+        assert_eq!(world.rapier().integration_parameters.dt, 5e-4);
         assert_eq!(world.rapier().integration_parameters.friction_model, FrictionModel::Coulomb);
     }
 
     #[test]
     fn bad_settings_name_the_field() {
-        let config = WorldConfig { dt_s: 0.0, ..WorldConfig::default() };
+        let config =
+            WorldConfig { solver: SolverOptions { dt_s: 0.0, ..SolverOptions::default() }, ..WorldConfig::default() };
         let err = PhysicsWorld::new(config).err().unwrap();
         assert!(matches!(err, SimError::InvalidConfig { field: "dt_s", .. }));
 

@@ -147,7 +147,11 @@ impl Steps for Rapier {
 fn rapier(b: LawBox, start: Isometry3<f64>, dt: f64) -> Rapier {
     use rapier3d::dynamics::RigidBodyBuilder;
     use rapier3d::geometry::ColliderBuilder;
-    let cfg = biped_sim::WorldConfig { dt_s: dt, ground: None, ..SimConfig::default().world_config() };
+    let cfg = biped_sim::WorldConfig {
+        solver: biped_sim::SolverOptions { dt_s: dt, ..SimConfig::default().solver },
+        ground: None,
+        ..SimConfig::default().world_config()
+    };
     let mut world = PhysicsWorld::new(cfg).expect("a valid world");
     let body =
         world.insert_body("box", RigidBodyBuilder::dynamic().pose(biped_sim::convert::pose_from_isometry(&start)));
