@@ -118,29 +118,31 @@ impl SoleContact {
 impl SoleContactLaw {
     /// Checks every parameter; the error names it.
     pub fn validate(&self) -> Result<(), SimError> {
-        let bad = |field: &'static str, value: f64, expected: &'static str| {
-            Err(SimError::InvalidConfig { field, value, expected })
-        };
-        if !(self.stiffness_n_per_m.is_finite() && self.stiffness_n_per_m > 0.0) {
-            return bad("contact.stiffness_n_per_m", self.stiffness_n_per_m, "a stiffness > 0 (N/m per corner)");
-        }
-        if !(self.dissipation_s_per_m.is_finite() && self.dissipation_s_per_m >= 0.0) {
-            return bad("contact.dissipation_s_per_m", self.dissipation_s_per_m, "a dissipation >= 0 (s/m)");
-        }
-        if !(self.tangential_stiffness_n_per_m.is_finite() && self.tangential_stiffness_n_per_m > 0.0) {
-            return bad(
-                "contact.tangential_stiffness_n_per_m",
-                self.tangential_stiffness_n_per_m,
-                "a stiffness > 0 (N/m per corner)",
-            );
-        }
-        if !(self.kinetic_friction_ratio > 0.0 && self.kinetic_friction_ratio <= 1.0) {
-            return bad(
-                "contact.kinetic_friction_ratio",
-                self.kinetic_friction_ratio,
-                "a ratio in (0, 1] (kinetic over static friction)",
-            );
-        }
+        use crate::config::check;
+        check(
+            self.stiffness_n_per_m.is_finite() && self.stiffness_n_per_m > 0.0,
+            "contact.stiffness_n_per_m",
+            self.stiffness_n_per_m,
+            "a stiffness > 0 (N/m per corner)",
+        )?;
+        check(
+            self.dissipation_s_per_m.is_finite() && self.dissipation_s_per_m >= 0.0,
+            "contact.dissipation_s_per_m",
+            self.dissipation_s_per_m,
+            "a dissipation >= 0 (s/m)",
+        )?;
+        check(
+            self.tangential_stiffness_n_per_m.is_finite() && self.tangential_stiffness_n_per_m > 0.0,
+            "contact.tangential_stiffness_n_per_m",
+            self.tangential_stiffness_n_per_m,
+            "a stiffness > 0 (N/m per corner)",
+        )?;
+        check(
+            self.kinetic_friction_ratio > 0.0 && self.kinetic_friction_ratio <= 1.0,
+            "contact.kinetic_friction_ratio",
+            self.kinetic_friction_ratio,
+            "a ratio in (0, 1] (kinetic over static friction)",
+        )?;
         Ok(())
     }
 
